@@ -1,0 +1,40 @@
+// Output files that appear whole or not at all.
+//
+// Writers stream into "<target>.partial" and rename it onto the target on commit(). If the writer
+// throws, or commit() is never reached, the destructor removes the partial file, so a failed write
+// leaves no half-written output behind.
+#pragma once
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <string_view>
+
+namespace sb::io {
+
+class AtomicFile {
+ public:
+  explicit AtomicFile(std::filesystem::path target, bool binary = true);
+  ~AtomicFile();
+  AtomicFile(const AtomicFile&) = delete;
+  AtomicFile& operator=(const AtomicFile&) = delete;
+
+  std::ostream& stream() { return out_; }
+  // Flushes, checks the stream and renames the partial file onto the target. Throws InputError
+  // naming the target when the disk write failed.
+  void commit();
+
+ private:
+  std::filesystem::path target_;
+  std::filesystem::path partial_;
+  std::ofstream out_;
+  bool committed_ = false;
+};
+
+// Writes bytes to path through an AtomicFile.
+void write_file_atomic(const std::filesystem::path& path, std::string_view bytes);
+
+// Reads a whole file. Throws InputError naming the file when it is missing or unreadable.
+std::string read_file(const std::filesystem::path& path);
+
+}  // namespace sb::io

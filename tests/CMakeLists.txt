@@ -1,0 +1,35 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One test program per area; each test file is NAME_test.cpp beside the others of its area.
+function(statebench_test_program name dir)
+  file(GLOB_RECURSE sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp")
+  add_executable(${name} ${sources} ${CMAKE_CURRENT_SOURCE_DIR}/support/test_paths.cpp)
+  target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR})
+  target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest GTest::gmock GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    STATEBENCH_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+    STATEBENCH_SHARED_DIR="${STATEBENCH_SHARED_DIR}"
+    STATEBENCH_EXE="$<TARGET_FILE:statebench>")
+  statebench_warnings(${name})
+  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST
+    PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
+endfunction()
+
+statebench_test_program(statebench_core_tests core statebench_core nlohmann_json::nlohmann_json
+                        yaml-cpp)
+statebench_test_program(statebench_sim_tests sim statebench_sim)
+statebench_test_program(statebench_estimator_tests estimators statebench_estimators)
+statebench_test_program(statebench_tool_tests tools statebench_tools nlohmann_json::nlohmann_json
+                        yaml-cpp)
+
+# Every scenario in scenarios/ci/ is a gate: `statebench run` exits 1 when one of its gates fails.
+file(GLOB ci_scenarios CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/scenarios/ci/*.yaml")
+foreach(scenario ${ci_scenarios})
+  get_filename_component(stem ${scenario} NAME_WE)
+  add_test(NAME scenario.ci.${stem}
+           COMMAND statebench run ${scenario} --out ${CMAKE_BINARY_DIR}/ci-runs)
+endforeach()
+
+# The end-to-end tests call the CLI.
+add_dependencies(statebench_tool_tests statebench)

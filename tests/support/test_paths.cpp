@@ -1,0 +1,56 @@
+#include "tests/support/test_paths.hpp"
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+namespace sb::test {
+
+std::filesystem::path source_dir() { return STATEBENCH_SOURCE_DIR; }
+
+std::filesystem::path real_data_dir() {
+  if (const char* env = std::getenv("STATEBENCH_SHARED_DIR")) {
+    return std::filesystem::path(env) / "data" / "real";
+  }
+  return std::filesystem::path(STATEBENCH_SHARED_DIR) / "data" / "real";
+}
+
+std::filesystem::path statebench_exe() { return STATEBENCH_EXE; }
+
+std::filesystem::path scratch_dir(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("statebench-test-" + std::to_string(::getpid()) + "-" + name);
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+namespace {
+std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+}  // namespace
+
+CommandResult run_command(const std::string& command_line) {
+  const auto dir = scratch_dir("cmd");
+  const auto out = dir / "stdout";
+  const auto err = dir / "stderr";
+  const std::string full =
+      command_line + " >'" + out.string() + "' 2>'" + err.string() + "' </dev/null";
+  const int status = std::system(full.c_str());
+  CommandResult r;
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = slurp(out);
+  r.err = slurp(err);
+  std::filesystem::remove_all(dir);
+  return r;
+}
+
+}  // namespace sb::test

@@ -1,0 +1,27 @@
+// Where tests find the repository, the real data and the statebench executable.
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+namespace sb::test {
+
+// Repository root.
+std::filesystem::path source_dir();
+// ../shared/data/real (override with the environment variable STATEBENCH_SHARED_DIR, the folder
+// holding data/real).
+std::filesystem::path real_data_dir();
+// The statebench executable built with the tests.
+std::filesystem::path statebench_exe();
+// A fresh empty folder for one test, removed by the next call with the same name.
+std::filesystem::path scratch_dir(const std::string& name);
+
+// Runs a command line through /bin/sh; returns the exit code and captures stdout and stderr.
+struct CommandResult {
+  int exit_code = -1;
+  std::string out;
+  std::string err;
+};
+CommandResult run_command(const std::string& command_line);
+
+}  // namespace sb::test
