@@ -23,7 +23,7 @@ test: build
 	ctest --test-dir $(BUILD_DIR) --output-on-failure -j $(JOBS)
 
 demo: build
-	$(BUILD_DIR)/statebench run scenarios/demo/*.yaml
+	$(BUILD_DIR)/statebench run scenarios/demo/*.yaml scenarios/ci/*.yaml
 
 format:
 	clang-format -i $$(git ls-files '*.hpp' '*.cpp')

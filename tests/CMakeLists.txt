@@ -17,7 +17,8 @@ function(statebench_test_program name dir)
 endfunction()
 
 statebench_test_program(statebench_core_tests core statebench_core nlohmann_json::nlohmann_json
-                        yaml-cpp)
+                        yaml-cpp opencv_core opencv_imgproc opencv_imgcodecs)
+target_include_directories(statebench_core_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 statebench_test_program(statebench_sim_tests sim statebench_sim)
 statebench_test_program(statebench_estimator_tests estimators statebench_estimators)
 statebench_test_program(statebench_tool_tests tools statebench_tools nlohmann_json::nlohmann_json

@@ -110,18 +110,15 @@ Pose interpolate(const Pose& a, const Pose& b, double alpha) {
 }
 
 Eigen::Vector3d euler_rpy(const Eigen::Matrix3d& R) {
-  // R = Rz(yaw) Ry(pitch) Rx(roll): R(2,0) = -sin(pitch).
-  const double pitch = std::asin(std::clamp(-R(2, 0), -1.0, 1.0));
-  double roll, yaw;
-  if (std::abs(R(2, 0)) < 1.0 - 1e-12) {
-    roll = std::atan2(R(2, 1), R(2, 2));
-    yaw = std::atan2(R(1, 0), R(0, 0));
-  } else {
-    // Gimbal lock: only roll - yaw (or roll + yaw) is defined; put it all into yaw.
-    roll = 0.0;
-    yaw = std::atan2(-R(0, 1), R(1, 1));
+  // R = Rz(yaw) Ry(pitch) Rx(roll): R(2,0) = -sin(pitch), hypot(R(0,0), R(1,0)) = cos(pitch).
+  // atan2 keeps pitch well conditioned near +-90 degrees, where asin is not.
+  const double cos_pitch = std::hypot(R(0, 0), R(1, 0));
+  const double pitch = std::atan2(-R(2, 0), cos_pitch);
+  if (cos_pitch > 1e-9) {
+    return {std::atan2(R(2, 1), R(2, 2)), pitch, std::atan2(R(1, 0), R(0, 0))};
   }
-  return {roll, pitch, yaw};
+  // Gimbal lock: only yaw - roll (pitch +90) or yaw + roll (pitch -90) is defined; put it into yaw.
+  return {0.0, pitch, std::atan2(-R(0, 1), R(1, 1))};
 }
 
 Eigen::Matrix3d from_euler_rpy(double roll, double pitch, double yaw) {

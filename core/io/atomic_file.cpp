@@ -10,7 +10,14 @@ namespace sb::io {
 
 AtomicFile::AtomicFile(std::filesystem::path target, bool binary)
     : target_(std::move(target)), partial_(target_.string() + ".partial") {
-  if (target_.has_parent_path()) std::filesystem::create_directories(target_.parent_path());
+  if (target_.has_parent_path()) {
+    std::error_code ec;
+    std::filesystem::create_directories(target_.parent_path(), ec);
+    if (ec) {
+      throw InputError::in_file(target_.string(), "cannot create its folder: " + ec.message() +
+                                                      " (check that every parent is a folder)");
+    }
+  }
   out_.open(partial_, binary ? std::ios::binary | std::ios::trunc : std::ios::trunc);
   if (!out_) {
     throw InputError::in_file(target_.string(),
@@ -31,7 +38,12 @@ void AtomicFile::commit() {
   const bool ok = static_cast<bool>(out_);
   out_.close();
   if (!ok) throw InputError::in_file(target_.string(), "write failed (disk full?)");
-  std::filesystem::rename(partial_, target_);
+  std::error_code ec;
+  std::filesystem::rename(partial_, target_, ec);
+  if (ec) {
+    throw InputError::in_file(target_.string(),
+                              "cannot move the finished file in place: " + ec.message());
+  }
   committed_ = true;
 }
 
@@ -42,6 +54,15 @@ void write_file_atomic(const std::filesystem::path& path, std::string_view bytes
 }
 
 std::string read_file(const std::filesystem::path& path) {
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (status.type() == std::filesystem::file_type::not_found) {
+    throw InputError::in_file(path.string(), "no such file");
+  }
+  if (ec) throw InputError::in_file(path.string(), "cannot read: " + ec.message());
+  if (std::filesystem::is_directory(status)) {
+    throw InputError::in_file(path.string(), "is a directory, expected a file");
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     throw InputError::in_file(path.string(),

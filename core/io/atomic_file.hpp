@@ -14,6 +14,8 @@ namespace sb::io {
 
 class AtomicFile {
  public:
+  // Creates the target's folder if needed. Every failure (a parent that is a regular file, no
+  // permission) is an InputError naming the target.
   explicit AtomicFile(std::filesystem::path target, bool binary = true);
   ~AtomicFile();
   AtomicFile(const AtomicFile&) = delete;
@@ -34,7 +36,8 @@ class AtomicFile {
 // Writes bytes to path through an AtomicFile.
 void write_file_atomic(const std::filesystem::path& path, std::string_view bytes);
 
-// Reads a whole file. Throws InputError naming the file when it is missing or unreadable.
+// Reads a whole file. Throws InputError naming the file when it is missing, is a folder or
+// cannot be read.
 std::string read_file(const std::filesystem::path& path);
 
 }  // namespace sb::io

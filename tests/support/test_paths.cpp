@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
+#include <vector>
 
 namespace sb::test {
 
@@ -21,11 +22,25 @@ std::filesystem::path real_data_dir() {
 
 std::filesystem::path statebench_exe() { return STATEBENCH_EXE; }
 
+namespace {
+// Every scratch folder of this process, removed when the test program exits.
+std::vector<std::filesystem::path>& scratch_dirs() {
+  static std::vector<std::filesystem::path> dirs;
+  return dirs;
+}
+void remove_scratch_dirs() {
+  std::error_code ec;
+  for (const auto& d : scratch_dirs()) std::filesystem::remove_all(d, ec);
+}
+}  // namespace
+
 std::filesystem::path scratch_dir(const std::string& name) {
   const auto dir = std::filesystem::temp_directory_path() /
                    ("statebench-test-" + std::to_string(::getpid()) + "-" + name);
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
+  if (scratch_dirs().empty()) std::atexit(remove_scratch_dirs);
+  scratch_dirs().push_back(dir);
   return dir;
 }
 

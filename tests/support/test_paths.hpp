@@ -13,7 +13,7 @@ std::filesystem::path source_dir();
 std::filesystem::path real_data_dir();
 // The statebench executable built with the tests.
 std::filesystem::path statebench_exe();
-// A fresh empty folder for one test, removed by the next call with the same name.
+// A fresh empty folder for one test; every such folder is removed when the test program exits.
 std::filesystem::path scratch_dir(const std::string& name);
 
 // Runs a command line through /bin/sh; returns the exit code and captures stdout and stderr.

@@ -1,15 +1,182 @@
 #include "tools/cli/app.hpp"
 
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
 #include <CLI/CLI.hpp>
+#include <algorithm>
+#include <filesystem>
 #include <iostream>
+
+#include "core/error.hpp"
+#include "core/io/atomic_file.hpp"
+#include "core/scenario/schema.hpp"
+#include "tools/eval/trajectory_eval.hpp"
+#include "tools/run/run_command.hpp"
+#include "tools/run/scenario_file.hpp"
 
 namespace sb::tools {
 
-int run_cli(int argc, char** argv) {
-  CLI::App app{"statebench: simulated sensor worlds and state estimators"};
-  app.set_version_flag("--version", std::string("statebench ") + STATEBENCH_VERSION);
-  CLI11_PARSE(app, argc, argv);
+namespace {
+
+int validate_files(const std::vector<std::string>& files) {
+  for (const auto& f : files) {
+    const ScenarioFile sc = load_scenario(f);
+    std::cout << f << ": ok (scenario '" << sc.name << "', runner '" << sc.runner->name() << "')\n";
+  }
   return 0;
+}
+
+int print_schema(const std::string& runner_name) {
+  const Runner* runner = find_runner(runner_name);
+  if (!runner) throw UsageError("no runner named '" + runner_name + "'");
+  std::cout << "# scenario keys for runner '" << runner->name() << "': " << runner->description()
+            << "\n"
+            << scenario::describe(scenario_schema(*runner));
+  return 0;
+}
+
+struct EvalTrajArgs {
+  std::string gt, est, format = "kitti", gt_times, est_times, calib, align = "se3";
+  std::string out = "metrics.json";
+  std::size_t rpe_step_frames = 1;
+  double rpe_step_m = 100.0;
+  bool by_stamp = false;
+  double max_dt_s = 0.02;
+  bool force = false;
+};
+
+int eval_traj(const EvalTrajArgs& a) {
+  if (std::filesystem::exists(a.out) && !a.force) {
+    throw UsageError("--out " + a.out + " exists; pass --force to replace it");
+  }
+  const Trajectory gt = load_trajectory({a.format, a.gt, a.gt_times, a.calib});
+  const Trajectory est = load_trajectory({a.format, a.est, a.est_times, a.calib});
+  TrajectoryEvalOptions options;
+  options.rpe_step_frames = a.rpe_step_frames;
+  options.rpe_step_m = a.rpe_step_m;
+  options.alignment = parse_alignment(a.align);
+  options.associate_by_stamp = a.by_stamp;
+  options.max_dt_s = a.max_dt_s;
+  options.figures = false;
+  const TrajectoryEvaluation result = evaluate_trajectory(est, gt, options);
+  std::cout << format_trajectory_metrics(result.metrics);
+  io::write_file_atomic(a.out, result.metrics.dump(2) + "\n");
+  std::cout << "metrics: " << a.out << "\n";
+  return 0;
+}
+
+}  // namespace
+
+int run_cli(int argc, char** argv) {
+  // Logs go to stderr; results to stdout and files.
+  auto logger = spdlog::stderr_color_mt("statebench");
+  logger->set_pattern("[%l] %v");
+  spdlog::set_default_logger(logger);
+
+  CLI::App app{
+      "statebench: simulated sensor worlds and state estimators, evaluated against "
+      "ground truth"};
+  app.set_version_flag("--version", std::string("statebench ") + STATEBENCH_VERSION);
+  app.require_subcommand(1);
+  bool quiet = false;
+  app.add_flag("-q,--quiet", quiet, "only warnings and errors on stderr");
+
+  auto* validate = app.add_subcommand("validate", "check scenario files against the schema");
+  std::vector<std::string> validate_paths;
+  std::string schema_runner;
+  validate->add_option("files", validate_paths, "scenario files");
+  validate->add_option("--schema", schema_runner,
+                       "print every key of the scenarios of this runner, with defaults");
+
+  auto* eval = app.add_subcommand("eval", "evaluate estimates against ground truth");
+  eval->require_subcommand(1);
+  auto* traj = eval->add_subcommand("traj", "APE, RPE and KITTI drift of a trajectory");
+  EvalTrajArgs et;
+  traj->add_option("--gt", et.gt, "ground-truth trajectory")->required();
+  traj->add_option("--est", et.est, "estimated trajectory")->required();
+  traj->add_option("--format", et.format, "file format of both")
+      ->check(CLI::IsMember({"kitti", "tum", "nclt"}))
+      ->capture_default_str();
+  traj->add_option("--gt-times", et.gt_times, "KITTI times.txt of the ground truth");
+  traj->add_option("--est-times", et.est_times, "KITTI times.txt of the estimate");
+  traj->add_option("--calib", et.calib, "KITTI calib.txt: evaluate in the LIDAR frame");
+  traj->add_option("--align", et.align, "alignment before ATE")
+      ->check(CLI::IsMember(alignment_names()))
+      ->capture_default_str();
+  traj->add_option("--rpe-step-frames", et.rpe_step_frames, "RPE frame step")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  traj->add_option("--rpe-step-m", et.rpe_step_m, "RPE distance step, metres")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  traj->add_flag("--by-stamp", et.by_stamp, "pair poses by time stamp instead of by index");
+  traj->add_option("--max-dt-s", et.max_dt_s, "largest stamp difference when pairing by stamp")
+      ->capture_default_str();
+  traj->add_option("--out", et.out, "where metrics.json goes")->capture_default_str();
+  traj->add_flag("--force", et.force, "replace an existing --out file");
+
+  auto* run =
+      app.add_subcommand("run", "run scenarios: simulate or read, estimate, evaluate, gate");
+  RunOptions ro;
+  std::vector<std::string> run_paths;
+  std::string out_root = "runs", junit;
+  run->add_option("scenarios", run_paths, "scenario files")->required();
+  run->add_option("--out", out_root, "folder that receives the new run folder")
+      ->capture_default_str();
+  run->add_option("--junit", junit, "also write the JUnit XML of the gates here");
+  run->add_flag("--force", ro.force, "replace an existing --junit file");
+
+  if (argc > 1 && argv[1][0] != '-') {
+    const std::string command = argv[1];
+    std::vector<std::string> names;
+    for (const auto* sub : app.get_subcommands({})) names.push_back(sub->get_name());
+    if (std::find(names.begin(), names.end(), command) == names.end()) {
+      std::string msg = "statebench: unknown command '" + command + "'";
+      const std::string near = scenario::nearest(command, names);
+      if (!near.empty()) msg += "; did you mean '" + near + "'?";
+      std::cerr << msg << "\n(commands: validate, eval, run; run with --help for usage)\n";
+      return 2;
+    }
+  }
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::Success& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "statebench: " << e.what() << "\n(run with --help for usage)\n";
+    return 2;
+  }
+  if (quiet) spdlog::set_level(spdlog::level::warn);
+
+  try {
+    if (validate->parsed()) {
+      if (!schema_runner.empty()) return print_schema(schema_runner);
+      if (validate_paths.empty()) throw UsageError("validate needs scenario files (or --schema)");
+      return validate_files(validate_paths);
+    }
+    if (traj->parsed()) return eval_traj(et);
+    if (run->parsed()) {
+      for (const auto& p : run_paths) ro.scenarios.emplace_back(p);
+      ro.out_root = out_root;
+      ro.junit = junit;
+      return run_scenarios(ro);
+    }
+  } catch (const InputError& e) {
+    std::cerr << "statebench: error: " << e.what() << "\n";
+    return 2;
+  } catch (const UsageError& e) {
+    std::cerr << "statebench: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "statebench: internal error: " << e.what() << "\n";
+    return 3;
+  }
+  return 2;
 }
 
 }  // namespace sb::tools

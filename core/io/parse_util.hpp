@@ -1,0 +1,131 @@
+// Helpers shared by the readers and writers of core/io: line and token cursors that remember where
+// they are (for error messages), locale-independent number parsing and printing, little-endian
+// loads and stores, and the mapping of file fields onto PointCloud attributes.
+//
+// Internal to core/io: other areas call the format readers, not these.
+#pragma once
+
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "core/types/point_cloud.hpp"
+
+namespace sb::io::detail {
+
+static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__,
+              "core/io reads and writes little-endian files with plain copies");
+
+// --- files ---------------------------------------------------------------------------------
+
+// --- text ----------------------------------------------------------------------------------
+
+struct Line {
+  std::size_t number = 0;  // counts from 1
+  std::string_view text;   // without '\n' and a trailing '\r'
+};
+
+// Walks the lines of a text buffer without copying it.
+class LineCursor {
+ public:
+  explicit LineCursor(std::string_view text, std::size_t first_line_number = 1)
+      : text_(text), next_number_(first_line_number) {}
+  // Next line, or false at the end. A last line without '\n' counts as a line.
+  bool next(Line& line);
+  // Byte offset of the start of the next line (== text size at the end).
+  std::size_t offset() const { return pos_; }
+
+ private:
+  std::string_view text_;
+  std::size_t pos_ = 0;
+  std::size_t next_number_;
+};
+
+struct Token {
+  std::string_view text;
+  std::size_t column = 0;  // byte column in its line, counts from 1
+};
+
+// Splits at spaces, tabs, '\r', '\v' and '\f'; out is cleared first.
+void split_whitespace(std::string_view line, std::vector<Token>& out);
+
+// Splits at delimiter (no quoting; for numeric tables); each field is trimmed of whitespace and
+// keeps the column where its text starts. out is cleared first; an empty line gives one field.
+void split_delimited(std::string_view line, char delimiter, std::vector<Token>& out);
+
+// True for a line holding only whitespace, or whose first non-space character is comment.
+bool blank_or_comment(std::string_view line, char comment = '#');
+
+// The value as it appears in a message: single-quoted, non-printable bytes as \xNN, cut to 48
+// characters.
+std::string quoted(std::string_view value);
+
+// Full-token parses: true only when all of s is one number. Accept a leading '+'; floating parses
+// accept nan and inf. Locale-independent (std::from_chars).
+bool parse_double(std::string_view s, double& value);
+bool parse_float(std::string_view s, float& value);
+bool parse_int64(std::string_view s, std::int64_t& value);
+bool parse_uint64(std::string_view s, std::uint64_t& value);
+
+// Parses a token of a line or throws InputError::at_line(file, line, column,
+// "expected WHAT, got 'TOKEN'"). The _finite variant also rejects nan and inf.
+double double_at(const std::string& file, const Line& line, const Token& token, const char* what);
+double finite_double_at(const std::string& file, const Line& line, const Token& token,
+                        const char* what);
+float float_at(const std::string& file, const Line& line, const Token& token, const char* what);
+
+// Shortest text that reads back to the same value (std::to_chars), appended to out.
+void append_shortest(std::string& out, double value);
+void append_shortest(std::string& out, float value);
+// The same as a string, for messages.
+std::string to_text(double value);
+// printf-style formatting of one double (for fixed formats such as KITTI's %.9e).
+void append_printf(std::string& out, const char* format, double value);
+
+// --- binary --------------------------------------------------------------------------------
+
+// Little-endian load of a T from unaligned memory.
+template <class T>
+T load_le(const char* p) {
+  T v;
+  std::memcpy(&v, p, sizeof(T));
+  return v;
+}
+
+// Appends the little-endian bytes of v.
+template <class T>
+void append_le(std::string& out, T v) {
+  char b[sizeof(T)];
+  std::memcpy(b, &v, sizeof(T));
+  out.append(b, sizeof(T));
+}
+
+// Scalar types of PLY and PCD fields.
+enum class Scalar { i8, u8, i16, u16, i32, u32, i64, u64, f32, f64 };
+
+std::size_t scalar_size(Scalar type);
+// Value of a little-endian scalar at p, widened to double.
+double load_scalar(Scalar type, const char* p);
+
+// --- point attributes ----------------------------------------------------------------------
+
+// The PointCloud attribute that a file field fills.
+enum class Attribute { none, x, y, z, intensity, time, ring, label };
+
+// Stores value into attribute of point i (cloud already sized). Returns nullptr on success, or what
+// was expected when the value does not fit (a float out of range, a ring that is not an integer in
+// 0..65535, a label that is not an int32), for the caller to put in its error message.
+const char* store_attribute(PointCloud& cloud, std::size_t i, Attribute attribute, double value);
+
+// The same for a value written as text: float attributes are parsed straight to float (one
+// rounding), ring and label as integers. Returns nullptr on success or what was expected.
+const char* store_attribute_text(PointCloud& cloud, std::size_t i, Attribute attribute,
+                                 std::string_view text);
+
+// Throws InputError::in_file(file, ...) when the attribute vectors of cloud differ in length.
+void require_consistent(const PointCloud& cloud, const std::string& file);
+
+}  // namespace sb::io::detail

@@ -1,0 +1,412 @@
+#include "core/io/pcd.hpp"
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/error.hpp"
+#include "core/io/atomic_file.hpp"
+#include "core/io/parse_util.hpp"
+
+namespace sb::io {
+
+namespace {
+
+using detail::Attribute;
+using detail::Line;
+using detail::Scalar;
+using detail::Token;
+
+struct Field {
+  std::string name;
+  std::size_t size = 4;
+  char type = 'F';
+  std::size_t type_column = 0;
+  std::uint64_t count = 1;
+  Scalar scalar = Scalar::f32;
+  Attribute attribute = Attribute::none;
+  std::size_t offset = 0;  // within a binary record
+};
+
+struct Header {
+  std::vector<Field> fields;
+  std::uint64_t points = 0;
+  bool ascii = false;
+  std::size_t stride = 0;       // bytes of one binary record
+  std::size_t values = 0;       // numbers of one ascii line
+  std::size_t data_offset = 0;  // first byte after the DATA line
+  std::size_t data_line = 0;
+  std::size_t fields_line = 0;
+  std::size_t points_line = 0;
+};
+
+Attribute attribute_from_name(std::string_view n) {
+  if (n == "x") return Attribute::x;
+  if (n == "y") return Attribute::y;
+  if (n == "z") return Attribute::z;
+  if (n == "intensity") return Attribute::intensity;
+  if (n == "time" || n == "t") return Attribute::time;
+  if (n == "ring") return Attribute::ring;
+  if (n == "label") return Attribute::label;
+  return Attribute::none;
+}
+
+std::uint64_t count_at(const std::string& file, const Line& line, const Token& t,
+                       const char* what) {
+  std::uint64_t v = 0;
+  if (!detail::parse_uint64(t.text, v)) {
+    throw InputError::at_line(file, line.number, t.column,
+                              std::string("expected ") + what + ", got " + detail::quoted(t.text));
+  }
+  return v;
+}
+
+// SIZE, TYPE and COUNT need FIELDS first and one entry per field.
+void require_per_field(const std::string& file, const Line& line, const std::vector<Token>& tok,
+                       const Header& h, bool have_fields) {
+  if (!have_fields) {
+    throw InputError::at_line(file, line.number, 1,
+                              "expected FIELDS before " + std::string(tok[0].text));
+  }
+  if (tok.size() - 1 != h.fields.size()) {
+    throw InputError::at_line(file, line.number, 1,
+                              "expected " + std::to_string(h.fields.size()) +
+                                  " entries (one per "
+                                  "field of FIELDS, line " +
+                                  std::to_string(h.fields_line) + "), got " +
+                                  std::to_string(tok.size() - 1));
+  }
+}
+
+Header parse_header(const std::string& file, std::string_view bytes) {
+  Header h;
+  detail::LineCursor lines(bytes);
+  Line line;
+  std::vector<Token> tok;
+  bool have_fields = false, have_size = false, have_type = false;
+  bool have_width = false, have_points = false;
+  std::uint64_t width = 0, height = 1;
+  std::size_t type_line = 0, size_line = 0;
+  while (true) {
+    if (!lines.next(line)) {
+      throw InputError::at_line(file, line.number, 0,
+                                "header ends without a DATA line; expected a PCD header "
+                                "(VERSION, FIELDS, ..., DATA ascii|binary)");
+    }
+    if (detail::blank_or_comment(line.text)) continue;
+    detail::split_whitespace(line.text, tok);
+    const std::string_view key = tok[0].text;
+    if (key == "VERSION") {
+      static const char* const kVersions[] = {".5", ".6", ".7", "0.5", "0.6", "0.7"};
+      bool ok = tok.size() == 2;
+      if (ok) {
+        ok = false;
+        for (const char* v : kVersions) ok = ok || tok[1].text == v;
+      }
+      if (!ok) {
+        throw InputError::at_line(
+            file, line.number, tok.size() > 1 ? tok[1].column : 1,
+            "expected VERSION .5, .6 or 0.7, got " + detail::quoted(line.text));
+      }
+    } else if (key == "FIELDS" || key == "COLUMNS") {
+      if (tok.size() < 2) {
+        throw InputError::at_line(file, line.number, 1, "expected field names after FIELDS");
+      }
+      h.fields.clear();
+      for (std::size_t k = 1; k < tok.size(); ++k) {
+        Field f;
+        f.name = std::string(tok[k].text);
+        h.fields.push_back(std::move(f));
+      }
+      have_fields = true;
+      h.fields_line = line.number;
+    } else if (key == "SIZE") {
+      require_per_field(file, line, tok, h, have_fields);
+      for (std::size_t k = 1; k < tok.size(); ++k) {
+        const std::uint64_t s = count_at(file, line, tok[k], "a SIZE of 1, 2, 4 or 8");
+        if (s != 1 && s != 2 && s != 4 && s != 8) {
+          throw InputError::at_line(
+              file, line.number, tok[k].column,
+              "expected a SIZE of 1, 2, 4 or 8 bytes, got " + detail::quoted(tok[k].text));
+        }
+        h.fields[k - 1].size = static_cast<std::size_t>(s);
+      }
+      have_size = true;
+      size_line = line.number;
+    } else if (key == "TYPE") {
+      require_per_field(file, line, tok, h, have_fields);
+      for (std::size_t k = 1; k < tok.size(); ++k) {
+        const std::string_view t = tok[k].text;
+        if (t != "F" && t != "I" && t != "U") {
+          throw InputError::at_line(file, line.number, tok[k].column,
+                                    "expected a TYPE of F (float), I (signed) or U (unsigned), "
+                                    "got " +
+                                        detail::quoted(t));
+        }
+        h.fields[k - 1].type = t[0];
+        h.fields[k - 1].type_column = tok[k].column;
+      }
+      have_type = true;
+      type_line = line.number;
+    } else if (key == "COUNT") {
+      require_per_field(file, line, tok, h, have_fields);
+      for (std::size_t k = 1; k < tok.size(); ++k) {
+        const std::uint64_t c = count_at(file, line, tok[k], "a COUNT >= 1");
+        if (c < 1 || c > 0xffffffffu) {
+          throw InputError::at_line(
+              file, line.number, tok[k].column,
+              "expected a COUNT in 1..4294967295, got " + detail::quoted(tok[k].text));
+        }
+        h.fields[k - 1].count = c;
+      }
+    } else if (key == "WIDTH" || key == "HEIGHT" || key == "POINTS") {
+      if (tok.size() != 2) {
+        throw InputError::at_line(file, line.number, 1,
+                                  "expected one integer after " + std::string(key) + ", got " +
+                                      std::to_string(tok.size() - 1) + " values");
+      }
+      const std::uint64_t v = count_at(file, line, tok[1], "an integer >= 0");
+      if (key == "WIDTH") {
+        width = v;
+        have_width = true;
+      } else if (key == "HEIGHT") {
+        height = v;
+      } else {
+        h.points = v;
+        have_points = true;
+        h.points_line = line.number;
+      }
+    } else if (key == "VIEWPOINT") {
+      if (tok.size() != 8) {
+        throw InputError::at_line(file, line.number, 1,
+                                  "expected 7 numbers after VIEWPOINT (tx ty tz qw qx qy qz), "
+                                  "got " +
+                                      std::to_string(tok.size() - 1));
+      }
+      for (std::size_t k = 1; k < tok.size(); ++k) {
+        detail::finite_double_at(file, line, tok[k], "a finite VIEWPOINT number");
+      }
+    } else if (key == "DATA") {
+      const std::string_view d = tok.size() == 2 ? tok[1].text : std::string_view();
+      if (d == "ascii") {
+        h.ascii = true;
+      } else if (d == "binary") {
+        h.ascii = false;
+      } else if (d == "binary_compressed") {
+        throw InputError::at_line(file, line.number, tok[1].column,
+                                  "DATA binary_compressed (LZF) is not supported; expected ascii "
+                                  "or binary (convert with `pcl_convert_pcd_ascii_binary IN OUT "
+                                  "1`)");
+      } else {
+        throw InputError::at_line(
+            file, line.number, tok.size() > 1 ? tok[1].column : 1,
+            "expected DATA ascii or DATA binary, got " + detail::quoted(line.text));
+      }
+      h.data_offset = lines.offset();
+      h.data_line = line.number;
+      break;
+    } else {
+      throw InputError::at_line(file, line.number, tok[0].column,
+                                "expected a PCD header key (VERSION FIELDS SIZE TYPE COUNT WIDTH "
+                                "HEIGHT VIEWPOINT POINTS DATA), got " +
+                                    detail::quoted(key));
+    }
+  }
+
+  if (!have_fields || !have_size || !have_type) {
+    throw InputError::at_line(file, h.data_line, 0,
+                              "header lacks FIELDS, SIZE or TYPE before DATA; expected all three");
+  }
+  if (have_width) {
+    if (height != 0 && width > UINT64_MAX / height) {
+      throw InputError::at_line(file, h.data_line, 0, "WIDTH * HEIGHT overflows");
+    }
+    if (!have_points) {
+      h.points = width * height;
+    } else if (width * height != h.points) {
+      throw InputError::at_line(file, h.points_line, 0,
+                                "POINTS " + std::to_string(h.points) + " differs from WIDTH * " +
+                                    "HEIGHT = " + std::to_string(width) + " * " +
+                                    std::to_string(height) + "; expected them equal");
+    }
+  } else if (!have_points) {
+    throw InputError::at_line(file, h.data_line, 0,
+                              "header has neither POINTS nor WIDTH; expected the point count");
+  }
+
+  bool mapped[8] = {};
+  for (Field& f : h.fields) {
+    const bool is_float = f.type == 'F';
+    if (is_float && f.size != 4 && f.size != 8) {
+      throw InputError::at_line(file, type_line, f.type_column,
+                                "field '" + f.name + "' has TYPE F with SIZE " +
+                                    std::to_string(f.size) + " (line " + std::to_string(size_line) +
+                                    "); expected SIZE 4 or 8");
+    }
+    switch (f.size) {
+      case 1:
+        f.scalar = f.type == 'U' ? Scalar::u8 : Scalar::i8;
+        break;
+      case 2:
+        f.scalar = f.type == 'U' ? Scalar::u16 : Scalar::i16;
+        break;
+      case 4:
+        f.scalar = is_float ? Scalar::f32 : f.type == 'U' ? Scalar::u32 : Scalar::i32;
+        break;
+      default:
+        f.scalar = is_float ? Scalar::f64 : f.type == 'U' ? Scalar::u64 : Scalar::i64;
+        break;
+    }
+    f.attribute = f.count == 1 ? attribute_from_name(f.name) : Attribute::none;
+    if (mapped[static_cast<int>(f.attribute)]) f.attribute = Attribute::none;
+    if (f.attribute != Attribute::none) mapped[static_cast<int>(f.attribute)] = true;
+    f.offset = h.stride;
+    h.stride += f.size * static_cast<std::size_t>(f.count);
+    h.values += static_cast<std::size_t>(f.count);
+  }
+  if (!mapped[static_cast<int>(Attribute::x)] || !mapped[static_cast<int>(Attribute::y)] ||
+      !mapped[static_cast<int>(Attribute::z)]) {
+    throw InputError::at_line(file, h.fields_line, 0,
+                              "FIELDS lacks x, y or z (with COUNT 1); expected all three");
+  }
+  return h;
+}
+
+void read_binary(const std::string& file, const std::string& bytes, const Header& h,
+                 PointCloud& cloud) {
+  const std::size_t available = bytes.size() - h.data_offset;
+  if (h.points > available / h.stride) {
+    throw InputError::at_byte(file, bytes.size(),
+                              "data ends here, but POINTS (line " + std::to_string(h.points_line) +
+                                  ") declares " + std::to_string(h.points) + " points of " +
+                                  std::to_string(h.stride) + " bytes from byte " +
+                                  std::to_string(h.data_offset) + "; the file holds " +
+                                  std::to_string(available / h.stride) + " points");
+  }
+  const std::size_t n = static_cast<std::size_t>(h.points);
+  cloud.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t record = h.data_offset + i * h.stride;
+    for (const Field& f : h.fields) {
+      if (f.attribute == Attribute::none) continue;
+      const double v = detail::load_scalar(f.scalar, bytes.data() + record + f.offset);
+      if (const char* expected = detail::store_attribute(cloud, i, f.attribute, v)) {
+        throw InputError::at_byte(file, record + f.offset,
+                                  "point " + std::to_string(i) + " field '" + f.name +
+                                      "': expected " + expected + ", got " + detail::to_text(v));
+      }
+    }
+  }
+}
+
+void read_ascii(const std::string& file, const std::string& bytes, const Header& h,
+                PointCloud& cloud) {
+  // Each value takes at least one character and one separator: bound POINTS before allocating.
+  const std::size_t available = bytes.size() - h.data_offset;
+  const std::size_t most = (available + 1) / (2 * h.values);
+  if (h.points > most) {
+    throw InputError::at_byte(file, bytes.size(),
+                              "data ends here, but POINTS (line " + std::to_string(h.points_line) +
+                                  ") declares " + std::to_string(h.points) + " ascii points of " +
+                                  std::to_string(h.values) + " values from byte " +
+                                  std::to_string(h.data_offset) + "; the file holds at most " +
+                                  std::to_string(most));
+  }
+  const std::size_t n = static_cast<std::size_t>(h.points);
+  cloud.resize(n);
+  detail::LineCursor lines(std::string_view(bytes).substr(h.data_offset), h.data_line + 1);
+  Line line;
+  line.number = h.data_line;
+  std::vector<Token> tok;
+  for (std::size_t i = 0; i < n; ++i) {
+    do {
+      if (!lines.next(line)) {
+        throw InputError::at_line(file, line.number, 0,
+                                  "file ends after " + std::to_string(i) + " of " +
+                                      std::to_string(n) + " points (POINTS, line " +
+                                      std::to_string(h.points_line) + ")");
+      }
+      detail::split_whitespace(line.text, tok);
+    } while (tok.empty());
+    if (tok.size() != h.values) {
+      throw InputError::at_line(file, line.number, 1,
+                                "expected " + std::to_string(h.values) +
+                                    " values (the sum of COUNT), got " +
+                                    std::to_string(tok.size()));
+    }
+    std::size_t k = 0;
+    for (const Field& f : h.fields) {
+      const Token& t = tok[k];
+      k += static_cast<std::size_t>(f.count);
+      if (const char* expected = detail::store_attribute_text(cloud, i, f.attribute, t.text)) {
+        throw InputError::at_line(file, line.number, t.column,
+                                  std::string("expected ") + expected + " for field '" + f.name +
+                                      "', got " + detail::quoted(t.text));
+      }
+    }
+  }
+}
+
+}  // namespace
+
+void write_pcd(const std::filesystem::path& path, const PointCloud& cloud, PcdEncoding encoding) {
+  detail::require_consistent(cloud, path.string());
+  const std::string n = std::to_string(cloud.size());
+  std::string out =
+      "# .PCD v0.7 - Point Cloud Data file format\n"
+      "VERSION 0.7\n"
+      "FIELDS x y z intensity time ring label\n"
+      "SIZE 4 4 4 4 4 2 4\n"
+      "TYPE F F F F F U I\n"
+      "COUNT 1 1 1 1 1 1 1\n"
+      "WIDTH " +
+      n +
+      "\n"
+      "HEIGHT 1\n"
+      "VIEWPOINT 0 0 0 1 0 0 0\n"
+      "POINTS " +
+      n + "\n";
+  if (encoding == PcdEncoding::binary) {
+    out += "DATA binary\n";
+    out.reserve(out.size() + cloud.size() * 26);
+    for (std::size_t i = 0; i < cloud.size(); ++i) {
+      detail::append_le(out, cloud.xyz[i].x());
+      detail::append_le(out, cloud.xyz[i].y());
+      detail::append_le(out, cloud.xyz[i].z());
+      detail::append_le(out, cloud.intensity[i]);
+      detail::append_le(out, cloud.time_s[i]);
+      detail::append_le(out, cloud.ring[i]);
+      detail::append_le(out, cloud.label[i]);
+    }
+  } else {
+    out += "DATA ascii\n";
+    for (std::size_t i = 0; i < cloud.size(); ++i) {
+      const float f[5] = {cloud.xyz[i].x(), cloud.xyz[i].y(), cloud.xyz[i].z(), cloud.intensity[i],
+                          cloud.time_s[i]};
+      for (float v : f) {
+        detail::append_shortest(out, v);
+        out += ' ';
+      }
+      out += std::to_string(cloud.ring[i]);
+      out += ' ';
+      out += std::to_string(cloud.label[i]);
+      out += '\n';
+    }
+  }
+  write_file_atomic(path, out);
+}
+
+PointCloud read_pcd(const std::filesystem::path& path) {
+  const std::string file = path.string();
+  const std::string bytes = read_file(path);
+  const Header h = parse_header(file, bytes);
+  PointCloud cloud;
+  if (h.ascii) {
+    read_ascii(file, bytes, h, cloud);
+  } else {
+    read_binary(file, bytes, h, cloud);
+  }
+  return cloud;
+}
+
+}  // namespace sb::io

@@ -1,0 +1,189 @@
+#include <gtest/gtest.h>
+
+#include "core/io/parse_util.hpp"
+#include "core/io/ply.hpp"
+#include "tests/core/io_test_support.hpp"
+#include "tests/support/test_paths.hpp"
+
+namespace {
+
+using sb::io::detail::append_le;
+using sb::test::input_error_of;
+using sb::test::nothing_written;
+using sb::test::slurp;
+using sb::test::spit;
+
+TEST(IoPly, BinaryRoundTripKeepsEveryAttributeAndIsByteExact) {
+  const auto dir = sb::test::scratch_dir("ply_rt");
+  const sb::PointCloud cloud = sb::test::sample_cloud(500, 7);
+  sb::io::write_ply(dir / "a.ply", cloud);
+  const std::string bytes = slurp(dir / "a.ply");
+  EXPECT_EQ(bytes.rfind("ply\nformat binary_little_endian 1.0\n", 0), 0u);
+  const std::size_t data = bytes.find("end_header\n") + 11;
+  EXPECT_EQ(bytes.size() - data, 500u * 26u);  // 5 floats + ushort + int
+  const sb::PointCloud back = sb::io::read_ply(dir / "a.ply");
+  sb::test::expect_clouds_equal(back, cloud);
+  sb::io::write_ply(dir / "b.ply", back);
+  EXPECT_EQ(slurp(dir / "b.ply"), bytes);
+}
+
+TEST(IoPly, AsciiWithAliasesExtraPropertiesAndFacesAfterTheVertices) {
+  const auto path = sb::test::scratch_dir("ply_ascii") / "a.ply";
+  spit(path,
+       "ply\r\n"
+       "format ascii 1.0\r\n"
+       "comment made by hand\r\n"
+       "element vertex 3\r\n"
+       "property float32 x\r\n"
+       "property float32 y\r\n"
+       "property float32 z\r\n"
+       "property uchar reflectance\r\n"
+       "property uint8 laser_id\r\n"
+       "property double t\r\n"
+       "property float nx\r\n"
+       "element face 1\r\n"
+       "property list uchar int vertex_indices\r\n"
+       "end_header\r\n"
+       "1 2 3 200 5 0.25 0.1\r\n"
+       "-1.5 0 1e-3 0 31 0.5 zzz\r\n"
+       "4 5 6 255 0 1 0\r\n"
+       "3 0 1 2\r\n");
+  const sb::PointCloud c = sb::io::read_ply(path);
+  ASSERT_EQ(c.size(), 3u);
+  EXPECT_EQ(c.xyz[1], Eigen::Vector3f(-1.5f, 0.0f, 1e-3f));
+  EXPECT_EQ(c.intensity[0], 200.0f);
+  EXPECT_EQ(c.ring[1], 31);
+  EXPECT_EQ(c.time_s[0], 0.25f);
+  EXPECT_EQ(c.label[2], -1);  // no label property: the default
+}
+
+TEST(IoPly, BinaryWithMixedScalarTypes) {
+  const auto path = sb::test::scratch_dir("ply_types") / "t.ply";
+  std::string s =
+      "ply\n"
+      "format binary_little_endian 1.0\n"
+      "element vertex 2\n"
+      "property double x\n"
+      "property float y\n"
+      "property short z\n"
+      "property char junk\n"
+      "property uint16 ring\n"
+      "property int32 label\n"
+      "property uchar intensity\n"
+      "end_header\n";
+  for (int i = 0; i < 2; ++i) {
+    append_le(s, 1.25 + i);
+    append_le(s, -2.5f * (i + 1));
+    append_le(s, static_cast<std::int16_t>(-300 + i));
+    s += static_cast<char>(-7);
+    append_le(s, static_cast<std::uint16_t>(60000 + i));
+    append_le(s, static_cast<std::int32_t>(-123456 * (i + 1)));
+    s += static_cast<char>(static_cast<unsigned char>(250 + i));
+  }
+  spit(path, s);
+  const sb::PointCloud c = sb::io::read_ply(path);
+  ASSERT_EQ(c.size(), 2u);
+  EXPECT_EQ(c.xyz[1], Eigen::Vector3f(2.25f, -5.0f, -299.0f));
+  EXPECT_EQ(c.ring[0], 60000);
+  EXPECT_EQ(c.label[1], -246912);
+  EXPECT_EQ(c.intensity[1], 251.0f);
+  EXPECT_EQ(c.time_s[0], 0.0f);
+}
+
+TEST(IoPly, HeaderThatLiesAboutTheVertexCountNamesWhereTheDataEnds) {
+  const auto dir = sb::test::scratch_dir("ply_lie");
+  sb::io::write_ply(dir / "ok.ply", sb::test::sample_cloud(2));
+  std::string bytes = slurp(dir / "ok.ply");
+  const std::string from = "element vertex 2\n";
+  bytes.replace(bytes.find(from), from.size(), "element vertex 4000000000\n");
+  spit(dir / "lie.ply", bytes);
+  const std::string msg = input_error_of([&] { sb::io::read_ply(dir / "lie.ply"); });
+  EXPECT_NE(msg.find((dir / "lie.ply").string() + ": byte " + std::to_string(bytes.size()) +
+                     ": data ends here"),
+            std::string::npos)
+      << msg;
+  EXPECT_NE(msg.find("declares 4000000000 vertices"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("the file holds 2 vertices"), std::string::npos) << msg;
+
+  spit(dir / "ascii.ply",
+       "ply\nformat ascii 1.0\nelement vertex 18446744073709551615\nproperty float x\n"
+       "property float y\nproperty float z\nend_header\n1 2 3\n");
+  const std::string msg2 = input_error_of([&] { sb::io::read_ply(dir / "ascii.ply"); });
+  EXPECT_NE(msg2.find("data ends here"), std::string::npos) << msg2;
+}
+
+TEST(IoPly, HeaderErrorsNameTheLine) {
+  const auto path = sb::test::scratch_dir("ply_header") / "h.ply";
+  const std::string props = "property float x\nproperty float y\nproperty float z\n";
+  spit(path, "ply\nformat binary_big_endian 1.0\nelement vertex 1\n" + props + "end_header\n");
+  std::string msg = input_error_of([&] { sb::io::read_ply(path); });
+  EXPECT_NE(msg.find(path.string() + ":2:8: format binary_big_endian is not supported"),
+            std::string::npos)
+      << msg;
+
+  spit(path, "ply\nformat ascii 1.0\nelement vertex 1\n" + props +
+                 "property list uchar int vertex_indices\nend_header\n");
+  msg = input_error_of([&] { sb::io::read_ply(path); });
+  EXPECT_NE(msg.find(":7:10: list properties in the vertex element are not supported"),
+            std::string::npos)
+      << msg;
+
+  spit(path, "ply\nformat ascii 1.0\nelement vertex 1\nproperty float16 x\nend_header\n");
+  msg = input_error_of([&] { sb::io::read_ply(path); });
+  EXPECT_NE(msg.find(":4:10: expected a property type"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("got 'float16'"), std::string::npos) << msg;
+
+  spit(path, "ply\nformat ascii 1.0\nelement face 1\nproperty list uchar int v\nend_header\n");
+  msg = input_error_of([&] { sb::io::read_ply(path); });
+  EXPECT_NE(msg.find(":3:9: expected the vertex element first, got element 'face'"),
+            std::string::npos)
+      << msg;
+
+  spit(path, "plx\n");
+  msg = input_error_of([&] { sb::io::read_ply(path); });
+  EXPECT_NE(msg.find(":1:1: expected 'ply'"), std::string::npos) << msg;
+
+  spit(path, "ply\nformat ascii 1.0\nelement vertex 1\n" + props);
+  msg = input_error_of([&] { sb::io::read_ply(path); });
+  EXPECT_NE(msg.find("without an 'end_header' line"), std::string::npos) << msg;
+}
+
+TEST(IoPly, ValuesThatDoNotFitTheirAttributeAreRejected) {
+  const auto dir = sb::test::scratch_dir("ply_values");
+  std::string s =
+      "ply\nformat binary_little_endian 1.0\nelement vertex 1\nproperty float x\n"
+      "property float y\nproperty float z\nproperty int ring\nend_header\n";
+  const std::size_t header = s.size();
+  append_le(s, 1.0f);
+  append_le(s, 2.0f);
+  append_le(s, 3.0f);
+  append_le(s, std::int32_t{-4});
+  spit(dir / "ring.ply", s);
+  std::string msg = input_error_of([&] { sb::io::read_ply(dir / "ring.ply"); });
+  EXPECT_NE(msg.find(": byte " + std::to_string(header + 12) + ": vertex 0 property 'ring'"),
+            std::string::npos)
+      << msg;
+  EXPECT_NE(msg.find("got -4"), std::string::npos) << msg;
+
+  spit(dir / "text.ply",
+       "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\n"
+       "property float z\nend_header\n1 2 3\n1 two 3\n");
+  msg = input_error_of([&] { sb::io::read_ply(dir / "text.ply"); });
+  EXPECT_NE(msg.find(":9:3: expected a number within float range for 'y', got 'two'"),
+            std::string::npos)
+      << msg;
+}
+
+TEST(IoPly, FailedWritesLeaveNoFile) {
+  const auto dir = sb::test::scratch_dir("ply_fail");
+  spit(dir / "plain", "x");
+  input_error_of([&] { sb::io::write_ply(dir / "plain" / "a.ply", sb::test::sample_cloud(2)); });
+  EXPECT_TRUE(nothing_written(dir / "plain" / "a.ply"));
+  sb::PointCloud broken = sb::test::sample_cloud(4);
+  broken.label.resize(2);
+  const std::string msg = input_error_of([&] { sb::io::write_ply(dir / "a.ply", broken); });
+  EXPECT_NE(msg.find("2 labels"), std::string::npos) << msg;
+  EXPECT_TRUE(nothing_written(dir / "a.ply"));
+}
+
+}  // namespace

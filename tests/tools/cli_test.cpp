@@ -1,0 +1,238 @@
+// End-to-end tests of the statebench executable: exit codes, messages, and the numbers it reports.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "core/io/atomic_file.hpp"
+#include "core/io/kitti.hpp"
+#include "estimators/common/dead_reckoning.hpp"
+#include "sim/platform/odometry_sensor.hpp"
+#include "tests/support/test_paths.hpp"
+
+namespace sb {
+namespace {
+
+std::string exe() { return "'" + test::statebench_exe().string() + "'"; }
+std::string q(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
+std::filesystem::path kitti07() { return test::real_data_dir() / "kitti_poses" / "07.txt"; }
+
+nlohmann::json read_json(const std::filesystem::path& p) {
+  return nlohmann::json::parse(io::read_file(p));
+}
+
+std::filesystem::path only_subfolder(const std::filesystem::path& dir) {
+  std::vector<std::filesystem::path> found;
+  for (const auto& e : std::filesystem::directory_iterator(dir))
+    if (e.is_directory()) found.push_back(e.path());
+  EXPECT_EQ(found.size(), 1u) << dir;
+  return found.empty() ? dir : found.front();
+}
+
+TEST(CliBasics, VersionAndUsageErrors) {
+  auto r = test::run_command(exe() + " --version");
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_EQ(r.out, "statebench 0.1.0\n");
+  r = test::run_command(exe() + " frobnicate");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("frobnicate"), std::string::npos) << r.err;
+  r = test::run_command(exe() + " eval traj --gt only.txt");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--est"), std::string::npos) << r.err;
+}
+
+TEST(CliValidate, EveryShippedScenarioIsValid) {
+  std::string files;
+  for (const char* dir : {"scenarios/ci", "scenarios/demo"}) {
+    for (const auto& e : std::filesystem::directory_iterator(test::source_dir() / dir))
+      if (e.path().extension() == ".yaml") files += " " + q(e.path());
+  }
+  const auto r = test::run_command(exe() + " validate" + files);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find(": ok (scenario 'kitti07-identity', runner 'trajectory')"),
+            std::string::npos)
+      << r.out;
+}
+
+TEST(CliValidate, TypoNamesFileLineColumnAndNearestKey) {
+  const auto dir = test::scratch_dir("cli-typo");
+  std::ofstream(dir / "bad.yaml") << "name: typo\nrunner: trajectory\ntrajectory:\n"
+                                     "  ground_truth:\n    poses: x.txt\n  first_frme: 3\n";
+  const auto r = test::run_command(exe() + " validate " + q(dir / "bad.yaml"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("bad.yaml:6:3: unknown key 'first_frme' in 'trajectory'; did you mean "
+                       "'first_frame'?"),
+            std::string::npos)
+      << r.err;
+  std::ofstream(dir / "runner.yaml") << "name: x\nrunner: trajectroy\n";
+  const auto r2 = test::run_command(exe() + " validate " + q(dir / "runner.yaml"));
+  EXPECT_EQ(r2.exit_code, 2);
+  EXPECT_NE(r2.err.find("runner.yaml:2:9: 'runner' must be one of trajectory; got 'trajectroy' "
+                        "(did you mean 'trajectory'?)"),
+            std::string::npos)
+      << r2.err;
+}
+
+TEST(CliEvalTraj, GroundTruthAgainstItselfIsZero) {
+  const auto dir = test::scratch_dir("cli-eval-self");
+  const auto out = dir / "metrics.json";
+  const auto r = test::run_command(exe() + " eval traj --gt " + q(kitti07()) + " --est " +
+                                   q(kitti07()) + " --format kitti --out " + q(out));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("KITTI drift"), std::string::npos) << r.out;
+  const auto m = read_json(out);
+  EXPECT_EQ(m["frames"]["matched"], 1101);
+  EXPECT_LT(m["ate"]["rmse_m"].get<double>(), 1e-9);
+  EXPECT_LT(m["rpe"]["translation_m"]["max"].get<double>(), 1e-9);
+  EXPECT_EQ(m["kitti"]["translation_pct"].get<double>(), 0.0);
+  EXPECT_LT(m["kitti"]["rotation_deg_per_100m"].get<double>(), 1e-6);
+  EXPECT_GT(m["kitti"]["segments"].get<int>(), 100);
+}
+
+TEST(CliEvalTraj, ReportsAnInjectedDriftWithinOnePercent) {
+  // A copy of sequence 07 that climbs 2 cm for every metre driven (2 % of the distance).
+  const auto dir = test::scratch_dir("cli-eval-drift");
+  const Trajectory gt = io::read_kitti_trajectory(kitti07());
+  sim::OdometryDriftSpec spec;
+  spec.vertical_drift_m_per_m = 0.02;
+  spec.up_axis = Eigen::Vector3d(0, -1, 0);
+  RandomStream rng(1);
+  const Trajectory drifted =
+      est::integrate(gt.poses.front(), sim::simulate_odometry(gt, spec, rng), gt.stamps_s);
+  io::write_kitti_poses(dir / "drifted.txt", drifted.poses);
+
+  const auto r = test::run_command(exe() + " eval traj --gt " + q(kitti07()) + " --est " +
+                                   q(dir / "drifted.txt") + " --out " + q(dir / "m.json"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const double reported = read_json(dir / "m.json")["kitti"]["translation_pct"].get<double>();
+  EXPECT_NEAR(reported, 2.0, 0.02) << "reported " << reported << " % for 2 % injected";
+  EXPECT_NE(reported, 2.0);  // segment ends overshoot their length a little; never exactly equal
+}
+
+TEST(CliEvalTraj, BadEstimateFileIsExitTwoWithLineAndNoOutput) {
+  const auto dir = test::scratch_dir("cli-eval-bad");
+  std::ofstream(dir / "bad.txt") << "1 0 0 0 0 1 0 0 0 0 1 0\n1 0 0 0 0 1 0 zero 0 0 1 0\n";
+  const auto r = test::run_command(exe() + " eval traj --gt " + q(kitti07()) + " --est " +
+                                   q(dir / "bad.txt") + " --out " + q(dir / "m.json"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("bad.txt:2:"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "m.json"));
+}
+
+TEST(CliEvalTraj, RefusesToOverwriteMetrics) {
+  const auto dir = test::scratch_dir("cli-eval-overwrite");
+  std::ofstream(dir / "m.json") << "mine";
+  const std::string cmd = exe() + " eval traj --gt " + q(kitti07()) + " --est " + q(kitti07()) +
+                          " --out " + q(dir / "m.json");
+  auto r = test::run_command(cmd);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("exists; pass --force"), std::string::npos) << r.err;
+  EXPECT_EQ(io::read_file(dir / "m.json"), "mine");
+  r = test::run_command(cmd + " --force");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(io::read_file(dir / "m.json"), "mine");
+}
+
+class CliRun : public ::testing::Test {
+ protected:
+  std::filesystem::path scenario(const std::string& name) {
+    return test::source_dir() / "scenarios" / "ci" / name;
+  }
+};
+
+TEST_F(CliRun, PassingScenarioWritesTheWholeRunFolder) {
+  const auto out = test::scratch_dir("cli-run-pass");
+  const auto r = test::run_command(exe() + " run " + q(scenario("kitti07_vertical_drift.yaml")) +
+                                   " --out " + q(out) + " --junit " + q(out / "j.xml"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto run_dir = only_subfolder(out);
+  EXPECT_NE(r.out.find("run folder: " + run_dir.string()), std::string::npos) << r.out;
+  const auto sc = run_dir / "kitti07-vertical-drift";
+  for (const char* f :
+       {"scenario.resolved.yaml", "metrics.json", "report.html", "trajectory-error.csv",
+        "trajectory-error.md", "trajectory.png", "kitti_drift.png"}) {
+    EXPECT_TRUE(std::filesystem::exists(sc / f)) << f;
+  }
+  for (const char* f : {"summary.md", "summary.csv", "junit.xml"}) {
+    EXPECT_TRUE(std::filesystem::exists(run_dir / f)) << f;
+  }
+  const auto m = read_json(sc / "metrics.json");
+  EXPECT_NEAR(m["kitti"]["translation_pct"].get<double>(), 1.0, 0.01);
+  EXPECT_TRUE(m["gates"][0]["passed"].get<bool>());
+  // The resolved scenario holds the defaults the file left out and validates again.
+  const std::string resolved = io::read_file(sc / "scenario.resolved.yaml");
+  EXPECT_NE(resolved.find("rpe_step_m: 100"), std::string::npos) << resolved;
+  const auto v = test::run_command(exe() + " validate " + q(sc / "scenario.resolved.yaml"));
+  EXPECT_EQ(v.exit_code, 0) << v.err;
+  const std::string html = io::read_file(sc / "report.html");
+  EXPECT_NE(html.find("data:image/png;base64,"), std::string::npos);
+  EXPECT_EQ(html.find("<script"), std::string::npos);
+  EXPECT_EQ(io::read_file(out / "j.xml"), io::read_file(run_dir / "junit.xml"));
+  EXPECT_NE(io::read_file(out / "j.xml").find("failures=\"0\""), std::string::npos);
+}
+
+TEST_F(CliRun, FailedGateIsExitOne) {
+  const auto dir = test::scratch_dir("cli-run-fail");
+  std::ofstream(dir / "strict.yaml")
+      << "include: " << scenario("kitti07_vertical_drift.yaml").string() << "\n"
+      << "name: too-strict\nevaluate:\n  gates:\n    - metric: kitti.translation_pct\n"
+      << "      max: 0.5\n";
+  const auto r =
+      test::run_command(exe() + " run " + q(dir / "strict.yaml") + " --out " + q(dir / "runs"));
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.out.find("FAIL  too-strict: kitti.translation_pct = 1.00"), std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("<= 0.5"), std::string::npos) << r.out;
+}
+
+TEST_F(CliRun, BadScenarioStopsBeforeWritingAnything) {
+  const auto dir = test::scratch_dir("cli-run-bad");
+  std::ofstream(dir / "bad.yaml") << "name: bad\nrunner: trajectory\nseed: -3\n";
+  const auto r = test::run_command(exe() + " run " + q(scenario("kitti07_identity.yaml")) + " " +
+                                   q(dir / "bad.yaml") + " --out " + q(dir / "runs"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("bad.yaml:3:7: 'seed' = -3 is out of range"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "runs"));
+}
+
+TEST_F(CliRun, UnknownGateMetricIsBadInput) {
+  const auto dir = test::scratch_dir("cli-run-metric");
+  std::ofstream(dir / "g.yaml") << "include: " << scenario("kitti07_identity.yaml").string()
+                                << "\nname: gate-typo\nevaluate:\n  gates:\n"
+                                << "    - metric: kitti.translaton_pct\n      max: 1\n";
+  const auto r =
+      test::run_command(exe() + " run " + q(dir / "g.yaml") + " --out " + q(dir / "runs"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("g.yaml:5:15: gate metric 'kitti.translaton_pct' is not a metric of this "
+                       "run; did you mean 'kitti.translation_pct'?"),
+            std::string::npos)
+      << r.err;
+  // The failed scenario leaves no folder of its own behind.
+  const auto run_dir = only_subfolder(dir / "runs");
+  EXPECT_FALSE(std::filesystem::exists(run_dir / "gate-typo"));
+}
+
+TEST_F(CliRun, SameScenarioAndSeedGiveTheSameBytes) {
+  const auto dir = test::scratch_dir("cli-run-repro");
+  std::ofstream(dir / "noisy.yaml")
+      << "include: " << (test::source_dir() / "scenarios/demo/kitti07_noisy_odometry.yaml").string()
+      << "\ntrajectory:\n  frames: 300\n";
+  const std::string cmd = exe() + " run " + q(dir / "noisy.yaml") + " --out ";
+  ASSERT_EQ(test::run_command(cmd + q(dir / "a")).exit_code, 0);
+  ASSERT_EQ(test::run_command(cmd + q(dir / "b")).exit_code, 0);
+  const auto a = only_subfolder(dir / "a") / "kitti07-noisy-odometry";
+  const auto b = only_subfolder(dir / "b") / "kitti07-noisy-odometry";
+  for (const char* f : {"metrics.json", "trajectory.png", "report.html", "trajectory-error.csv"}) {
+    EXPECT_EQ(io::read_file(a / f), io::read_file(b / f)) << f;
+  }
+  // A different seed gives different noise.
+  std::ofstream(dir / "other.yaml") << "include: noisy.yaml\nseed: 1\n";
+  ASSERT_EQ(test::run_command(exe() + " run " + q(dir / "other.yaml") + " --out " + q(dir / "c"))
+                .exit_code,
+            0);
+  const auto c = only_subfolder(dir / "c") / "kitti07-noisy-odometry";
+  EXPECT_NE(io::read_file(a / "metrics.json"), io::read_file(c / "metrics.json"));
+}
+
+}  // namespace
+}  // namespace sb

@@ -1,0 +1,35 @@
+// Gates: the scenario's pass/fail rules on its metrics (`evaluate.gates`).
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/scenario/value.hpp"
+
+namespace sb::tools {
+
+struct GateResult {
+  std::string metric;
+  std::optional<double> min;
+  std::optional<double> max;
+  double value = 0.0;
+  bool defined = false;  // false: the metric is null (undefined for this run), which fails
+  bool passed = false;
+
+  // "kitti.translation_pct = 1.002 in [0.99, 1.01]".
+  std::string describe() const;
+};
+
+// Looks up a dotted metric name ("kitti.per_length.0.translation_pct": numbers index arrays).
+const nlohmann::json* find_metric(const nlohmann::json& metrics, const std::string& dotted);
+
+// Every dotted name of a number in the metrics, for "did you mean" messages and the docs.
+std::vector<std::string> metric_names(const nlohmann::json& metrics);
+
+// Evaluates the resolved `evaluate.gates` list. A gate naming a metric the run does not have is an
+// InputError at the gate's line (the scenario is wrong, not the estimator).
+std::vector<GateResult> evaluate_gates(const scenario::Value& gates, const nlohmann::json& metrics);
+
+}  // namespace sb::tools

@@ -1,0 +1,265 @@
+#include "tools/run/run_command.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <cstdio>
+#include <ctime>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "core/error.hpp"
+#include "core/io/atomic_file.hpp"
+#include "core/report/html.hpp"
+#include "core/report/table.hpp"
+#include "tools/run/gates.hpp"
+#include "tools/run/scenario_file.hpp"
+
+namespace sb::tools {
+
+namespace {
+
+struct ScenarioOutcome {
+  std::string name;
+  std::string runner;
+  std::string status;  // "pass", "FAIL", "error"
+  std::string message;
+  std::vector<GateResult> gates;
+  double seconds = 0.0;
+  std::filesystem::path dir;
+};
+
+std::string utc_stamp() {
+  const std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof(buf), "%Y%m%d-%H%M%S", &tm);
+  return buf;
+}
+
+// Creates a new folder under root named `base`, or base-2, base-3, ... when taken.
+std::filesystem::path new_folder(const std::filesystem::path& root, const std::string& base) {
+  std::error_code ec;
+  std::filesystem::create_directories(root, ec);
+  if (ec) throw InputError::in_file(root.string(), "cannot create the folder: " + ec.message());
+  for (int n = 1; n < 10000; ++n) {
+    const auto dir = root / (n == 1 ? base : base + "-" + std::to_string(n));
+    if (std::filesystem::create_directory(dir, ec)) return dir;
+    if (ec) throw InputError::in_file(dir.string(), "cannot create the folder: " + ec.message());
+  }
+  throw InputError::in_file(root.string(), "no free folder name for '" + base + "'");
+}
+
+std::string slug(const std::string& title) {
+  std::string out;
+  for (char c : title) {
+    if (std::isalnum(static_cast<unsigned char>(c))) {
+      out += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    } else if (!out.empty() && out.back() != '-') {
+      out += '-';
+    }
+  }
+  while (!out.empty() && out.back() == '-') out.pop_back();
+  return out.empty() ? "table" : out;
+}
+
+std::string xml_escape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
+    }
+  }
+  return out;
+}
+
+nlohmann::json gates_json(const std::vector<GateResult>& gates) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& g : gates) {
+    nlohmann::json j = {{"metric", g.metric}, {"passed", g.passed}};
+    j["value"] = g.defined ? nlohmann::json(g.value) : nlohmann::json(nullptr);
+    if (g.min) j["min"] = *g.min;
+    if (g.max) j["max"] = *g.max;
+    out.push_back(j);
+  }
+  return out;
+}
+
+void write_scenario_outputs(const ScenarioFile& sc, const RunContext& ctx,
+                            const std::vector<GateResult>& gates) {
+  nlohmann::json metrics = ctx.metrics;
+  metrics["gates"] = gates_json(gates);
+  metrics["scenario"] = {{"name", sc.name}, {"runner", sc.runner->name()}, {"seed", sc.seed}};
+  io::write_file_atomic(ctx.dir / "metrics.json", metrics.dump(2) + "\n");
+
+  for (const auto& t : ctx.tables) {
+    t.write_csv(ctx.dir / (slug(t.title()) + ".csv"));
+    t.write_markdown(ctx.dir / (slug(t.title()) + ".md"));
+  }
+  for (const auto& f : ctx.figures) {
+    io::write_file_atomic(
+        ctx.dir / f.file,
+        std::string_view(reinterpret_cast<const char*>(f.png.data()), f.png.size()));
+  }
+  if (sc.resolved.find_path("outputs.report")->as_bool()) {
+    report::HtmlReport html("statebench: " + sc.name);
+    const std::string description = sc.resolved.at("description").as_string();
+    if (!description.empty()) html.paragraph(description);
+    html.paragraph("Runner '" + sc.runner->name() + "' (" + sc.runner->description() + "), seed " +
+                   std::to_string(sc.seed) + ".");
+    for (const auto& n : ctx.notes) html.paragraph(n);
+    std::vector<report::Gate> badges;
+    for (const auto& g : gates) badges.push_back({g.metric, g.passed, g.describe()});
+    if (!badges.empty()) html.gates(badges);
+    for (const auto& t : ctx.tables) html.table(t);
+    for (const auto& f : ctx.figures) html.figure(f.png, f.caption);
+    html.heading("Resolved scenario");
+    html.paragraph("See scenario.resolved.yaml beside this report.");
+    html.write(ctx.dir / "report.html");
+  }
+}
+
+ScenarioOutcome run_one(const ScenarioFile& sc, const std::filesystem::path& run_dir) {
+  ScenarioOutcome outcome;
+  outcome.name = sc.name;
+  outcome.runner = sc.runner->name();
+  const auto start = std::chrono::steady_clock::now();
+  outcome.dir = new_folder(run_dir, sc.name);
+  spdlog::info("scenario {} ({}): running", sc.name, sc.runner->name());
+  try {
+    io::write_file_atomic(
+        outcome.dir / "scenario.resolved.yaml",
+        "# resolved from " + sc.path.filename().string() + "\n" + scenario::to_yaml(sc.resolved));
+    RunContext ctx{sc.resolved, outcome.dir, RandomStream(sc.seed)};
+    sc.runner->run(ctx);
+    outcome.gates = evaluate_gates(*sc.resolved.find_path("evaluate.gates"), ctx.metrics);
+    write_scenario_outputs(sc, ctx, outcome.gates);
+    bool all = true;
+    for (const auto& g : outcome.gates) all = all && g.passed;
+    outcome.status = all ? "pass" : "FAIL";
+  } catch (const InputError& e) {
+    // No half-written scenario folder: what failed leaves nothing behind.
+    std::filesystem::remove_all(outcome.dir);
+    outcome.status = "error";
+    outcome.message = e.what();
+    spdlog::error("{}", e.what());
+  }
+  outcome.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  for (const auto& g : outcome.gates) {
+    if (!g.passed) spdlog::warn("scenario {}: gate failed: {}", sc.name, g.describe());
+  }
+  return outcome;
+}
+
+std::string junit_xml(const std::vector<ScenarioOutcome>& outcomes) {
+  std::size_t tests = 0, failures = 0, errors = 0;
+  std::string body;
+  for (const auto& o : outcomes) {
+    std::size_t f = 0;
+    std::string cases;
+    if (o.status == "error") {
+      ++errors;
+      cases += "    <testcase classname=\"" + xml_escape(o.name) + "\" name=\"run\">\n";
+      cases += "      <error message=\"" + xml_escape(o.message) + "\"/>\n    </testcase>\n";
+    }
+    for (const auto& g : o.gates) {
+      cases += "    <testcase classname=\"" + xml_escape(o.name) + "\" name=\"" +
+               xml_escape(g.metric) + "\">\n";
+      if (!g.passed) {
+        ++f;
+        cases += "      <failure message=\"" + xml_escape(g.describe()) + "\"/>\n";
+      }
+      cases += "    </testcase>\n";
+    }
+    const std::size_t n = o.gates.size() + (o.status == "error" ? 1 : 0);
+    tests += n;
+    failures += f;
+    char time[32];
+    std::snprintf(time, sizeof(time), "%.3f", o.seconds);
+    body += "  <testsuite name=\"" + xml_escape(o.name) + "\" tests=\"" + std::to_string(n) +
+            "\" failures=\"" + std::to_string(f) + "\" errors=\"" +
+            std::to_string(o.status == "error" ? 1 : 0) + "\" time=\"" + time + "\">\n" + cases +
+            "  </testsuite>\n";
+  }
+  return "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites name=\"statebench\" tests=\"" +
+         std::to_string(tests) + "\" failures=\"" + std::to_string(failures) + "\" errors=\"" +
+         std::to_string(errors) + "\">\n" + body + "</testsuites>\n";
+}
+
+report::Table summary_table(const std::vector<ScenarioOutcome>& outcomes,
+                            const std::filesystem::path& run_dir) {
+  report::Table t("Run summary");
+  t.add_column("scenario").add_column("runner").add_column("status");
+  t.add_column("gates passed").add_column("seconds", report::NumberFormat::kFixed, 2);
+  t.add_column("folder");
+  for (const auto& o : outcomes) {
+    std::size_t passed = 0;
+    for (const auto& g : o.gates) passed += g.passed ? 1 : 0;
+    t.add_row({o.name, o.runner, o.status,
+               std::to_string(passed) + "/" + std::to_string(o.gates.size()), o.seconds,
+               o.status == "error" ? std::string("-")
+                                   : std::filesystem::relative(o.dir, run_dir).string()});
+  }
+  return t;
+}
+
+}  // namespace
+
+int run_scenarios(const RunOptions& options) {
+  if (options.scenarios.empty()) throw UsageError("run needs at least one scenario file");
+  if (!options.junit.empty() && std::filesystem::exists(options.junit) && !options.force) {
+    throw UsageError("--junit " + options.junit.string() +
+                     " exists; pass --force to replace it, or choose another path");
+  }
+  // Every file is checked before anything runs or is written.
+  std::vector<ScenarioFile> scenarios;
+  for (const auto& path : options.scenarios) scenarios.push_back(load_scenario(path));
+
+  const auto run_dir = new_folder(options.out_root, utc_stamp());
+  std::vector<ScenarioOutcome> outcomes;
+  for (const auto& sc : scenarios) outcomes.push_back(run_one(sc, run_dir));
+
+  const report::Table summary = summary_table(outcomes, run_dir);
+  summary.write_csv(run_dir / "summary.csv");
+  summary.write_markdown(run_dir / "summary.md");
+  const std::string junit = junit_xml(outcomes);
+  io::write_file_atomic(run_dir / "junit.xml", junit);
+  if (!options.junit.empty()) io::write_file_atomic(options.junit, junit);
+
+  std::cout << summary.to_markdown() << "\n";
+  for (const auto& o : outcomes) {
+    for (const auto& g : o.gates) {
+      std::cout << (g.passed ? "  pass  " : "  FAIL  ") << o.name << ": " << g.describe() << "\n";
+    }
+    if (o.status == "error") std::cout << "  error " << o.name << ": " << o.message << "\n";
+  }
+  std::cout << "run folder: " << run_dir.string() << "\n";
+  for (const auto& o : outcomes) {
+    if (o.status != "error" && std::filesystem::exists(o.dir / "report.html")) {
+      std::cout << "report: " << (o.dir / "report.html").string() << "\n";
+    }
+  }
+
+  int code = 0;
+  for (const auto& o : outcomes) {
+    if (o.status == "error") return 2;
+    if (o.status == "FAIL") code = 1;
+  }
+  return code;
+}
+
+}  // namespace sb::tools

@@ -1,0 +1,74 @@
+#include "tools/run/scenario_file.hpp"
+
+#include <cctype>
+
+#include "core/error.hpp"
+#include "core/scenario/loader.hpp"
+
+namespace sb::tools {
+
+namespace {
+
+std::string join(const std::vector<std::string>& items) {
+  std::string out;
+  for (std::size_t i = 0; i < items.size(); ++i) out += (i ? ", " : "") + items[i];
+  return out;
+}
+
+}  // namespace
+
+scenario::Section scenario_schema(const Runner& runner) {
+  scenario::Section top("a statebench scenario");
+  top.add_required_string("name", "short name; names the scenario's folder in the run folder");
+  top.add_string("description", "", "one or two sentences for the report");
+  top.add_int("seed", 0, "root seed: every random stream of the run derives from it")
+      .range(0, 9.2e18);
+  top.add_choice("runner", runner_names(), "", "which domain runs the scenario");
+  scenario::Section& evaluate = top.add_section("evaluate", "metrics and the gates on them");
+  scenario::Section& gate =
+      evaluate.add_list("gates", "pass/fail rules; a failed gate makes `statebench run` exit 1");
+  gate.add_required_string("metric", "dotted name in metrics.json, e.g. kitti.translation_pct");
+  gate.add_optional_float("min", "", "smallest passing value, in the metric's unit");
+  gate.add_optional_float("max", "", "largest passing value, in the metric's unit");
+  scenario::Section& outputs = top.add_section("outputs", "what the run folder receives");
+  outputs.add_bool("figures", true, "PNG figures");
+  outputs.add_bool("report", true, "report.html with the tables and figures embedded");
+  runner.add_schema(top);
+  return top;
+}
+
+ScenarioFile load_scenario(const std::filesystem::path& path) {
+  const scenario::Document doc = scenario::read_document(path);
+  const scenario::Value* runner_value = doc.root.find("runner");
+  if (!runner_value) {
+    throw InputError::at_line(
+        path.string(), 1, 1, "missing required key 'runner' (one of " + join(runner_names()) + ")");
+  }
+  const Runner* runner = runner_value->is_scalar() ? find_runner(runner_value->text()) : nullptr;
+  if (!runner) {
+    std::string msg =
+        "'runner' must be one of " + join(runner_names()) + "; got '" + runner_value->text() + "'";
+    const std::string near = scenario::nearest(runner_value->text(), runner_names());
+    if (!near.empty()) msg += " (did you mean '" + near + "'?)";
+    throw InputError::at_line(runner_value->origin().file, runner_value->origin().line,
+                              runner_value->origin().column, msg);
+  }
+  ScenarioFile out;
+  out.path = path;
+  out.runner = runner;
+  out.resolved = scenario::validate(doc.root, scenario_schema(*runner));
+  out.name = out.resolved.at("name").as_string();
+  out.seed = static_cast<std::uint64_t>(out.resolved.at("seed").as_int());
+  for (char c : out.name) {
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.')) {
+      const auto& o = out.resolved.at("name").origin();
+      throw InputError::at_line(o.file, o.line, o.column,
+                                "'name' may hold letters, digits, '-', '_' and '.' only (it names "
+                                "a folder); got '" +
+                                    out.name + "'");
+    }
+  }
+  return out;
+}
+
+}  // namespace sb::tools

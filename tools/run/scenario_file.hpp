@@ -1,0 +1,27 @@
+// Scenario files as `statebench run` and `statebench validate` read them: the keys every scenario
+// has, plus the section of the runner it names.
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+#include "core/scenario/schema.hpp"
+#include "tools/runners/runner.hpp"
+
+namespace sb::tools {
+
+struct ScenarioFile {
+  std::filesystem::path path;
+  scenario::Value resolved;  // defaults filled, paths absolute
+  const Runner* runner = nullptr;
+  std::string name;
+  std::uint64_t seed = 0;
+};
+
+// The full schema of a scenario run by `runner`.
+scenario::Section scenario_schema(const Runner& runner);
+
+// Reads, merges includes and validates. Throws InputError naming file:line:column.
+ScenarioFile load_scenario(const std::filesystem::path& path);
+
+}  // namespace sb::tools

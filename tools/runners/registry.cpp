@@ -1,0 +1,23 @@
+#include "tools/runners/trajectory_runner.hpp"
+
+namespace sb::tools {
+
+const std::vector<const Runner*>& runners() {
+  static const TrajectoryRunner trajectory;
+  static const std::vector<const Runner*> all = {&trajectory};
+  return all;
+}
+
+const Runner* find_runner(const std::string& name) {
+  for (const Runner* r : runners())
+    if (r->name() == name) return r;
+  return nullptr;
+}
+
+std::vector<std::string> runner_names() {
+  std::vector<std::string> names;
+  for (const Runner* r : runners()) names.push_back(r->name());
+  return names;
+}
+
+}  // namespace sb::tools

@@ -1,0 +1,143 @@
+#include "tools/runners/trajectory_runner.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include "core/error.hpp"
+#include "estimators/common/dead_reckoning.hpp"
+#include "sim/platform/odometry_sensor.hpp"
+#include "tools/eval/trajectory_eval.hpp"
+
+namespace sb::tools {
+
+namespace {
+
+void add_source_keys(scenario::Section& s, bool required) {
+  s.add_choice("format", {"kitti", "tum", "nclt"}, "kitti", "file format of the poses");
+  if (required) {
+    s.add_required_path("poses", "pose file (KITTI poses/XX.txt, TUM, or NCLT ground-truth CSV)");
+  } else {
+    s.add_path("poses", "", "pose file (KITTI poses/XX.txt, TUM, or NCLT ground-truth CSV)");
+  }
+  s.add_path("times", "", "KITTI times.txt; empty: 0.1 s a frame");
+  s.add_path("calib", "", "KITTI calib.txt; when given, poses move into the LIDAR frame");
+}
+
+TrajectorySource source_of(const scenario::Value& v) {
+  TrajectorySource s;
+  s.format = v.at("format").as_string();
+  s.poses = v.at("poses").as_string();
+  s.times = v.at("times").as_string();
+  s.calib = v.at("calib").as_string();
+  return s;
+}
+
+Trajectory slice(const Trajectory& t, std::size_t first, std::size_t count,
+                 const scenario::Value& where) {
+  if (first >= t.size()) {
+    throw InputError::at_line(where.origin().file, where.origin().line, where.origin().column,
+                              "first_frame " + std::to_string(first) + " is past the end (" +
+                                  std::to_string(t.size()) + " frames)");
+  }
+  const std::size_t last = count == 0 ? t.size() : std::min(t.size(), first + count);
+  Trajectory out;
+  out.frame = t.frame;
+  for (std::size_t i = first; i < last; ++i) out.push_back(t.stamps_s[i], t.poses[i]);
+  return out;
+}
+
+}  // namespace
+
+void TrajectoryRunner::add_schema(scenario::Section& top) const {
+  scenario::Section& s =
+      top.add_section("trajectory", "the trajectory runner's source and estimate");
+  add_source_keys(s.add_section("ground_truth", "the reference trajectory"), true);
+  s.add_int("first_frame", 0, "first ground-truth frame used").range(0, 1e9);
+  s.add_int("frames", 0, "number of frames used; 0 = all").range(0, 1e9);
+  scenario::Section& est = s.add_section("estimate", "the trajectory under test");
+  est.add_choice("source", {"odometry", "file"}, "odometry",
+                 "odometry: dead reckoning of a simulated odometry sensor; file: read from disk");
+  add_source_keys(est, false);
+  scenario::Section& odo = est.add_section("odometry", "the simulated odometry sensor");
+  odo.add_float("scale_error_pct", 0.0, "pct", "error of every travelled distance").range(-50, 50);
+  odo.add_float("yaw_drift_deg_per_m", 0.0, "deg_per_m", "heading error gained per metre")
+      .range(-10, 10);
+  odo.add_float("vertical_drift_pct", 0.0, "pct",
+                "vertical error gained, percent of the distance travelled")
+      .range(-50, 50);
+  odo.add_float("noise_translation_m", 0.0, "m", "white noise per increment and axis").range(0, 10);
+  odo.add_float("noise_rotation_deg", 0.0, "deg", "white noise per increment and axis")
+      .range(0, 10);
+  odo.add_vector3("up_axis", 0, 0, 1, "",
+                  "up in the body and world frames; KITTI camera poses: [0, -1, 0]");
+
+  scenario::Section& eval = top.subsection("evaluate");
+  eval.add_int("rpe_step_frames", 1, "RPE over this many frames").range(1, 1e6);
+  eval.add_float("rpe_step_m", 100.0, "m", "RPE over this path length").range(0.01, 1e6);
+  eval.add_choice("ate_alignment", alignment_names(), "se3", "alignment before ATE");
+  eval.add_float_list("drift_lengths_m", {100, 200, 300, 400, 500, 600, 700, 800}, "m",
+                      "segment lengths of the KITTI drift metric")
+      .range(0.01, 1e7);
+  eval.add_int("drift_step_frames", 10, "first frames of drift segments are this far apart")
+      .range(1, 1e6);
+}
+
+void TrajectoryRunner::run(RunContext& ctx) const {
+  const scenario::Value& cfg = ctx.scenario.at("trajectory");
+  const scenario::Value& eval = ctx.scenario.at("evaluate");
+
+  Trajectory gt_all = load_trajectory(source_of(cfg.at("ground_truth")));
+  const Trajectory gt =
+      slice(gt_all, static_cast<std::size_t>(cfg.at("first_frame").as_int()),
+            static_cast<std::size_t>(cfg.at("frames").as_int()), cfg.at("first_frame"));
+  spdlog::info("ground truth: {} poses", gt.size());
+
+  const scenario::Value& est_cfg = cfg.at("estimate");
+  Trajectory est;
+  if (est_cfg.at("source").as_string() == "file") {
+    if (est_cfg.at("poses").as_string().empty()) {
+      throw InputError::at_line(est_cfg.origin().file, est_cfg.origin().line,
+                                est_cfg.origin().column,
+                                "estimate source 'file' needs 'poses', the estimate's pose file");
+    }
+    est = load_trajectory(source_of(est_cfg));
+    ctx.notes.push_back("The estimate was read from " + est_cfg.at("poses").as_string() + ".");
+  } else {
+    const scenario::Value& o = est_cfg.at("odometry");
+    sim::OdometryDriftSpec spec;
+    spec.scale_error = o.at("scale_error_pct").as_double() / 100.0;
+    spec.yaw_drift_deg_per_m = o.at("yaw_drift_deg_per_m").as_double();
+    spec.vertical_drift_m_per_m = o.at("vertical_drift_pct").as_double() / 100.0;
+    spec.noise_translation_m = o.at("noise_translation_m").as_double();
+    spec.noise_rotation_deg = o.at("noise_rotation_deg").as_double();
+    spec.up_axis = o.at("up_axis").as_vector3();
+    if (spec.up_axis.norm() < 1e-9) {
+      const auto& u = o.at("up_axis").origin();
+      throw InputError::at_line(u.file, u.line, u.column, "'up_axis' must not be zero");
+    }
+    RandomStream rng = ctx.rng.substream("trajectory/odometry");
+    const auto increments = sim::simulate_odometry(gt, spec, rng);
+    est = est::integrate(gt.poses.front(), increments, gt.stamps_s);
+    ctx.notes.push_back(
+        "The estimate is dead reckoning of simulated odometry on the ground truth: scale error " +
+        o.at("scale_error_pct").text() + " %, yaw drift " + o.at("yaw_drift_deg_per_m").text() +
+        " deg/m, vertical drift " + o.at("vertical_drift_pct").text() + " %, noise " +
+        o.at("noise_translation_m").text() + " m and " + o.at("noise_rotation_deg").text() +
+        " deg per increment.");
+  }
+
+  TrajectoryEvalOptions options;
+  options.rpe_step_frames = static_cast<std::size_t>(eval.at("rpe_step_frames").as_int());
+  options.rpe_step_m = eval.at("rpe_step_m").as_double();
+  options.alignment = parse_alignment(eval.at("ate_alignment").as_string());
+  options.drift_lengths_m = eval.at("drift_lengths_m").as_doubles();
+  options.drift_step_frames = static_cast<std::size_t>(eval.at("drift_step_frames").as_int());
+  options.figures = ctx.scenario.find_path("outputs.figures")->as_bool();
+  // A file estimate may cover only part of the ground truth: pair by stamp then.
+  options.associate_by_stamp = est.size() != gt.size();
+  TrajectoryEvaluation result = evaluate_trajectory(est, gt, options);
+  ctx.metrics = result.metrics;
+  for (auto& t : result.tables) ctx.tables.push_back(std::move(t));
+  for (auto& f : result.figures) ctx.figures.push_back(std::move(f));
+}
+
+}  // namespace sb::tools
