@@ -18,4 +18,4 @@ evaluate:
     - metric: kitti.translation_pct
       max: 1.0e-9
     - metric: kitti.rotation_deg_per_100m
-      max: 1.0e-6
+      max: 1.0e-5

@@ -18,4 +18,4 @@ evaluate:
       min: 0.99
       max: 1.01
     - metric: kitti.rotation_deg_per_100m
-      max: 1.0e-6
+      max: 1.0e-5

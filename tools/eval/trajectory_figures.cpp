@@ -48,7 +48,8 @@ std::vector<Figure> trajectory_figures(const Trajectory& est, const Trajectory& 
   const auto axes = plot_axes(gt);
 
   report::LinePlotOptions top;
-  top.title = "Trajectory seen along the least-spread axis";
+  top.title = std::string("Trajectory in the ") + kAxisNames[axes[0]] + "-" + kAxisNames[axes[1]] +
+              " plane";
   top.x_label = std::string(kAxisNames[axes[0]]) + " [m]";
   top.y_label = std::string(kAxisNames[axes[1]]) + " [m]";
   top.equal_aspect = true;
