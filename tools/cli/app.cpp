@@ -11,6 +11,7 @@
 #include "core/error.hpp"
 #include "core/io/atomic_file.hpp"
 #include "core/scenario/schema.hpp"
+#include "tools/cli/convert.hpp"
 #include "tools/eval/trajectory_eval.hpp"
 #include "tools/run/run_command.hpp"
 #include "tools/run/scenario_file.hpp"
@@ -116,6 +117,17 @@ int run_cli(int argc, char** argv) {
   traj->add_option("--out", et.out, "where metrics.json goes")->capture_default_str();
   traj->add_flag("--force", et.force, "replace an existing --out file");
 
+  auto* convert = app.add_subcommand("convert", "convert a point cloud between file formats");
+  ConvertOptions co;
+  convert->add_option("in", co.in, "input cloud")->required();
+  convert->add_option("out", co.out, "output cloud")->required();
+  convert->add_option("--from", co.from, "input format (default: from the extension)")
+      ->check(CLI::IsMember(cloud_formats()));
+  convert->add_option("--to", co.to, "output format (default: from the extension)")
+      ->check(CLI::IsMember(cloud_formats()));
+  convert->add_flag("--ascii", co.ascii, "PCD output as text");
+  convert->add_flag("--force", co.force, "replace an existing output file");
+
   auto* run =
       app.add_subcommand("run", "run scenarios: simulate or read, estimate, evaluate, gate");
   RunOptions ro;
@@ -135,7 +147,7 @@ int run_cli(int argc, char** argv) {
       std::string msg = "statebench: unknown command '" + command + "'";
       const std::string near = scenario::nearest(command, names);
       if (!near.empty()) msg += "; did you mean '" + near + "'?";
-      std::cerr << msg << "\n(commands: validate, eval, run; run with --help for usage)\n";
+      std::cerr << msg << "\n(commands: validate, eval, convert, run; run with --help for usage)\n";
       return 2;
     }
   }
@@ -160,6 +172,7 @@ int run_cli(int argc, char** argv) {
       return validate_files(validate_paths);
     }
     if (traj->parsed()) return eval_traj(et);
+    if (convert->parsed()) return convert_cloud(co);
     if (run->parsed()) {
       for (const auto& p : run_paths) ro.scenarios.emplace_back(p);
       ro.out_root = out_root;

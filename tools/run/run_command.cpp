@@ -64,29 +64,6 @@ std::string slug(const std::string& title) {
   return out.empty() ? "table" : out;
 }
 
-std::string xml_escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
-
 nlohmann::json gates_json(const std::vector<GateResult>& gates) {
   nlohmann::json out = nlohmann::json::array();
   for (const auto& g : gates) {
@@ -173,15 +150,15 @@ std::string junit_xml(const std::vector<ScenarioOutcome>& outcomes) {
     std::string cases;
     if (o.status == "error") {
       ++errors;
-      cases += "    <testcase classname=\"" + xml_escape(o.name) + "\" name=\"run\">\n";
-      cases += "      <error message=\"" + xml_escape(o.message) + "\"/>\n    </testcase>\n";
+      cases += "    <testcase classname=\"" + report::html_escape(o.name) + "\" name=\"run\">\n";
+      cases += "      <error message=\"" + report::html_escape(o.message) + "\"/>\n    </testcase>\n";
     }
     for (const auto& g : o.gates) {
-      cases += "    <testcase classname=\"" + xml_escape(o.name) + "\" name=\"" +
-               xml_escape(g.metric) + "\">\n";
+      cases += "    <testcase classname=\"" + report::html_escape(o.name) + "\" name=\"" +
+               report::html_escape(g.metric) + "\">\n";
       if (!g.passed) {
         ++f;
-        cases += "      <failure message=\"" + xml_escape(g.describe()) + "\"/>\n";
+        cases += "      <failure message=\"" + report::html_escape(g.describe()) + "\"/>\n";
       }
       cases += "    </testcase>\n";
     }
@@ -190,7 +167,7 @@ std::string junit_xml(const std::vector<ScenarioOutcome>& outcomes) {
     failures += f;
     char time[32];
     std::snprintf(time, sizeof(time), "%.3f", o.seconds);
-    body += "  <testsuite name=\"" + xml_escape(o.name) + "\" tests=\"" + std::to_string(n) +
+    body += "  <testsuite name=\"" + report::html_escape(o.name) + "\" tests=\"" + std::to_string(n) +
             "\" failures=\"" + std::to_string(f) + "\" errors=\"" +
             std::to_string(o.status == "error" ? 1 : 0) + "\" time=\"" + time + "\">\n" + cases +
             "  </testsuite>\n";
