@@ -169,6 +169,13 @@ TEST_F(CliRun, PassingScenarioWritesTheWholeRunFolder) {
   EXPECT_EQ(html.find("<script"), std::string::npos);
   EXPECT_EQ(io::read_file(out / "j.xml"), io::read_file(run_dir / "junit.xml"));
   EXPECT_NE(io::read_file(out / "j.xml").find("failures=\"0\""), std::string::npos);
+
+  // The estimate the run wrote evaluates to the same drift through `statebench eval traj`.
+  const auto e = test::run_command(exe() + " eval traj --gt " + q(kitti07()) + " --est " +
+                                   q(sc / "estimate.txt") + " --out " + q(out / "again.json"));
+  ASSERT_EQ(e.exit_code, 0) << e.err;
+  EXPECT_NEAR(read_json(out / "again.json")["kitti"]["translation_pct"].get<double>(),
+              m["kitti"]["translation_pct"].get<double>(), 1e-6);
 }
 
 TEST_F(CliRun, FailedGateIsExitOne) {

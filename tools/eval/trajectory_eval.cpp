@@ -185,10 +185,12 @@ std::string format_trajectory_metrics(const nlohmann::json& m) {
          num(m["ate"]["rmse_m"]) + " m, mean " + num(m["ate"]["mean_m"]) + " ± " +
          num(m["ate"]["std_m"]) + " m, max " + num(m["ate"]["max_m"]) + " m\n";
   const auto& r = m["rpe"];
-  out += "RPE (" + r["step_frames"].dump() + " frames)      " + num(r["translation_m"]["mean"]) +
-         " ± " + num(r["translation_m"]["std"]) + " m (max " + num(r["translation_m"]["max"]) +
-         "), " + num(r["rotation_deg"]["mean"]) + " ± " + num(r["rotation_deg"]["std"]) +
-         " deg (max " + num(r["rotation_deg"]["max"]) + ")\n";
+  const std::string frames =
+      r["step_frames"].get<std::size_t>() == 1 ? " frame)       " : " frames)      ";
+  out += "RPE (" + r["step_frames"].dump() + frames + num(r["translation_m"]["mean"]) + " ± " +
+         num(r["translation_m"]["std"]) + " m (max " + num(r["translation_m"]["max"]) + "), " +
+         num(r["rotation_deg"]["mean"]) + " ± " + num(r["rotation_deg"]["std"]) + " deg (max " +
+         num(r["rotation_deg"]["max"]) + ")\n";
   const auto& d = m["rpe_distance"];
   out += "RPE (" + num(d["step_m"]) + " m)         " + num(d["translation_m"]["mean"]) + " ± " +
          num(d["translation_m"]["std"]) + " m, " + num(d["rotation_deg"]["mean"]) + " ± " +

@@ -100,7 +100,9 @@ void write_scenario_outputs(const ScenarioFile& sc, const RunContext& ctx,
                    std::to_string(sc.seed) + ".");
     for (const auto& n : ctx.notes) html.paragraph(n);
     std::vector<report::Gate> badges;
-    for (const auto& g : gates) badges.push_back({g.metric, g.passed, g.describe()});
+    for (const auto& g : gates) {
+      badges.push_back({g.metric, g.passed, g.describe().substr(g.metric.size() + 1)});
+    }
     if (!badges.empty()) html.gates(badges);
     for (const auto& t : ctx.tables) html.table(t);
     for (const auto& f : ctx.figures) html.figure(f.png, f.caption);
@@ -151,7 +153,8 @@ std::string junit_xml(const std::vector<ScenarioOutcome>& outcomes) {
     if (o.status == "error") {
       ++errors;
       cases += "    <testcase classname=\"" + report::html_escape(o.name) + "\" name=\"run\">\n";
-      cases += "      <error message=\"" + report::html_escape(o.message) + "\"/>\n    </testcase>\n";
+      cases +=
+          "      <error message=\"" + report::html_escape(o.message) + "\"/>\n    </testcase>\n";
     }
     for (const auto& g : o.gates) {
       cases += "    <testcase classname=\"" + report::html_escape(o.name) + "\" name=\"" +
@@ -167,8 +170,8 @@ std::string junit_xml(const std::vector<ScenarioOutcome>& outcomes) {
     failures += f;
     char time[32];
     std::snprintf(time, sizeof(time), "%.3f", o.seconds);
-    body += "  <testsuite name=\"" + report::html_escape(o.name) + "\" tests=\"" + std::to_string(n) +
-            "\" failures=\"" + std::to_string(f) + "\" errors=\"" +
+    body += "  <testsuite name=\"" + report::html_escape(o.name) + "\" tests=\"" +
+            std::to_string(n) + "\" failures=\"" + std::to_string(f) + "\" errors=\"" +
             std::to_string(o.status == "error" ? 1 : 0) + "\" time=\"" + time + "\">\n" + cases +
             "  </testsuite>\n";
   }

@@ -3,6 +3,8 @@
 #include <spdlog/spdlog.h>
 
 #include "core/error.hpp"
+#include "core/io/kitti.hpp"
+#include "core/io/tum.hpp"
 #include "estimators/common/dead_reckoning.hpp"
 #include "sim/platform/odometry_sensor.hpp"
 #include "tools/eval/trajectory_eval.hpp"
@@ -123,6 +125,16 @@ void TrajectoryRunner::run(RunContext& ctx) const {
         " deg/m, vertical drift " + o.at("vertical_drift_pct").text() + " %, noise " +
         o.at("noise_translation_m").text() + " m and " + o.at("noise_rotation_deg").text() +
         " deg per increment.");
+  }
+
+  // The estimate goes into the run folder, so that any other tool can evaluate it too.
+  if (cfg.at("ground_truth").at("format").as_string() == "kitti") {
+    io::write_kitti_poses(ctx.dir / "estimate.txt", est.poses);
+    ctx.notes.push_back(
+        "estimate.txt holds the estimate as KITTI poses, one per ground-truth frame.");
+  } else {
+    io::write_tum(ctx.dir / "estimate.tum", est);
+    ctx.notes.push_back("estimate.tum holds the estimate as a TUM trajectory.");
   }
 
   TrajectoryEvalOptions options;
