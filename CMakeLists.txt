@@ -23,7 +23,11 @@ find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(embree 3 REQUIRED)
+find_package(Bullet REQUIRED)
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 find_package(PkgConfig REQUIRED)
+pkg_check_modules(TINYOBJ REQUIRED IMPORTED_TARGET tinyobjloader)
 find_library(CSV_LIBRARY NAMES csv REQUIRED)
 find_path(CSV_INCLUDE_DIR NAMES csv.h REQUIRED)
 
@@ -56,7 +60,9 @@ statebench_warnings(statebench_core)
 # --- sim: everything that makes synthetic data --------------------------------------------------
 statebench_sources(SIM_SOURCES sim)
 add_library(statebench_sim STATIC ${SIM_SOURCES})
-target_link_libraries(statebench_sim PUBLIC statebench_core)
+target_link_libraries(statebench_sim PUBLIC statebench_core PRIVATE embree TBB::tbb
+                      PkgConfig::TINYOBJ ${BULLET_LIBRARIES})
+target_include_directories(statebench_sim SYSTEM PRIVATE ${BULLET_INCLUDE_DIRS})
 statebench_warnings(statebench_sim)
 
 # --- estimators: run on core types only; never link sim (DESIGN.md section 1) -----------------

@@ -8,6 +8,7 @@ packages=(
   libeigen3-dev libtbb-dev
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libspdlog-dev libfmt-dev libcsv-dev
   libopencv-dev
+  libembree-dev libbullet-dev libtinyobjloader-dev libssl-dev
   libgtest-dev libgmock-dev libbenchmark-dev
 )
 
