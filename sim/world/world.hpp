@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "core/geometry/se3.hpp"
+#include "core/types/point_label.hpp"
 
 namespace sb::sim {
 
@@ -53,7 +54,9 @@ enum class ObjectClass : std::int32_t {
   kFence = 10,
   kWall = 11,  // indoor walls, floors and ceilings
   kFurniture = 12,
+  kNoise = 13,  // spurious returns and training noise: sb::kNoiseClass
 };
+static_assert(static_cast<std::uint16_t>(ObjectClass::kNoise) == kNoiseClass);
 const char* class_name(ObjectClass c);
 
 struct ObjectInfo {
