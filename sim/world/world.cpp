@@ -55,6 +55,8 @@ const char* class_name(ObjectClass c) {
       return "wall";
     case ObjectClass::kFurniture:
       return "furniture";
+    case ObjectClass::kNoise:
+      return "noise";
   }
   return "unknown";
 }
