@@ -77,7 +77,9 @@ list(FILTER TOOL_SOURCES EXCLUDE REGEX ".*/tools/main\\.cpp$")
 add_library(statebench_tools STATIC ${TOOL_SOURCES})
 target_link_libraries(statebench_tools
   PUBLIC statebench_sim statebench_estimators statebench_core
-  PRIVATE yaml-cpp nlohmann_json::nlohmann_json CLI11::CLI11 fmt::fmt spdlog::spdlog)
+  PRIVATE yaml-cpp nlohmann_json::nlohmann_json CLI11::CLI11 fmt::fmt spdlog::spdlog
+          OpenSSL::Crypto TBB::tbb)
+target_include_directories(statebench_tools SYSTEM PRIVATE ${BULLET_INCLUDE_DIRS})
 target_compile_definitions(statebench_tools PRIVATE
   STATEBENCH_VERSION="${PROJECT_VERSION}")
 statebench_warnings(statebench_tools)
