@@ -1,0 +1,79 @@
+#include "estimators/lidar/projection.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace sb::est {
+
+bool projection_pixel(const ProjectionParams& p, float x, float y, int& row, int& col) {
+  const int n = p.size();
+  const double r = std::floor((p.range_m - y) / p.cell_m);
+  const double c = std::floor((x + p.range_m) / p.cell_m);
+  if (!(r >= 0 && r < n && c >= 0 && c < n)) return false;
+  row = static_cast<int>(r);
+  col = static_cast<int>(c);
+  return true;
+}
+
+TopDownProjection project_top_down(const PointCloud& cloud, const ProjectionParams& params) {
+  if (!(params.cell_m > 0 && params.range_m > 0 && params.z_range_m > 0)) {
+    throw std::invalid_argument("projection: range, cell and z range must be positive");
+  }
+  TopDownProjection out;
+  out.params = params;
+  out.size = params.size();
+  const std::size_t pixels = static_cast<std::size_t>(out.size) * out.size;
+  std::vector<double> sum(pixels, 0.0);
+  out.count.assign(pixels, 0);
+  for (const auto& p : cloud.xyz) {
+    int row, col;
+    if (!projection_pixel(params, p.x(), p.y(), row, col)) continue;
+    const std::size_t i = static_cast<std::size_t>(row) * out.size + col;
+    sum[i] += std::clamp(p.z() / params.z_range_m, -1.0, 1.0);
+    out.count[i] += 1;
+  }
+  out.height.assign(pixels, 0.0f);
+  for (std::size_t i = 0; i < pixels; ++i) {
+    if (out.count[i] > 0) out.height[i] = static_cast<float>(sum[i] / out.count[i]);
+  }
+  return out;
+}
+
+PointCloud unproject(const TopDownProjection& proj, const std::vector<std::uint8_t>& keep) {
+  if (keep.size() != proj.height.size()) {
+    throw std::invalid_argument("unproject: the mask has " + std::to_string(keep.size()) +
+                                " pixels, the projection " + std::to_string(proj.height.size()));
+  }
+  const ProjectionParams& p = proj.params;
+  PointCloud out;
+  for (int row = 0; row < proj.size; ++row) {
+    for (int col = 0; col < proj.size; ++col) {
+      const std::size_t i = static_cast<std::size_t>(row) * proj.size + col;
+      if (!keep[i] || proj.count[i] == 0) continue;
+      const double x = (col + 0.5) * p.cell_m - p.range_m;
+      const double y = p.range_m - (row + 0.5) * p.cell_m;
+      const double z = proj.height[i] * p.z_range_m;
+      out.push_back(Eigen::Vector3d(x, y, z).cast<float>());
+    }
+  }
+  return out;
+}
+
+std::vector<std::size_t> points_in_kept_pixels(const PointCloud& cloud,
+                                               const ProjectionParams& params,
+                                               const std::vector<std::uint8_t>& keep) {
+  const std::size_t n = static_cast<std::size_t>(params.size()) * params.size();
+  if (keep.size() != n) throw std::invalid_argument("points_in_kept_pixels: mask size mismatch");
+  std::vector<std::size_t> idx;
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    int row, col;
+    if (projection_pixel(params, cloud.xyz[i].x(), cloud.xyz[i].y(), row, col) &&
+        keep[static_cast<std::size_t>(row) * params.size() + col]) {
+      idx.push_back(i);
+    }
+  }
+  return idx;
+}
+
+}  // namespace sb::est

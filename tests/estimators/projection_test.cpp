@@ -1,0 +1,61 @@
+#include "estimators/lidar/projection.hpp"
+
+#include <gtest/gtest.h>
+
+namespace sb::est {
+namespace {
+
+TEST(EstimatorsProjection, PixelsFollowTheSeedEquations) {
+  const ProjectionParams p;
+  EXPECT_EQ(p.size(), 600);
+  int row, col;
+  ASSERT_TRUE(projection_pixel(p, 0.0f, 0.0f, row, col));
+  EXPECT_EQ(row, 300);  // floor((75 - 0) / 0.25)
+  EXPECT_EQ(col, 300);
+  ASSERT_TRUE(projection_pixel(p, -74.9f, 74.9f, row, col));
+  EXPECT_EQ(row, 0);
+  EXPECT_EQ(col, 0);
+  ASSERT_TRUE(projection_pixel(p, 10.1f, -3.3f, row, col));
+  EXPECT_EQ(row, 313);  // floor(78.3 / 0.25) = 313
+  EXPECT_EQ(col, 340);  // floor(85.1 / 0.25) = 340
+  EXPECT_FALSE(projection_pixel(p, 75.0f, 0.0f, row, col));
+  EXPECT_FALSE(projection_pixel(p, 0.0f, 80.0f, row, col));
+}
+
+TEST(EstimatorsProjection, MeanNormalisedHeightAndEmptyPixels) {
+  PointCloud c;
+  c.push_back(Eigen::Vector3f(10.1f, -3.3f, -1.5f));
+  c.push_back(Eigen::Vector3f(10.2f, -3.4f, -0.9f));  // same pixel
+  c.push_back(Eigen::Vector3f(0.0f, 0.0f, 9.0f));     // clamped to 1
+  c.push_back(Eigen::Vector3f(100.0f, 0.0f, 0.0f));   // outside
+  const TopDownProjection proj = project_top_down(c);
+  EXPECT_FLOAT_EQ(proj.at(313, 340), -0.4f);  // mean(-0.5, -0.3)
+  EXPECT_EQ(proj.count[313 * 600 + 340], 2u);
+  EXPECT_FLOAT_EQ(proj.at(300, 300), 1.0f);
+  EXPECT_FLOAT_EQ(proj.at(0, 0), 0.0f);
+  std::size_t occupied = 0;
+  for (auto n : proj.count) occupied += n > 0;
+  EXPECT_EQ(occupied, 2u);
+}
+
+TEST(EstimatorsProjection, UnprojectKeepsPixelCentresAndMaskedPoints) {
+  PointCloud c;
+  c.push_back(Eigen::Vector3f(10.1f, -3.3f, -1.5f));
+  c.push_back(Eigen::Vector3f(10.2f, -3.4f, -0.9f));
+  c.push_back(Eigen::Vector3f(-20.0f, 5.0f, 0.3f));
+  const TopDownProjection proj = project_top_down(c);
+  std::vector<std::uint8_t> keep(proj.height.size(), 1);
+  int row, col;
+  ASSERT_TRUE(projection_pixel(proj.params, -20.0f, 5.0f, row, col));
+  keep[static_cast<std::size_t>(row) * 600 + col] = 0;  // the mask drops the third point
+  const PointCloud back = unproject(proj, keep);
+  ASSERT_EQ(back.size(), 1u);
+  EXPECT_FLOAT_EQ(back.xyz[0].x(), 10.125f);  // centre of column 340: 340.5 * 0.25 - 75
+  EXPECT_FLOAT_EQ(back.xyz[0].y(), -3.375f);  // 75 - 313.5 * 0.25
+  EXPECT_NEAR(back.xyz[0].z(), -1.2f, 1e-6f);
+  const auto idx = points_in_kept_pixels(c, proj.params, keep);
+  EXPECT_EQ(idx, (std::vector<std::size_t>{0, 1}));
+}
+
+}  // namespace
+}  // namespace sb::est
