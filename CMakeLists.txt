@@ -81,7 +81,8 @@ target_link_libraries(statebench_tools
           OpenSSL::Crypto TBB::tbb)
 target_include_directories(statebench_tools SYSTEM PRIVATE ${BULLET_INCLUDE_DIRS})
 target_compile_definitions(statebench_tools PRIVATE
-  STATEBENCH_VERSION="${PROJECT_VERSION}")
+  STATEBENCH_VERSION="${PROJECT_VERSION}"
+  STATEBENCH_MODELS_DIR="${CMAKE_SOURCE_DIR}/models")
 statebench_warnings(statebench_tools)
 
 add_executable(statebench tools/main.cpp)

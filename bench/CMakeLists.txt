@@ -9,3 +9,13 @@ function(statebench_bench name)
 endfunction()
 
 statebench_bench(statebench_core_bench core_bench.cpp)
+
+# The LIDAR sweep against bare Embree on the same rays (sim/lidar, issue 3 "Performance").
+add_executable(statebench_lidar_bench lidar_bench.cpp)
+target_link_libraries(statebench_lidar_bench PRIVATE statebench_sim TBB::tbb
+                      benchmark::benchmark_main)
+target_compile_definitions(statebench_lidar_bench PRIVATE STATEBENCH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+statebench_warnings(statebench_lidar_bench)
+
+statebench_bench(statebench_world_bench world_bench.cpp)
+target_link_libraries(statebench_world_bench PRIVATE statebench_sim)

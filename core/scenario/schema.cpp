@@ -234,7 +234,7 @@ Key& Section::add_float(const std::string& name, double default_value, const std
   check_unit_suffix(name, unit);
   Key k = make_key(name, KeyType::Float, doc, unit);
   char buf[64];
-  std::snprintf(buf, sizeof(buf), "%.17g", default_value);
+  std::snprintf(buf, sizeof(buf), "%.15g", default_value);
   k.default_value = scalar_default(buf);
   return add(std::move(k));
 }
@@ -300,7 +300,7 @@ Key& Section::add_float_list(const std::string& name, const std::vector<double>&
   Value d = Value::sequence(kDefaultOrigin);
   for (double x : default_value) {
     char buf[64];
-    std::snprintf(buf, sizeof(buf), "%.17g", x);
+    std::snprintf(buf, sizeof(buf), "%.15g", x);
     d.push_back(scalar_default(buf));
   }
   k.default_value = d;
@@ -314,7 +314,7 @@ Key& Section::add_vector3(const std::string& name, double x, double y, double z,
   Value d = Value::sequence(kDefaultOrigin);
   for (double c : {x, y, z}) {
     char buf[64];
-    std::snprintf(buf, sizeof(buf), "%.17g", c);
+    std::snprintf(buf, sizeof(buf), "%.15g", c);
     d.push_back(scalar_default(buf));
   }
   k.default_value = d;

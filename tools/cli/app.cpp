@@ -13,6 +13,7 @@
 #include "core/scenario/schema.hpp"
 #include "tools/cli/convert.hpp"
 #include "tools/eval/trajectory_eval.hpp"
+#include "tools/generate/generate_command.hpp"
 #include "tools/run/run_command.hpp"
 #include "tools/run/scenario_file.hpp"
 
@@ -128,6 +129,20 @@ int run_cli(int argc, char** argv) {
   convert->add_flag("--ascii", co.ascii, "PCD output as text");
   convert->add_flag("--force", co.force, "replace an existing output file");
 
+  auto* generate = app.add_subcommand("generate", "write a simulated LIDAR dataset (KITTI layout)");
+  GenerateOptions go;
+  std::string go_scenario, go_out;
+  generate->add_option("scenario", go_scenario, "a lidar scenario file")->required();
+  generate->add_option("--out", go_out, "new folder for the dataset")->required();
+  generate->add_option("--labels", go.labels, "per-point labels: label (SemanticKITTI), npy, none")
+      ->check(CLI::IsMember({"label", "npy", "none"}))
+      ->capture_default_str();
+  generate->add_flag("--ply", go.ply, "also write every sweep as PLY");
+  generate->add_flag("--nclt", go.nclt, "also write the NCLT layout");
+  generate->add_flag("--figures", go.figures, "top-down projection and range image PNGs");
+  bool no_timestamps = false;
+  generate->add_flag("--no-timestamps", no_timestamps, "skip the per-point timestamp files");
+
   auto* run =
       app.add_subcommand("run", "run scenarios: simulate or read, estimate, evaluate, gate");
   RunOptions ro;
@@ -147,7 +162,9 @@ int run_cli(int argc, char** argv) {
       std::string msg = "statebench: unknown command '" + command + "'";
       const std::string near = scenario::nearest(command, names);
       if (!near.empty()) msg += "; did you mean '" + near + "'?";
-      std::cerr << msg << "\n(commands: validate, eval, convert, run; run with --help for usage)\n";
+      std::cerr
+          << msg
+          << "\n(commands: validate, eval, convert, generate, run; run with --help for usage)\n";
       return 2;
     }
   }
@@ -173,6 +190,12 @@ int run_cli(int argc, char** argv) {
     }
     if (traj->parsed()) return eval_traj(et);
     if (convert->parsed()) return convert_cloud(co);
+    if (generate->parsed()) {
+      go.scenario = go_scenario;
+      go.out = go_out;
+      go.timestamps = !no_timestamps;
+      return generate_dataset(go);
+    }
     if (run->parsed()) {
       for (const auto& p : run_paths) ro.scenarios.emplace_back(p);
       ro.out_root = out_root;

@@ -57,6 +57,7 @@ ScenarioFile load_scenario(const std::filesystem::path& path) {
   out.path = path;
   out.runner = runner;
   out.resolved = scenario::validate(doc.root, scenario_schema(*runner));
+  runner->check(out.resolved);
   out.name = out.resolved.at("name").as_string();
   out.seed = static_cast<std::uint64_t>(out.resolved.at("seed").as_int());
   for (char c : out.name) {

@@ -1,10 +1,12 @@
+#include "tools/runners/lidar_runner.hpp"
 #include "tools/runners/trajectory_runner.hpp"
 
 namespace sb::tools {
 
 const std::vector<const Runner*>& runners() {
   static const TrajectoryRunner trajectory;
-  static const std::vector<const Runner*> all = {&trajectory};
+  static const LidarRunner lidar;
+  static const std::vector<const Runner*> all = {&trajectory, &lidar};
   return all;
 }
 

@@ -43,6 +43,9 @@ class Runner {
   virtual std::string description() const = 0;
   // Adds the runner's section(s) to the top-level schema.
   virtual void add_schema(scenario::Section& top) const = 0;
+  // Checks of the resolved scenario that need more than the schema (a sensor that must exist, a
+  // route that must move), so that bad input stops at validation, before anything runs.
+  virtual void check(const scenario::Value& /*resolved*/) const {}
   // Throws InputError for bad input (exit 2); gates decide pass or fail afterwards.
   virtual void run(RunContext& context) const = 0;
 };

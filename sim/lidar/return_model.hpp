@@ -1,0 +1,84 @@
+// What the sensor reports for one beam that hit a surface: the measured range (noise, per-laser
+// bias, quantisation), the intensity and whether the return is detected at all. The equations and
+// their parameters are documented on the spec structs in sim/lidar/sensor_spec.hpp; these
+// functions are called once per ray in the sweep's hot loop and are inline on purpose.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "core/random/stream.hpp"
+#include "sim/lidar/sensor_spec.hpp"
+
+namespace sb::sim {
+
+// The bracket of the intensity model: optical return of a surface relative to a white Lambertian
+// target at normal incidence, times diffuse_scale. cos_incidence in [0, 1].
+inline double lidar_optical_counts(const LidarIntensitySpec& m, double reflectivity,
+                                   double specular, double cos_incidence) {
+  const double c = std::clamp(cos_incidence, 0.0, 1.0);
+  double counts = m.diffuse_scale * reflectivity * (1.0 - specular) * c;
+  const double cos2 = 2.0 * c * c - 1.0;  // cos(2 theta)
+  if (specular > 0.0 && cos2 > 0.0)
+    counts += m.specular_scale * specular * std::pow(cos2, m.specular_exponent);
+  return counts;
+}
+
+// Intensity in device counts, not clamped nor quantised, from the optical counts.
+inline double lidar_intensity_from_optical(const LidarIntensitySpec& m, double optical,
+                                           double range_m) {
+  if (range_m <= m.reference_range_m || m.range_exponent == 0.0) return optical;
+  const double q = m.reference_range_m / range_m;
+  return optical * (m.range_exponent == 0.5 ? std::sqrt(q) : std::pow(q, m.range_exponent));
+}
+
+// Intensity in device counts, not clamped nor quantised (see LidarIntensitySpec).
+inline double lidar_intensity(const LidarIntensitySpec& m, double reflectivity, double specular,
+                              double cos_incidence, double range_m) {
+  return lidar_intensity_from_optical(
+      m, lidar_optical_counts(m, reflectivity, specular, cos_incidence), range_m);
+}
+
+// Probability that a return of the given optical counts at range_m is lost (see LidarDropSpec).
+inline double lidar_drop_probability_from_optical(const LidarSpec& spec, double optical,
+                                                  double range_m) {
+  const LidarDropSpec& d = spec.drop;
+  const double scale = spec.intensity.diffuse_scale > 0.0 ? spec.intensity.diffuse_scale : 1.0;
+  const double r_ref = spec.intensity.reference_range_m;
+  const double power = optical / scale * (r_ref * r_ref) / (range_m * range_m);
+  double detect;
+  if (power <= 0.0) {
+    detect = 0.0;
+  } else if (d.detection_softness <= 0.0) {
+    detect = power >= d.detection_threshold ? 1.0 : 0.0;
+  } else {
+    // 1 / (1 + exp(-ln(P / P_th) / w)) = 1 / (1 + (P_th / P)^(1 / w))
+    detect = 1.0 / (1.0 + std::pow(d.detection_threshold / power, 1.0 / d.detection_softness));
+  }
+  return 1.0 - (1.0 - d.base_probability) * detect;
+}
+
+// Probability that a return is lost (see LidarDropSpec).
+inline double lidar_drop_probability(const LidarSpec& spec, double reflectivity, double specular,
+                                     double cos_incidence, double range_m) {
+  return lidar_drop_probability_from_optical(
+      spec, lidar_optical_counts(spec.intensity, reflectivity, specular, cos_incidence), range_m);
+}
+
+// Range quantised to the device's resolution (round to nearest); resolution 0 leaves it.
+inline double lidar_quantise_range(double range_m, double resolution_m) {
+  return resolution_m > 0.0 ? std::round(range_m / resolution_m) * resolution_m : range_m;
+}
+
+// Intensity as the device reports it: clamped to 0..255, rounded to an integer when quantise.
+inline float lidar_report_intensity(double counts, bool quantise) {
+  const double c = std::clamp(counts, 0.0, 255.0);
+  return static_cast<float>(quantise ? std::round(c) : c);
+}
+
+// The fixed per-laser range offsets, drawn once: laser i gets the i-th normal draw of
+// RandomStream(spec.noise.bias_seed).substream("lidar/laser_bias") times laser_bias_sigma_m.
+std::vector<double> lidar_laser_biases(const LidarSpec& spec);
+
+}  // namespace sb::sim
