@@ -1,9 +1,11 @@
 #include "tools/runners/lidar_setup.hpp"
 
+#include <algorithm>
 #include <cstdlib>
 
 #include "core/error.hpp"
 #include "sim/lidar/sensor_spec.hpp"
+#include "sim/world/mesh_io.hpp"
 
 namespace sb::tools {
 
@@ -51,6 +53,44 @@ sim::LidarSimOptions options_of(const scenario::Value& o) {
   return s;
 }
 
+const std::vector<std::string>& class_names() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> n;
+    for (int c = 0; c <= static_cast<int>(sim::ObjectClass::kFurniture); ++c) {
+      n.push_back(sim::class_name(static_cast<sim::ObjectClass>(c)));
+    }
+    return n;
+  }();
+  return names;
+}
+
+sim::ObjectClass class_of(const std::string& name) {
+  const auto& names = class_names();
+  const auto it = std::find(names.begin(), names.end(), name);
+  return static_cast<sim::ObjectClass>(it - names.begin());
+}
+
+sim::Mesh load_object_mesh(const scenario::Value& object) {
+  const scenario::Value& file = object.at("mesh");
+  try {
+    return sim::load_mesh(file.as_string());
+  } catch (const InputError& e) {
+    throw error_at(file, std::string("mesh of this object: ") + e.what());
+  } catch (const std::exception& e) {
+    throw error_at(file, std::string("mesh of this object: ") + e.what());
+  }
+}
+
+geom::Pose object_pose(const scenario::Value& object) {
+  const Eigen::Vector3d xyz = object.at("xyz_m").as_vector3();
+  const Eigen::Vector3d rpy = object.at("rpy_deg").as_vector3();
+  geom::Pose p = geom::Pose::Identity();
+  p.linear() =
+      geom::from_euler_rpy(geom::deg2rad(rpy.x()), geom::deg2rad(rpy.y()), geom::deg2rad(rpy.z()));
+  p.translation() = xyz;
+  return p;
+}
+
 }  // namespace
 
 std::filesystem::path models_dir() {
@@ -61,6 +101,13 @@ std::filesystem::path models_dir() {
 void add_lidar_sections(scenario::Section& top) {
   sim::add_world_schema(top.add_section("world", "the procedural world the sensor sees"));
   sim::add_platform_schema(top.add_section("platform", "what carries the sensor, and its route"));
+  scenario::Section& obj = top.add_list("objects", "meshes of your own placed in the world");
+  obj.add_required_path("mesh", "OBJ or PLY mesh file, metres");
+  obj.add_vector3("xyz_m", 0, 0, 0, "m", "position in the world").range(-1e5, 1e5);
+  obj.add_vector3("rpy_deg", 0, 0, 0, "deg", "roll, pitch, yaw").range(-360, 360);
+  obj.add_choice("class", class_names(), "building", "semantic class of its points");
+  obj.add_float("reflectivity", 0.4, "", "diffuse reflectance").range(0.0, 1.0);
+  obj.add_float("specular", 0.0, "", "mirror-like fraction").range(0.0, 1.0);
   scenario::Section& l = top.add_section("lidar", "the LIDAR, its mount and the sweeps");
   l.add_string("sensor", "hdl64e_s2", "spec name in models/sensors (hdl32e, hdl64e_s2, vlp16)");
   l.add_path("sensor_file", "", "a spec file of your own; overrides 'sensor'");
@@ -92,6 +139,7 @@ void check_lidar_sections(const scenario::Value& resolved) {
   const scenario::Value& lidar = resolved.at("lidar");
   sim::load_lidar_spec(spec_path(lidar));
   sim::check_platform(resolved.at("platform"));
+  for (const auto& object : resolved.at("objects").items()) load_object_mesh(object);
 }
 
 geom::Pose LidarSetup::platform_pose(double t_s) const {
@@ -106,6 +154,15 @@ std::unique_ptr<LidarSetup> make_lidar_setup(const scenario::Value& resolved,
   sim::LidarSimOptions options = options_of(lidar.at("options"));
   if (threads > 0) options.threads = threads;
   setup->built = sim::build_world(resolved.at("world"), setup->world);
+  for (const auto& object : resolved.at("objects").items()) {
+    const std::string file = object.at("mesh").as_string();
+    setup->world.add_static(
+        load_object_mesh(object), object_pose(object),
+        sim::ObjectInfo{std::filesystem::path(file).stem().string(),
+                        class_of(object.at("class").as_string()),
+                        sim::Material{static_cast<float>(object.at("reflectivity").as_double()),
+                                      static_cast<float>(object.at("specular").as_double())}});
+  }
   setup->platform = sim::simulate_platform(resolved.at("platform"), setup->built.ground,
                                            root.substream("platform"));
   setup->lidar = std::make_unique<sim::LidarSimulator>(sim::load_lidar_spec(spec_path(lidar)),
