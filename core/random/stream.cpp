@@ -63,13 +63,20 @@ std::uint64_t RandomStream::uniform_index(std::uint64_t n) {
 }
 
 double RandomStream::normal(double mean, double stddev) {
+  if (has_spare_) {
+    has_spare_ = false;
+    return mean + stddev * spare_;
+  }
   double u, v, s;
   do {
     u = 2.0 * uniform() - 1.0;
     v = 2.0 * uniform() - 1.0;
     s = u * u + v * v;
   } while (s >= 1.0 || s == 0.0);
-  return mean + stddev * u * std::sqrt(-2.0 * std::log(s) / s);
+  const double f = std::sqrt(-2.0 * std::log(s) / s);
+  spare_ = v * f;
+  has_spare_ = true;
+  return mean + stddev * u * f;
 }
 
 bool RandomStream::bernoulli(double p) { return uniform() < p; }

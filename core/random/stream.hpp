@@ -28,7 +28,8 @@ class RandomStream {
   double uniform(double lo, double hi);
   // Uniform integer in [0, n), without modulo bias. n must be > 0.
   std::uint64_t uniform_index(std::uint64_t n);
-  // Normal with the given mean and standard deviation (Marsaglia polar method; one value a call).
+  // Normal with the given mean and standard deviation (Marsaglia polar method: each pair of
+  // uniforms gives two values; the second is kept for the next call).
   double normal(double mean = 0.0, double stddev = 1.0);
   // True with probability p.
   bool bernoulli(double p);
@@ -36,6 +37,8 @@ class RandomStream {
  private:
   std::uint64_t seed_;
   std::uint64_t s_[4];
+  double spare_ = 0.0;
+  bool has_spare_ = false;
 };
 
 // 64-bit FNV-1a of a string, used to derive sub-stream seeds.

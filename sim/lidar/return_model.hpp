@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include "core/random/stream.hpp"
@@ -40,9 +41,18 @@ inline double lidar_intensity(const LidarIntensitySpec& m, double reflectivity, 
       m, lidar_optical_counts(m, reflectivity, specular, cos_incidence), range_m);
 }
 
+// The relative power above which (P_th / P)^(1 / w) < 1e-9: detection is certain to 1e-9.
+inline double lidar_sure_detection_power(const LidarDropSpec& d) {
+  return d.detection_softness > 0.0 ? d.detection_threshold * std::pow(1e9, d.detection_softness)
+                                    : d.detection_threshold;
+}
+
 // Probability that a return of the given optical counts at range_m is lost (see LidarDropSpec).
-inline double lidar_drop_probability_from_optical(const LidarSpec& spec, double optical,
-                                                  double range_m) {
+// `sure_power`: a relative power above which detection is taken as certain (its miss probability
+// is below 1e-9, see lidar_sure_detection_power), which skips the pow of the hot loop.
+inline double lidar_drop_probability_from_optical(
+    const LidarSpec& spec, double optical, double range_m,
+    double sure_power = std::numeric_limits<double>::infinity()) {
   const LidarDropSpec& d = spec.drop;
   const double scale = spec.intensity.diffuse_scale > 0.0 ? spec.intensity.diffuse_scale : 1.0;
   const double r_ref = spec.intensity.reference_range_m;
@@ -52,9 +62,14 @@ inline double lidar_drop_probability_from_optical(const LidarSpec& spec, double 
     detect = 0.0;
   } else if (d.detection_softness <= 0.0) {
     detect = power >= d.detection_threshold ? 1.0 : 0.0;
+  } else if (power >= sure_power) {
+    detect = 1.0;
   } else {
     // 1 / (1 + exp(-ln(P / P_th) / w)) = 1 / (1 + (P_th / P)^(1 / w))
-    detect = 1.0 / (1.0 + std::pow(d.detection_threshold / power, 1.0 / d.detection_softness));
+    // Single precision: a probability needs no more, and powf is about twice as fast here.
+    const float odds = std::pow(static_cast<float>(d.detection_threshold / power),
+                                static_cast<float>(1.0 / d.detection_softness));
+    detect = 1.0 / (1.0 + static_cast<double>(odds));
   }
   return 1.0 - (1.0 - d.base_probability) * detect;
 }

@@ -66,6 +66,7 @@ LidarSimulator::LidarSimulator(LidarSpec spec, const geom::Pose& mount,
   firing_count_ =
       (spec_.firings_per_revolution() + options_.firing_stride - 1) / options_.firing_stride;
   bias_m_ = lidar_laser_biases(spec_);
+  sure_detection_power_ = lidar_sure_detection_power(spec_.drop);
   const double omega = 2.0 * geom::kPi * spec_.rotation_rate_hz;
   for (int l = 0; l < n; ++l) {
     cos_el_.push_back(static_cast<float>(std::cos(spec_.elevation_rad[l])));
@@ -315,8 +316,9 @@ void LidarSimulator::process_block(int block, const World& world,
         r += bias_m_[static_cast<std::size_t>(l)] + noise_rng.normal(0.0, sigma);
       if (options_.range_quantisation) r = lidar_quantise_range(r, spec_.range_resolution_m);
       if (r < spec_.min_range_m || r > spec_.max_range_m) continue;
-      if (options_.ray_drop && drop_rng.uniform() < lidar_drop_probability_from_optical(
-                                                        spec_, chosen_optical, h.range_m)) {
+      if (options_.ray_drop &&
+          drop_rng.uniform() < lidar_drop_probability_from_optical(spec_, chosen_optical, h.range_m,
+                                                                   sure_detection_power_)) {
         continue;
       }
       o.xyz = static_cast<float>(r) * dir;

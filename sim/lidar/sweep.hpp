@@ -137,6 +137,7 @@ class LidarSimulator {
   LidarSimOptions options_;
   int firing_count_ = 0;
   std::vector<double> bias_m_;
+  double sure_detection_power_ = 0.0;
   // Per laser: elevation and in-firing azimuth offset as cos/sin, and the firing offset.
   std::vector<float> cos_el_, sin_el_, cos_daz_, sin_daz_;
   // Divergence samples: offsets on the cone as (cos, sin) * half-angle; sample 0 is (0, 0).
