@@ -43,7 +43,7 @@ TEST(CliBasics, VersionAndUsageErrors) {
 
 TEST(CliValidate, EveryShippedScenarioIsValid) {
   std::string files;
-  for (const char* dir : {"scenarios/ci", "scenarios/demo"}) {
+  for (const char* dir : {"scenarios/ci", "scenarios/demo", "scenarios/lidar"}) {
     for (const auto& e : std::filesystem::directory_iterator(test::source_dir() / dir))
       if (e.path().extension() == ".yaml") files += " " + q(e.path());
   }
