@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <vector>
 
@@ -82,14 +83,21 @@ inline double lidar_drop_probability(const LidarSpec& spec, double reflectivity,
 }
 
 // Range quantised to the device's resolution (round to nearest); resolution 0 leaves it.
+// Rounds half away from zero like std::round; for the non-negative values of the hot loop by a
+// cast, which is several times cheaper than the library call.
+inline double lidar_round(double x) {
+  return x >= 0.0 && x < 9.0e15 ? static_cast<double>(static_cast<std::int64_t>(x + 0.5))
+                                : std::round(x);
+}
+
 inline double lidar_quantise_range(double range_m, double resolution_m) {
-  return resolution_m > 0.0 ? std::round(range_m / resolution_m) * resolution_m : range_m;
+  return resolution_m > 0.0 ? lidar_round(range_m / resolution_m) * resolution_m : range_m;
 }
 
 // Intensity as the device reports it: clamped to 0..255, rounded to an integer when quantise.
 inline float lidar_report_intensity(double counts, bool quantise) {
   const double c = std::clamp(counts, 0.0, 255.0);
-  return static_cast<float>(quantise ? std::round(c) : c);
+  return static_cast<float>(quantise ? lidar_round(c) : c);
 }
 
 // The fixed per-laser range offsets, drawn once: laser i gets the i-th normal draw of

@@ -275,6 +275,7 @@ void LidarSimulator::process_block(int block, const World& world,
 
       // The reported ray among the divergence samples.
       int chosen = -1;
+      const ObjectInfo* chosen_object = nullptr;
       double chosen_counts = -1.0, chosen_optical = 0.0;
       float chosen_range = 0.0f;
       for (int k = 0; k < samples; ++k) {
@@ -291,6 +292,7 @@ void LidarSimulator::process_block(int block, const World& world,
                                                : h.range_m > chosen_range);
         if (better) {
           chosen = k;
+          chosen_object = &obj;
           chosen_counts = counts;
           chosen_optical = optical;
           chosen_range = h.range_m;
@@ -310,7 +312,7 @@ void LidarSimulator::process_block(int block, const World& world,
       if (chosen < 0) continue;
 
       const RayHit& h = s.hits[ray0 + static_cast<std::size_t>(chosen * lasers + l)];
-      const ObjectInfo& obj = world.object(h.object);
+      const ObjectInfo& obj = *chosen_object;
       double r = h.range_m;
       if (options_.range_noise)
         r += bias_m_[static_cast<std::size_t>(l)] + noise_rng.normal(0.0, sigma);
