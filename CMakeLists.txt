@@ -23,6 +23,11 @@ find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
+# PCL's VTK configuration needs the MPI C target (DESIGN.md section 3).
+find_package(MPI COMPONENTS C)
+find_package(PCL 1.13 REQUIRED COMPONENTS common kdtree search filters registration)
+find_package(Torch REQUIRED)
+find_package(nanoflann REQUIRED)
 find_package(embree 3 REQUIRED)
 find_package(Bullet REQUIRED)
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
@@ -68,7 +73,11 @@ statebench_warnings(statebench_sim)
 # --- estimators: run on core types only; never link sim (DESIGN.md section 1) -----------------
 statebench_sources(ESTIMATOR_SOURCES estimators)
 add_library(statebench_estimators STATIC ${ESTIMATOR_SOURCES})
-target_link_libraries(statebench_estimators PUBLIC statebench_core)
+target_link_libraries(statebench_estimators PUBLIC statebench_core
+                      PRIVATE nanoflann::nanoflann TBB::tbb ${PCL_LIBRARIES} torch)
+# PCL and LibTorch headers stay inside the estimator sources that need them (compile time).
+target_include_directories(statebench_estimators SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_compile_definitions(statebench_estimators PRIVATE ${PCL_DEFINITIONS})
 statebench_warnings(statebench_estimators)
 
 # --- tools: the CLI and the runners that join sim, estimators and metrics ----------------------

@@ -9,6 +9,7 @@ packages=(
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libspdlog-dev libfmt-dev libcsv-dev
   libopencv-dev
   libembree-dev libbullet-dev libtinyobjloader-dev libssl-dev
+  libpcl-dev libtorch-dev libnanoflann-dev
   libgtest-dev libgmock-dev libbenchmark-dev
 )
 
