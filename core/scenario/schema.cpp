@@ -68,6 +68,8 @@ const char* type_name(KeyType t) {
       return "one of the listed names";
     case KeyType::FloatList:
       return "a list of numbers";
+    case KeyType::StringList:
+      return "a list of names";
     case KeyType::Vector3:
       return "a list of 3 numbers";
     case KeyType::Section:
@@ -161,6 +163,23 @@ Value check_value(const Key& key, const Value& v, const std::string& name) {
                          "'" + name + "' must hold numbers, got '" + item.text() + "'");
         }
         check_range(key, x, item, name);
+      }
+      return v;
+    }
+    case KeyType::StringList: {
+      if (!v.is_sequence()) throw wrong_type(describe_value());
+      for (const auto& item : v.items()) {
+        if (!item.is_scalar()) {
+          throw error_at(item.origin(), "'" + name + "' must hold names");
+        }
+        if (!key.choices.empty() &&
+            std::find(key.choices.begin(), key.choices.end(), item.text()) == key.choices.end()) {
+          std::string msg = "'" + name + "' holds '" + item.text() + "'; each must be one of " +
+                            join(key.choices, ", ");
+          const std::string near = nearest(item.text(), key.choices);
+          if (!near.empty()) msg += " (did you mean '" + near + "'?)";
+          throw error_at(item.origin(), msg);
+        }
       }
       return v;
     }
@@ -303,6 +322,17 @@ Key& Section::add_float_list(const std::string& name, const std::vector<double>&
     std::snprintf(buf, sizeof(buf), "%.15g", x);
     d.push_back(scalar_default(buf));
   }
+  k.default_value = d;
+  return add(std::move(k));
+}
+
+Key& Section::add_string_list(const std::string& name,
+                              const std::vector<std::string>& default_value,
+                              const std::vector<std::string>& choices, const std::string& doc) {
+  Key k = make_key(name, KeyType::StringList, doc);
+  k.choices = choices;
+  Value d = Value::sequence(kDefaultOrigin);
+  for (const auto& x : default_value) d.push_back(scalar_default(x));
   k.default_value = d;
   return add(std::move(k));
 }

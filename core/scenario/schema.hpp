@@ -23,7 +23,19 @@
 
 namespace sb::scenario {
 
-enum class KeyType { Bool, Int, Float, String, Path, Choice, FloatList, Vector3, Section, List };
+enum class KeyType {
+  Bool,
+  Int,
+  Float,
+  String,
+  Path,
+  Choice,
+  FloatList,
+  StringList,
+  Vector3,
+  Section,
+  List
+};
 
 class Section;
 
@@ -69,6 +81,9 @@ class Section {
                   const std::string& default_value, const std::string& doc);
   Key& add_float_list(const std::string& name, const std::vector<double>& default_value,
                       const std::string& unit, const std::string& doc);
+  // A list of names; with `choices`, each must be one of them (an empty choices list allows any).
+  Key& add_string_list(const std::string& name, const std::vector<std::string>& default_value,
+                       const std::vector<std::string>& choices, const std::string& doc);
   Key& add_vector3(const std::string& name, double x, double y, double z, const std::string& unit,
                    const std::string& doc);
   // A nested map. Present in the resolved scenario with its defaults even when the file omits it,

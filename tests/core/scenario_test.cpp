@@ -195,3 +195,28 @@ TEST(ScenarioSchema, NearestUsesEditDistance) {
 
 }  // namespace
 }  // namespace sb::scenario
+
+namespace sb::scenario {
+namespace {
+
+TEST(ScenarioSchema, StringListChecksEveryName) {
+  Section s;
+  s.add_string_list("methods", {"plane-icp"}, {"plane-icp", "point-icp", "dae+plane-icp"},
+                    "methods");
+  const Value ok = validate(parse_yaml("methods: [point-icp, dae+plane-icp]\n", "l.yaml"), s);
+  ASSERT_EQ(ok.at("methods").items().size(), 2u);
+  EXPECT_EQ(ok.at("methods").items()[1].text(), "dae+plane-icp");
+  EXPECT_EQ(validate(parse_yaml("{}", "l.yaml"), s).at("methods").items()[0].text(), "plane-icp");
+  try {
+    validate(parse_yaml("methods: [point-icp, dea+plane-icp]\n", "l.yaml"), s);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(),
+                 "l.yaml:1:22: 'methods' holds 'dea+plane-icp'; each must be one of plane-icp, "
+                 "point-icp, dae+plane-icp (did you mean 'dae+plane-icp'?)");
+  }
+  EXPECT_THROW(validate(parse_yaml("methods: plane-icp\n", "l.yaml"), s), InputError);
+}
+
+}  // namespace
+}  // namespace sb::scenario
