@@ -19,3 +19,15 @@ statebench_warnings(statebench_lidar_bench)
 
 statebench_bench(statebench_world_bench world_bench.cpp)
 target_link_libraries(statebench_world_bench PRIVATE statebench_sim)
+
+# The PCL baselines (SOR, voxel grid, pcl-icp, pcl-gicp) on a real KITTI pair (issue 4).
+statebench_bench(statebench_pcl_bench pcl_bench.cpp)
+target_link_libraries(statebench_pcl_bench PRIVATE statebench_estimators statebench_core)
+
+# The ICP family on a real KITTI pair (estimators/lidar/registration, issue 4 "Targets: Speed").
+statebench_bench(statebench_registration_bench registration_bench.cpp)
+target_link_libraries(statebench_registration_bench PRIVATE statebench_estimators)
+
+# DAE inference, seed network against the light one, on a 600x600 projection (issue 4).
+statebench_bench(statebench_dae_bench dae_bench.cpp)
+target_link_libraries(statebench_dae_bench PRIVATE statebench_estimators)

@@ -12,6 +12,7 @@
 #include "core/io/atomic_file.hpp"
 #include "core/scenario/schema.hpp"
 #include "tools/cli/convert.hpp"
+#include "tools/cli/train.hpp"
 #include "tools/eval/trajectory_eval.hpp"
 #include "tools/generate/generate_command.hpp"
 #include "tools/run/run_command.hpp"
@@ -143,6 +144,26 @@ int run_cli(int argc, char** argv) {
   bool no_timestamps = false;
   generate->add_flag("--no-timestamps", no_timestamps, "skip the per-point timestamp files");
 
+  auto* train = app.add_subcommand("train", "train the learned estimators");
+  train->require_subcommand(1);
+  auto* train_dae = train->add_subcommand("dae", "the denoising autoencoder of LIDAR odometry");
+  TrainDaeArgs td;
+  train_dae->add_option("--data", td.data, "dataset folders written by generate")->required();
+  train_dae->add_option("--out", td.out, "weights file to write")->required();
+  train_dae->add_option("--width", td.width, "channels of the first stage (the seed: 32)")
+      ->check(CLI::Range(2, 64))
+      ->capture_default_str();
+  train_dae->add_option("--epochs", td.epochs, "most epochs")->capture_default_str();
+  train_dae->add_option("--patience", td.patience, "early stopping patience")
+      ->capture_default_str();
+  train_dae->add_option("--lr", td.learning_rate, "Adam learning rate")->capture_default_str();
+  train_dae->add_option("--seed", td.seed, "seed of noise, shuffling and weights")
+      ->capture_default_str();
+  train_dae->add_option("--threads", td.threads, "CPU threads")->capture_default_str();
+  train_dae->add_option("--max-scans", td.max_scans, "at most this many scans a folder (0: all)")
+      ->capture_default_str();
+  train_dae->add_flag("--force", td.force, "replace an existing --out file");
+
   auto* run =
       app.add_subcommand("run", "run scenarios: simulate or read, estimate, evaluate, gate");
   RunOptions ro;
@@ -162,9 +183,9 @@ int run_cli(int argc, char** argv) {
       std::string msg = "statebench: unknown command '" + command + "'";
       const std::string near = scenario::nearest(command, names);
       if (!near.empty()) msg += "; did you mean '" + near + "'?";
-      std::cerr
-          << msg
-          << "\n(commands: validate, eval, convert, generate, run; run with --help for usage)\n";
+      std::cerr << msg
+                << "\n(commands: validate, eval, convert, generate, train, run; run with --help "
+                   "for usage)\n";
       return 2;
     }
   }
@@ -190,6 +211,7 @@ int run_cli(int argc, char** argv) {
     }
     if (traj->parsed()) return eval_traj(et);
     if (convert->parsed()) return convert_cloud(co);
+    if (train_dae->parsed()) return train_dae_command(td);
     if (generate->parsed()) {
       go.scenario = go_scenario;
       go.out = go_out;

@@ -33,9 +33,11 @@ std::string format_of(const std::string& given, const std::string& path) {
 PointCloud read_npy_cloud(const std::string& path) {
   const io::NpyArray a = io::read_npy(path);
   if (a.shape.size() != 2 || a.shape[1] < 3 || a.fortran_order) {
-    throw InputError::in_file(path, "expected a C-order N x 3 (or wider) array of x, y, z [, "
-                                    "intensity], got dtype " + a.dtype + " with " +
-                                        std::to_string(a.shape.size()) + " dimensions");
+    throw InputError::in_file(path,
+                              "expected a C-order N x 3 (or wider) array of x, y, z [, "
+                              "intensity], got dtype " +
+                                  a.dtype + " with " + std::to_string(a.shape.size()) +
+                                  " dimensions");
   }
   std::vector<double> v;
   if (a.dtype == io::npy_descr<float>()) {

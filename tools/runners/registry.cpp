@@ -1,4 +1,5 @@
 #include "tools/runners/lidar_runner.hpp"
+#include "tools/runners/odometry_runner.hpp"
 #include "tools/runners/trajectory_runner.hpp"
 
 namespace sb::tools {
@@ -6,7 +7,8 @@ namespace sb::tools {
 const std::vector<const Runner*>& runners() {
   static const TrajectoryRunner trajectory;
   static const LidarRunner lidar;
-  static const std::vector<const Runner*> all = {&trajectory, &lidar};
+  static const OdometryRunner odometry;
+  static const std::vector<const Runner*> all = {&trajectory, &lidar, &odometry};
   return all;
 }
 

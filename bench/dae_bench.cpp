@@ -1,0 +1,57 @@
+// DAE inference on a 600 x 600 projection with 2 torch threads (issue 4 target: <= 50 ms on
+// 2 cores): the seed's network (32/64 channels) against the light one (8/16, strided first stage).
+// Weights are random: the time of a forward pass does not depend on them.
+//   build/bench/statebench_dae_bench --benchmark_min_time=2
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+
+#include "core/random/stream.hpp"
+#include "estimators/learn/runtime.hpp"
+#include "estimators/lidar/dae.hpp"
+
+namespace {
+
+// An HDL-32E-like scan: 32 rings of 1800 returns on flat ground and walls, 15 % uniform noise.
+sb::PointCloud scan() {
+  sb::RandomStream rng(1);
+  sb::PointCloud c;
+  for (int ring = 0; ring < 32; ++ring) {
+    const double el = (-30.67 + ring * 1.33) * M_PI / 180.0;
+    for (int k = 0; k < 1800; ++k) {
+      const double az = 2 * M_PI * k / 1800;
+      double r = el < 0 ? 1.8 / std::tan(-el) : 40.0;
+      r = std::min(r, 20.0 + 30.0 * std::abs(std::sin(3 * az)));
+      c.push_back(Eigen::Vector3d(r * std::cos(az) * std::cos(el), r * std::sin(az) * std::cos(el),
+                                  r * std::sin(el))
+                      .cast<float>());
+    }
+  }
+  const std::size_t n = c.size();
+  for (std::size_t i = 0; i < n * 15 / 100; ++i) {
+    c.push_back(Eigen::Vector3d(rng.uniform(-70, 70), rng.uniform(-70, 70), rng.uniform(-2, 2))
+                    .cast<float>());
+  }
+  return c;
+}
+
+void run(benchmark::State& state, const sb::est::DaeArchitecture& arch) {
+  sb::learn::set_threads(2, 1);
+  const sb::est::DaeFilter filter = sb::est::DaeFilter::untrained(arch, {});
+  const sb::est::TopDownProjection projection = sb::est::project_top_down(scan(), {});
+  filter.mask(projection);  // warm-up: oneDNN picks and caches its kernels on the first call
+  double network_s = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(filter.mask(projection));
+    network_s += filter.last_inference_s();
+  }
+  state.counters["network_ms"] = 1e3 * network_s / static_cast<double>(state.iterations());
+}
+
+void BM_DaeSeed600(benchmark::State& state) { run(state, sb::est::DaeArchitecture::seed()); }
+void BM_DaeLight600(benchmark::State& state) { run(state, sb::est::DaeArchitecture::light()); }
+
+BENCHMARK(BM_DaeSeed600)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_DaeLight600)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace

@@ -1,0 +1,79 @@
+// The ICP family on a real KITTI pair (sequence 07, scans 1 onto 0, HDL-64E, ~122k points each,
+// full clouds, presets of estimators/lidar/registration, 2 threads). Each iteration is one whole
+// register_clouds call: target k-d tree, target normals, source voxels and the Gauss-Newton loop.
+// Counters: error against ground truth (cm, deg), iterations, source points after voxels.
+//
+//   build/bench/statebench_registration_bench --benchmark_min_time=2
+#include <benchmark/benchmark.h>
+
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "core/io/kitti.hpp"
+#include "core/metrics/pose_error.hpp"
+#include "estimators/lidar/registration/kdtree.hpp"
+#include "estimators/lidar/registration/registration.hpp"
+
+namespace {
+
+const std::filesystem::path kSeq07 =
+    std::filesystem::path(STATEBENCH_SHARED_DIR) / "data" / "real" / "kitti_seq07";
+
+struct KittiPair {
+  sb::PointCloud target, source;  // scans 0 and 1
+  sb::geom::Pose truth;           // p_0 = T_01 p_1
+};
+
+const KittiPair& kitti_pair() {
+  static const KittiPair pair = [] {
+    KittiPair p;
+    p.target = sb::io::read_kitti_scan(kSeq07 / "0000000000.bin");
+    p.source = sb::io::read_kitti_scan(kSeq07 / "0000000001.bin");
+    std::ifstream in(kSeq07 / "gt_relative_velo.txt");
+    std::string line;
+    while (std::getline(in, line)) {
+      if (line.empty() || line[0] == '#') continue;
+      std::istringstream s(line);
+      int i = 0, j = 0;
+      double m[12];
+      s >> i >> j;
+      for (double& v : m) s >> v;
+      if (i == 0 && j == 1) p.truth = sb::geom::Pose(sb::geom::from_3x4(m));
+    }
+    return p;
+  }();
+  return pair;
+}
+
+void BM_Register(benchmark::State& state, const std::string& method) {
+  const KittiPair& p = kitti_pair();
+  const sb::est::RegistrationOptions o = sb::est::registration_preset(method);
+  sb::est::RegistrationResult r;
+  for (auto _ : state) {
+    r = sb::est::register_clouds(p.source, p.target, o);
+    benchmark::DoNotOptimize(r.transform);
+  }
+  const sb::metrics::PoseError e = sb::metrics::pose_error(r.transform, p.truth);
+  state.counters["err_cm"] = 100.0 * e.translation_m;
+  state.counters["err_deg"] = e.rotation_deg;
+  state.counters["iterations"] = r.iterations;
+  state.counters["source_pts"] = static_cast<double>(r.source_points);
+}
+
+// The part of every call that does not depend on the method: the target k-d tree.
+void BM_TargetTree(benchmark::State& state) {
+  const KittiPair& p = kitti_pair();
+  for (auto _ : state) {
+    sb::est::KdTree tree(p.target);
+    benchmark::DoNotOptimize(tree.size());
+  }
+}
+
+BENCHMARK_CAPTURE(BM_Register, plane_icp, std::string("plane-icp"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Register, irls_icp, std::string("irls-icp"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Register, point_icp, std::string("point-icp"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Register, gicp, std::string("gicp"))->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_TargetTree)->Unit(benchmark::kMillisecond);
+
+}  // namespace

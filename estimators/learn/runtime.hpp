@@ -1,0 +1,24 @@
+// Process-wide LibTorch settings: thread counts and the seed of torch's own generator.
+//
+// LibTorch keeps both as global state; these are the only places statebench touches it, so a run
+// that sets them once (the CLI, a test, a benchmark) is reproducible.
+#pragma once
+
+#include <cstdint>
+
+namespace sb::learn {
+
+// Sets the intra-op thread count (threads one operator such as a convolution uses; >= 1) and, on
+// the first call of the process only, the inter-op count (parallel operators; >= 1). LibTorch
+// allows the inter-op count to be set once and before any parallel work: later calls keep the first
+// value and return false when they asked for another one. Returns true when both counts are as
+// asked.
+bool set_threads(int intra_op_threads, int inter_op_threads = 1);
+
+// Intra-op thread count in effect.
+int intra_op_threads();
+
+// Seeds torch's default CPU generator (weight initialisation, dropout).
+void seed_torch(std::uint64_t seed);
+
+}  // namespace sb::learn

@@ -1,0 +1,260 @@
+// The DAE filter: projection, network, mask, re-projection; and its weights file header.
+#include "estimators/lidar/dae.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+#include "core/error.hpp"
+#include "estimators/learn/checkpoint.hpp"
+#include "estimators/learn/runtime.hpp"
+#include "estimators/lidar/dae_internal.hpp"
+#include "estimators/lidar/dae_network.hpp"
+
+namespace sb::est {
+
+namespace {
+
+std::string describe(const ProjectionParams& p) {
+  char text[160];
+  std::snprintf(text, sizeof text, "%dx%d (range %g m, cell %g m, z range %g m)", p.size(),
+                p.size(), p.range_m, p.cell_m, p.z_range_m);
+  return text;
+}
+
+bool same(const ProjectionParams& a, const ProjectionParams& b) {
+  auto eq = [](double x, double y) { return std::abs(x - y) <= 1e-9 * std::max(1.0, std::abs(x)); };
+  return eq(a.range_m, b.range_m) && eq(a.cell_m, b.cell_m) && eq(a.z_range_m, b.z_range_m);
+}
+
+}  // namespace
+
+double DaeMaskQuality::recall() const {
+  return clean_pixels == 0 ? 1.0 : static_cast<double>(clean_kept) / clean_pixels;
+}
+double DaeMaskQuality::precision() const {
+  const std::size_t kept = clean_kept + noise_kept;
+  return kept == 0 ? 1.0 : static_cast<double>(clean_kept) / kept;
+}
+double DaeMaskQuality::noise_removed() const {
+  return noise_pixels == 0 ? 1.0 : 1.0 - static_cast<double>(noise_kept) / noise_pixels;
+}
+
+DaeMaskQuality dae_mask_quality(const std::vector<std::uint8_t>& keep,
+                                const TopDownProjection& noisy, const TopDownProjection& clean) {
+  if (keep.size() != noisy.count.size() || clean.count.size() != noisy.count.size()) {
+    throw std::invalid_argument("dae_mask_quality: mask, noisy and clean sizes differ");
+  }
+  DaeMaskQuality q;
+  for (std::size_t i = 0; i < keep.size(); ++i) {
+    if (noisy.count[i] == 0) continue;
+    const bool is_clean = clean.count[i] > 0;
+    (is_clean ? q.clean_pixels : q.noise_pixels) += 1;
+    if (keep[i]) (is_clean ? q.clean_kept : q.noise_kept) += 1;
+  }
+  return q;
+}
+
+void dae_input_planes(const TopDownProjection& projection, float* out) {
+  const std::size_t n = projection.height.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    // A non-finite height (a NaN point projected by the caller) would spread through every
+    // convolution: such a pixel is treated as empty.
+    const bool ok = projection.count[i] > 0 && std::isfinite(projection.height[i]);
+    out[i] = ok ? projection.height[i] : 0.0f;
+    out[n + i] = ok ? 1.0f : 0.0f;
+  }
+}
+
+void check_architecture(const DaeArchitecture& a, const ProjectionParams& p,
+                        const std::string& where) {
+  const int size = p.size();
+  const int divisor = 4 * a.stem_stride;
+  std::string problem;
+  if (a.width < 1 || a.width > 256)
+    problem = "width " + std::to_string(a.width) + " not in [1, 256]";
+  else if (a.stem_stride != 1 && a.stem_stride != 2)
+    problem = "stem stride " + std::to_string(a.stem_stride) + " is neither 1 nor 2";
+  else if (!(a.dropout >= 0 && a.dropout < 1))
+    problem = "dropout not in [0, 1)";
+  else if (!(a.l2 >= 0))
+    problem = "L2 factor is negative";
+  else if (size < divisor || size % divisor != 0)
+    problem = "projection size " + std::to_string(size) + " is not a multiple of " +
+              std::to_string(divisor) + " (4 x stem stride)";
+  if (!problem.empty()) throw InputError(where + ": DAE " + problem);
+}
+
+std::string dae_number(double v) {
+  char text[40];
+  std::snprintf(text, sizeof text, "%.17g", v);
+  return text;
+}
+
+std::map<std::string, std::string> dae_checkpoint_meta(const DaeArchitecture& a,
+                                                       const ProjectionParams& p, double threshold,
+                                                       const std::string& data_manifest_hash) {
+  std::map<std::string, std::string> m;
+  m["format"] = kDaeFormat;
+  m["arch.width"] = std::to_string(a.width);
+  m["arch.stem_stride"] = std::to_string(a.stem_stride);
+  m["arch.dropout"] = dae_number(a.dropout);
+  m["arch.l2"] = dae_number(a.l2);
+  m["projection.range_m"] = dae_number(p.range_m);
+  m["projection.cell_m"] = dae_number(p.cell_m);
+  m["projection.z_range_m"] = dae_number(p.z_range_m);
+  m["projection.size"] = std::to_string(p.size());
+  m["threshold"] = dae_number(threshold);
+  m["data.manifest_hash"] = data_manifest_hash;
+  return m;
+}
+
+DaeFilter::DaeFilter() = default;
+DaeFilter::DaeFilter(DaeFilter&&) noexcept = default;
+DaeFilter& DaeFilter::operator=(DaeFilter&&) noexcept = default;
+DaeFilter::~DaeFilter() = default;
+
+DaeFilter DaeFilter::untrained(const DaeArchitecture& architecture,
+                               const ProjectionParams& projection, std::uint64_t seed) {
+  check_architecture(architecture, projection, "untrained DAE");
+  learn::seed_torch(seed);
+  DaeFilter f;
+  f.architecture_ = architecture;
+  f.projection_ = projection;
+  f.net_ = std::make_unique<DaeNetwork>(architecture);
+  return f;
+}
+
+DaeFilter DaeFilter::load(const std::string& path) {
+  const learn::Checkpoint ck = learn::read_checkpoint(path);
+  if (ck.get("format") != kDaeFormat) {
+    throw InputError::in_file(path, "format '" + ck.get("format") + "' is not '" + kDaeFormat +
+                                        "' (not a DAE weights file)");
+  }
+  DaeFilter f;
+  f.source_ = path;
+  f.architecture_.width = static_cast<int>(ck.number("arch.width"));
+  f.architecture_.stem_stride = static_cast<int>(ck.number("arch.stem_stride"));
+  f.architecture_.dropout = ck.number("arch.dropout");
+  f.architecture_.l2 = ck.number("arch.l2");
+  f.projection_.range_m = ck.number("projection.range_m");
+  f.projection_.cell_m = ck.number("projection.cell_m");
+  f.projection_.z_range_m = ck.number("projection.z_range_m");
+  if (!(f.projection_.range_m > 0 && f.projection_.cell_m > 0 && f.projection_.z_range_m > 0)) {
+    throw InputError::in_file(path, "projection range, cell and z range must be positive");
+  }
+  check_architecture(f.architecture_, f.projection_, path);
+  f.threshold_ = ck.number("threshold");
+  if (!(f.threshold_ > 0 && f.threshold_ < 1)) {
+    throw InputError::in_file(path, "threshold " + ck.get("threshold") + " not in (0, 1)");
+  }
+  const auto hash = ck.meta.find("data.manifest_hash");
+  if (hash != ck.meta.end()) f.data_hash_ = hash->second;
+  f.net_ = std::make_unique<DaeNetwork>(f.architecture_);
+  try {
+    f.net_->load(ck.tensors);
+  } catch (const std::runtime_error& e) {
+    throw InputError::in_file(path, "tensors do not fit the network of width " +
+                                        ck.get("arch.width") +
+                                        " its header describes: " + e.what());
+  }
+  return f;
+}
+
+DaeFilter DaeFilter::load(const std::string& path, const ProjectionParams& expected) {
+  DaeFilter f = load(path);
+  if (!same(f.projection_, expected)) {
+    throw InputError::in_file(path, "weights made for a " + describe(f.projection_) +
+                                        " projection, asked for " + describe(expected) +
+                                        "; retrain for this projection or use its parameters");
+  }
+  return f;
+}
+
+void DaeFilter::save(const std::string& path) const {
+  learn::Checkpoint ck;
+  ck.meta = dae_checkpoint_meta(architecture_, projection_, threshold_,
+                                data_hash_.empty() ? "none" : data_hash_);
+  ck.tensors = net_->save();
+  learn::write_checkpoint(path, ck);
+}
+
+void DaeFilter::set_threshold(double threshold) {
+  if (!(threshold > 0 && threshold < 1)) {
+    throw std::invalid_argument("DAE threshold " + std::to_string(threshold) + " not in (0, 1)");
+  }
+  threshold_ = threshold;
+}
+
+std::vector<float> DaeFilter::probability(const TopDownProjection& projection) const {
+  if (!same(projection.params, projection_) || projection.size != projection_.size()) {
+    throw InputError((source_.empty() ? std::string("untrained DAE") : source_) +
+                     ": network made for a " + describe(projection_) + " projection, given a " +
+                     describe(projection.params) + " one");
+  }
+  const std::size_t pixels = projection.height.size();
+  std::vector<float> input(2 * pixels);
+  dae_input_planes(projection, input.data());
+  std::vector<float> p(pixels);
+  const auto start = std::chrono::steady_clock::now();
+  net_->predict(input.data(), projection.size, p.data());
+  last_inference_s_ =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  for (std::size_t i = 0; i < pixels; ++i) {
+    if (projection.count[i] == 0) p[i] = 0.0f;
+  }
+  return p;
+}
+
+std::vector<std::uint8_t> DaeFilter::mask(const TopDownProjection& projection) const {
+  const std::vector<float> p = probability(projection);
+  std::vector<std::uint8_t> keep(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) keep[i] = p[i] > threshold_ ? 1 : 0;
+  return keep;
+}
+
+PointCloud DaeFilter::filter(const PointCloud& input, DaeMode mode) const {
+  // Non-finite points are dropped here: a NaN height would poison its pixel's mean.
+  const bool all_finite = std::all_of(input.xyz.begin(), input.xyz.end(),
+                                      [](const Eigen::Vector3f& p) { return p.allFinite(); });
+  PointCloud finite_copy;
+  if (!all_finite) {
+    const bool full = input.consistent();
+    for (std::size_t i = 0; i < input.size(); ++i) {
+      if (!input.xyz[i].allFinite()) continue;
+      if (full) {
+        finite_copy.push_back(input.xyz[i], input.intensity[i], input.time_s[i], input.ring[i],
+                              input.label[i]);
+      } else {
+        finite_copy.push_back(input.xyz[i]);
+      }
+    }
+  }
+  const PointCloud& cloud = all_finite ? input : finite_copy;
+  const TopDownProjection projection = project_top_down(cloud, projection_);
+  bool any = false;
+  for (std::uint32_t c : projection.count) any = any || c > 0;
+  if (!any) {
+    last_inference_s_ = 0.0;
+    return PointCloud{};
+  }
+  const std::vector<std::uint8_t> keep = mask(projection);
+  if (mode == DaeMode::projection) return unproject(projection, keep);
+  const std::vector<std::size_t> idx = points_in_kept_pixels(cloud, projection_, keep);
+  PointCloud out;
+  out.reserve(idx.size());
+  const bool full = cloud.consistent();
+  for (std::size_t i : idx) {
+    if (full) {
+      out.push_back(cloud.xyz[i], cloud.intensity[i], cloud.time_s[i], cloud.ring[i],
+                    cloud.label[i]);
+    } else {
+      out.push_back(cloud.xyz[i]);
+    }
+  }
+  return out;
+}
+
+}  // namespace sb::est

@@ -1,0 +1,203 @@
+// LibTorch side of the DAE: the module, its loss, Adam and serialisation.
+#include "estimators/lidar/dae_network.hpp"
+
+#include <torch/nn/functional/activation.h>
+#include <torch/nn/functional/dropout.h>
+#include <torch/nn/functional/loss.h>
+#include <torch/nn/module.h>
+#include <torch/nn/modules/container/modulelist.h>
+#include <torch/nn/modules/conv.h>
+#include <torch/optim/adam.h>
+#include <torch/serialize/archive.h>
+
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace sb::est {
+
+namespace {
+
+namespace F = torch::nn::functional;
+
+torch::nn::Conv2d conv3(int in, int out, int stride = 1) {
+  return torch::nn::Conv2d(torch::nn::Conv2dOptions(in, out, 3).stride(stride).padding(1));
+}
+
+// Encoder stages (conv3-w, conv3-w | pool, conv3-2w, conv3-2w | pool, conv3-2w, conv3-2w) and the
+// decoder mirrored (conv3-2w, conv3-2w | up, conv3-2w, conv3-2w | up, conv3-w, conv3-w).
+struct DaeModule : torch::nn::Module {
+  explicit DaeModule(const DaeArchitecture& a) : arch(a) {
+    const int w = a.width, w2 = 2 * a.width;
+    const int in_channels = 2;
+    const int spec[12][3] = {{in_channels, w, a.stem_stride},
+                             {w, w, 1},
+                             {w, w2, 1},
+                             {w2, w2, 1},
+                             {w2, w2, 1},
+                             {w2, w2, 1},
+                             {w2, w2, 1},
+                             {w2, w2, 1},
+                             {w2, w2, 1},
+                             {w2, w2, 1},
+                             {w2, w, 1},
+                             {w, w, 1}};
+    convs = register_module("convs", torch::nn::ModuleList());
+    for (const auto& s : spec) convs->push_back(conv3(s[0], s[1], s[2]));
+    if (a.stem_stride == 1) {
+      head = register_module("head", torch::nn::Conv2d(torch::nn::Conv2dOptions(w, 1, 1)));
+    } else {
+      head = register_module("head", conv3(w + in_channels, 1));
+    }
+  }
+
+  torch::Tensor layer(torch::Tensor x, std::size_t i) {
+    x = F::relu(convs[i]->as<torch::nn::Conv2d>()->forward(x));
+    if (arch.dropout > 0)
+      x = F::dropout(x, F::DropoutFuncOptions().p(arch.dropout).training(is_training()));
+    return x;
+  }
+
+  // Logits, one channel, same size as the input.
+  torch::Tensor forward(const torch::Tensor& input) {
+    torch::Tensor x = layer(input, 0);
+    x = layer(x, 1);
+    const std::vector<int64_t> s1 = x.sizes().vec();
+    x = torch::max_pool2d(x, 2);
+    x = layer(layer(x, 2), 3);
+    const std::vector<int64_t> s2 = x.sizes().vec();
+    x = torch::max_pool2d(x, 2);
+    x = layer(layer(x, 4), 5);
+    x = layer(layer(x, 6), 7);
+    x = torch::upsample_nearest2d(x, {s2[2], s2[3]});
+    x = layer(layer(x, 8), 9);
+    x = torch::upsample_nearest2d(x, {s1[2], s1[3]});
+    x = layer(layer(x, 10), 11);
+    if (arch.stem_stride != 1) {
+      x = torch::upsample_nearest2d(x, {input.size(2), input.size(3)});
+      x = torch::cat({x, input}, 1);
+    }
+    return head->forward(x);
+  }
+
+  // ChannelsLast (NHWC) kernels take oneDNN's fast convolution path (DESIGN.md section 3).
+  void to_channels_last() {
+    for (auto& p : parameters()) {
+      if (p.dim() == 4) p.set_data(p.data().contiguous(torch::MemoryFormat::ChannelsLast));
+    }
+  }
+
+  DaeArchitecture arch;
+  torch::nn::ModuleList convs{nullptr};
+  torch::nn::Conv2d head{nullptr};
+};
+
+torch::Tensor images(const float* data, int n, int channels, int size) {
+  // from_blob does not own the memory: clone into a tensor laid out as ChannelsLast.
+  return torch::from_blob(const_cast<float*>(data), {n, channels, size, size}, torch::kFloat)
+      .contiguous(torch::MemoryFormat::ChannelsLast);
+}
+
+}  // namespace
+
+struct DaeNetwork::Impl {
+  std::shared_ptr<DaeModule> module;
+  std::unique_ptr<torch::optim::Adam> adam;
+
+  torch::Tensor masked_bce(const float* input, const float* target, const float* weight, int n,
+                           int size) {
+    const torch::Tensor logits = module->forward(images(input, n, 2, size));
+    const torch::Tensor t = images(target, n, 1, size);
+    const torch::Tensor w = images(weight, n, 1, size);
+    const torch::Tensor per_pixel = F::binary_cross_entropy_with_logits(
+        logits, t, F::BinaryCrossEntropyWithLogitsFuncOptions().reduction(torch::kNone));
+    return (per_pixel * w).sum() / w.sum().clamp_min(1.0);
+  }
+};
+
+DaeNetwork::DaeNetwork(const DaeArchitecture& architecture) : impl_(std::make_unique<Impl>()) {
+  impl_->module = std::make_shared<DaeModule>(architecture);
+  impl_->module->to_channels_last();
+  impl_->module->eval();
+}
+
+DaeNetwork::~DaeNetwork() = default;
+
+void DaeNetwork::predict(const float* input, int size, float* probability) const {
+  torch::NoGradGuard no_grad;
+  impl_->module->eval();
+  const torch::Tensor p =
+      torch::sigmoid(impl_->module->forward(images(input, 1, 2, size))).contiguous();
+  std::copy(p.data_ptr<float>(), p.data_ptr<float>() + static_cast<std::size_t>(size) * size,
+            probability);
+}
+
+void DaeNetwork::start_training(double learning_rate) {
+  // Keras' L2 adds l2 * sum(w^2) to the loss, so its gradient is 2 * l2 * w: Adam's weight decay.
+  std::vector<torch::Tensor> kernels, biases;
+  for (const auto& item : impl_->module->named_parameters()) {
+    (item.value().dim() == 4 ? kernels : biases).push_back(item.value());
+  }
+  std::vector<torch::optim::OptimizerParamGroup> groups;
+  groups.emplace_back(
+      kernels,
+      std::make_unique<torch::optim::AdamOptions>(
+          torch::optim::AdamOptions(learning_rate).weight_decay(2.0 * impl_->module->arch.l2)));
+  groups.emplace_back(biases, std::make_unique<torch::optim::AdamOptions>(learning_rate));
+  impl_->adam = std::make_unique<torch::optim::Adam>(std::move(groups),
+                                                     torch::optim::AdamOptions(learning_rate));
+}
+
+double DaeNetwork::train_batch(const float* input, const float* target, const float* weight, int n,
+                               int size) {
+  if (!impl_->adam) throw std::logic_error("DaeNetwork: start_training() first");
+  impl_->module->train();
+  impl_->adam->zero_grad();
+  torch::Tensor loss = impl_->masked_bce(input, target, weight, n, size);
+  loss.backward();
+  impl_->adam->step();
+  impl_->module->eval();
+  return loss.item<double>();
+}
+
+double DaeNetwork::loss(const float* input, const float* target, const float* weight, int n,
+                        int size) const {
+  torch::NoGradGuard no_grad;
+  impl_->module->eval();
+  return impl_->masked_bce(input, target, weight, n, size).item<double>();
+}
+
+std::string DaeNetwork::save() const {
+  torch::serialize::OutputArchive archive;
+  impl_->module->save(archive);
+  std::ostringstream out;
+  archive.save_to(out);
+  return out.str();
+}
+
+void DaeNetwork::load(const std::string& bytes) {
+  // Module::load replaces tensors whatever their shape: compare them with the architecture's.
+  std::vector<std::vector<int64_t>> shapes;
+  for (const auto& p : impl_->module->parameters()) shapes.push_back(p.sizes().vec());
+  try {
+    torch::serialize::InputArchive archive;
+    std::istringstream in(bytes);
+    archive.load_from(in);
+    impl_->module->load(archive);
+  } catch (const c10::Error& e) {
+    throw std::runtime_error(e.what_without_backtrace());
+  }
+  const auto params = impl_->module->parameters();
+  for (std::size_t i = 0; i < params.size(); ++i) {
+    if (params[i].sizes().vec() != shapes[i]) {
+      throw std::runtime_error("parameter " + std::to_string(i) + " has shape " +
+                               c10::str(params[i].sizes()) + ", the architecture needs " +
+                               c10::str(c10::IntArrayRef(shapes[i])));
+    }
+  }
+  impl_->module->to_channels_last();
+  impl_->module->eval();
+}
+
+}  // namespace sb::est

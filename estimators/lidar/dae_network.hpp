@@ -1,0 +1,40 @@
+// The DAE's LibTorch network behind plain types (internal to estimators/lidar; LibTorch stays in
+// dae_network.cpp). Images are float arrays, channel-major per image: for n images of size s,
+// input holds n * 2 * s * s values (height plane, then occupancy plane), targets and weights
+// n * s * s.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "estimators/lidar/dae.hpp"
+
+namespace sb::est {
+
+class DaeNetwork {
+ public:
+  // Random weights from torch's default generator (seed it first: learn::seed_torch).
+  explicit DaeNetwork(const DaeArchitecture& architecture);
+  ~DaeNetwork();
+  DaeNetwork(const DaeNetwork&) = delete;
+  DaeNetwork& operator=(const DaeNetwork&) = delete;
+
+  // Sigmoid probabilities of one image (evaluation mode, no gradients).
+  void predict(const float* input, int size, float* probability) const;
+
+  // Creates the Adam optimiser (L2 as weight decay on convolution kernels only).
+  void start_training(double learning_rate);
+  // One Adam step on n images; returns the masked mean binary cross-entropy (before the step).
+  double train_batch(const float* input, const float* target, const float* weight, int n, int size);
+  // Masked mean binary cross-entropy, evaluation mode.
+  double loss(const float* input, const float* target, const float* weight, int n, int size) const;
+
+  std::string save() const;             // weights as bytes
+  void load(const std::string& bytes);  // throws std::runtime_error when they do not fit
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace sb::est

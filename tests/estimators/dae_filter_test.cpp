@@ -1,0 +1,139 @@
+// DaeFilter on its own: wrong weights files, bad clouds, modes.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <string>
+
+#include "core/error.hpp"
+#include "estimators/lidar/dae.hpp"
+#include "tests/estimators/dae_synthetic.hpp"
+#include "tests/support/test_paths.hpp"
+
+namespace sb::est {
+namespace {
+
+using test::tiny_options;
+
+DaeFilter tiny_filter() {
+  return DaeFilter::untrained(tiny_options().architecture, tiny_options().projection, 3);
+}
+
+template <typename F>
+std::string input_error_of(F&& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "(no InputError)";
+}
+
+TEST(EstimatorsDaeFilter, WeightsForAnotherProjectionSizeAreAnInputErrorNamingTheFile) {
+  const std::string path = (sb::test::scratch_dir("dae_filter_proj") / "tiny.pt").string();
+  tiny_filter().save(path);
+  ProjectionParams full;  // 600 x 600
+  const std::string message = input_error_of([&] { DaeFilter::load(path, full); });
+  EXPECT_NE(message.find(path), std::string::npos) << message;
+  EXPECT_NE(message.find("64x64"), std::string::npos) << message;
+  EXPECT_NE(message.find("600x600"), std::string::npos) << message;
+  // The loaded filter also refuses a projection of another size.
+  const DaeFilter f = DaeFilter::load(path);
+  const TopDownProjection other = project_top_down(test::synthetic_scan(1), full);
+  const std::string mask_message = input_error_of([&] { f.mask(other); });
+  EXPECT_NE(mask_message.find(path), std::string::npos) << mask_message;
+}
+
+TEST(EstimatorsDaeFilter, CorruptOrForeignFilesAreInputErrorsNamingTheFile) {
+  const auto dir = sb::test::scratch_dir("dae_filter_bad");
+  const std::string good = (dir / "good.pt").string();
+  tiny_filter().save(good);
+  std::string bytes;
+  {
+    std::ifstream in(good, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  const std::string truncated = (dir / "truncated.pt").string();
+  std::ofstream(truncated, std::ios::binary) << bytes.substr(0, bytes.size() - 100);
+  const std::string foreign = (dir / "foreign.pt").string();
+  std::ofstream(foreign, std::ios::binary) << "PK\x03\x04 not ours";
+  const std::string wrong_width = (dir / "wrong_width.pt").string();
+  {
+    std::string w = bytes;
+    const std::size_t at = w.find("arch.width=4");
+    ASSERT_NE(at, std::string::npos);
+    w.replace(at, 12, "arch.width=5");
+    std::ofstream(wrong_width, std::ios::binary) << w;
+  }
+  for (const std::string& path : {truncated, foreign, wrong_width, (dir / "missing.pt").string()}) {
+    const std::string message = input_error_of([&] { DaeFilter::load(path); });
+    EXPECT_NE(message.find(path), std::string::npos) << message;
+  }
+}
+
+TEST(EstimatorsDaeFilter, EmptyCloudGivesEmptyOutput) {
+  const DaeFilter f = tiny_filter();
+  EXPECT_TRUE(f.filter(PointCloud{}).empty());
+  EXPECT_TRUE(f.filter(PointCloud{}, DaeMode::points).empty());
+  PointCloud far;  // every point outside the projection
+  far.push_back(Eigen::Vector3f(100, 0, 0));
+  EXPECT_TRUE(f.filter(far).empty());
+}
+
+TEST(EstimatorsDaeFilter, NonFinitePointsAreDropped) {
+  DaeFilter f = tiny_filter();
+  f.set_threshold(1e-6);  // keep every occupied pixel: the output is the projection itself
+  const PointCloud clean = test::synthetic_scan(2);
+  PointCloud dirty = clean;
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const float inf = std::numeric_limits<float>::infinity();
+  dirty.push_back(Eigen::Vector3f(nan, 1, 0));
+  dirty.push_back(Eigen::Vector3f(1, inf, 0));
+  dirty.push_back(Eigen::Vector3f(1, 1, nan));
+  const PointCloud a = f.filter(clean), b = f.filter(dirty);
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a.xyz[i], b.xyz[i]);
+  const PointCloud p = f.filter(dirty, DaeMode::points);
+  for (const auto& q : p.xyz) EXPECT_TRUE(q.allFinite());
+  EXPECT_EQ(p.size(), clean.size());  // every in-range finite point kept at this threshold
+}
+
+TEST(EstimatorsDaeFilter, ProjectionModeShrinksAndPointsModeKeepsRawPoints) {
+  const DaeFilter f = tiny_filter();
+  const PointCloud scan = test::synthetic_scan(4);
+  const TopDownProjection proj = project_top_down(scan, f.projection());
+  const std::vector<std::uint8_t> keep = f.mask(proj);
+  std::size_t kept_pixels = 0, kept_points = 0;
+  for (std::size_t i = 0; i < keep.size(); ++i) {
+    EXPECT_TRUE(keep[i] == 0 || proj.count[i] > 0);  // the mask is only ever set on occupied pixels
+    kept_pixels += keep[i];
+    kept_points += keep[i] ? proj.count[i] : 0;
+  }
+  EXPECT_EQ(f.filter(scan).size(), kept_pixels);
+  EXPECT_EQ(f.filter(scan, DaeMode::points).size(), kept_points);
+  EXPECT_GT(f.last_inference_s(), 0.0);
+}
+
+TEST(EstimatorsDaeFilter, LightArchitectureRunsOnItsProjection) {
+  DaeTrainOptions o = tiny_options();
+  const DaeFilter f = DaeFilter::untrained(DaeArchitecture{4, 2, 0.1, 0.01}, o.projection, 1);
+  const TopDownProjection proj = project_top_down(test::synthetic_scan(5), o.projection);
+  EXPECT_EQ(f.probability(proj).size(), proj.height.size());
+  // 60 is not a multiple of 8 (4 x stride 2): a clear error, not a crash.
+  ProjectionParams odd = o.projection;
+  odd.range_m = 7.5;
+  EXPECT_THROW(DaeFilter::untrained(DaeArchitecture{4, 2, 0.1, 0.01}, odd, 1), InputError);
+}
+
+TEST(EstimatorsDaeFilter, ShippedDefaultModelLoadsForTheDefaultProjection) {
+  const std::string path = (sb::test::source_dir() / "models/weights/dae_small.pt").string();
+  const DaeFilter f = DaeFilter::load(path, ProjectionParams{});
+  EXPECT_EQ(f.architecture().width, 8);
+  EXPECT_EQ(f.architecture().stem_stride, 2);
+  EXPECT_EQ(f.projection().size(), 600);
+  EXPECT_EQ(f.data_manifest_hash().size(), 16u);
+}
+
+}  // namespace
+}  // namespace sb::est

@@ -1,0 +1,61 @@
+#include "tools/cli/train.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+
+#include "core/error.hpp"
+#include "estimators/lidar/dae.hpp"
+#include "tools/cli/progress.hpp"
+
+namespace sb::tools {
+
+int train_dae_command(const TrainDaeArgs& a) {
+  if (a.data.empty()) throw UsageError("train dae needs --data: folders written by generate");
+  if (std::filesystem::exists(a.out) && !a.force) {
+    throw UsageError("--out " + a.out + " exists; pass --force to replace it");
+  }
+  est::DaeTrainOptions o;
+  o.data_dirs = a.data;
+  o.architecture = a.width == 32 ? est::DaeArchitecture::seed() : est::DaeArchitecture::light();
+  o.architecture.width = a.width;
+  o.epochs = a.epochs;
+  o.patience = a.patience;
+  o.learning_rate = a.learning_rate;
+  o.seed = a.seed;
+  o.threads = a.threads;
+  o.max_scans = a.max_scans;
+
+  std::unique_ptr<Progress> bar;
+  int bar_epoch = 0;
+  const auto progress = [&](const learn::FitProgress& p) {
+    if (p.epoch != bar_epoch) {
+      if (bar) bar->finish();
+      bar = std::make_unique<Progress>(
+          "epoch " + std::to_string(p.epoch) + "/" + std::to_string(p.epochs),
+          static_cast<std::size_t>(p.batches));
+      bar_epoch = p.epoch;
+    }
+    bar->update(static_cast<std::size_t>(p.batch));
+    if (p.epoch_done) {
+      bar->finish();
+      std::cerr << "epoch " << p.epoch << ": train loss " << p.train_loss << ", validation loss "
+                << p.validation_loss << (p.improved ? " (best)" : "") << "\n";
+    }
+  };
+  const est::DaeTrainResult r = est::train_dae(o, a.out, progress);
+  std::cout << "trained on " << r.train_scans << " scans (" << r.validation_scans
+            << " held out); best epoch " << r.fit.best_epoch << ", validation loss "
+            << r.fit.best_validation_loss << (r.fit.stopped_early ? ", stopped early" : "")
+            << "\nmask on the validation scans: precision " << r.validation_quality.precision()
+            << ", recall " << r.validation_quality.recall() << ", noise removed "
+            << r.validation_quality.noise_removed() << "; inference " << r.inference_s * 1e3
+            << " ms a scan\nweights: " << r.out_path << " (data manifest " << r.data_manifest_hash
+            << ")\n";
+  return 0;
+}
+
+}  // namespace sb::tools

@@ -1,0 +1,26 @@
+// `statebench train dae --data DIR... --out FILE`: trains the denoising autoencoder on simulated
+// datasets written by `statebench generate`, with a progress bar, the validation loss of every
+// epoch, early stopping and a seed.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace sb::tools {
+
+struct TrainDaeArgs {
+  std::vector<std::string> data;
+  std::string out;
+  int width = 8;  // channels of the first stage (the seed's network: 32)
+  int epochs = 15;
+  int patience = 3;
+  double learning_rate = 3e-3;
+  std::uint64_t seed = 1;
+  int threads = 2;
+  int max_scans = 0;
+  bool force = false;
+};
+
+int train_dae_command(const TrainDaeArgs& args);
+
+}  // namespace sb::tools

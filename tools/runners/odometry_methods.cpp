@@ -1,0 +1,121 @@
+#include "tools/runners/odometry_methods.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <optional>
+
+#include "core/error.hpp"
+#include "estimators/lidar/dae.hpp"
+#include "estimators/lidar/filters.hpp"
+#include "estimators/lidar/pcl_registration.hpp"
+#include "estimators/lidar/registration/registration.hpp"
+
+namespace sb::tools {
+
+namespace {
+
+bool is_pcl(const std::string& reg) { return reg.rfind("pcl-", 0) == 0; }
+
+}  // namespace
+
+struct OdometryMethod::Impl {
+  est::SorOptions sor;
+  est::VoxelOptions voxel;
+  std::optional<est::DaeFilter> dae;
+  est::RegistrationOptions ours;
+  est::PclRegistrationOptions pcl;
+};
+
+std::vector<std::string> preprocessing_names() { return {"sor", "voxel", "dae", "dae-points"}; }
+
+std::vector<std::string> registration_names() {
+  std::vector<std::string> names = est::registration_methods();
+  for (const auto& n : est::pcl_registration_methods()) names.push_back(n);
+  return names;
+}
+
+OdometryMethod::OdometryMethod(const std::string& name, const scenario::Value& config,
+                               const scenario::Value& where)
+    : name_(name), impl_(std::make_unique<Impl>()) {
+  const auto plus = name.find('+');
+  pre_ = plus == std::string::npos ? "none" : name.substr(0, plus);
+  reg_ = plus == std::string::npos ? name : name.substr(plus + 1);
+  const auto fail = [&](const std::string& msg) {
+    return InputError::at_line(where.origin().file, where.origin().line, where.origin().column,
+                               msg);
+  };
+  const auto regs = registration_names();
+  if (std::find(regs.begin(), regs.end(), reg_) == regs.end()) {
+    throw fail("unknown registration method '" + reg_ + "'");
+  }
+  const scenario::Value& r = config.at("registration");
+  if (is_pcl(reg_)) {
+    impl_->pcl.max_correspondence_m = r.at("max_correspondence_m").as_double();
+    impl_->pcl.max_iterations = static_cast<int>(r.at("max_iterations").as_int());
+    impl_->pcl.threads = static_cast<int>(r.at("threads").as_int());
+  } else {
+    impl_->ours = est::registration_preset(reg_);
+    impl_->ours.max_correspondence_distance_m = r.at("max_correspondence_m").as_double();
+    impl_->ours.max_iterations = static_cast<int>(r.at("max_iterations").as_int());
+    impl_->ours.threads = static_cast<int>(r.at("threads").as_int());
+  }
+  impl_->sor.mean_k = static_cast<int>(config.at("sor").at("mean_k").as_int());
+  impl_->sor.std_multiplier = config.at("sor").at("std_multiplier").as_double();
+  impl_->voxel.leaf_m = config.at("voxel").at("leaf_m").as_double();
+  if (pre_ == "dae" || pre_ == "dae-points") {
+    const std::string weights = config.at("dae").at("weights").as_string();
+    if (weights.empty()) throw fail("method '" + name + "' needs odometry.dae.weights");
+    impl_->dae = est::DaeFilter::load(weights);
+    impl_->dae->set_threshold(config.at("dae").at("threshold").as_double());
+  } else if (pre_ != "none" && pre_ != "sor" && pre_ != "voxel") {
+    throw fail("unknown pre-processing '" + pre_ + "'");
+  }
+}
+
+OdometryMethod::~OdometryMethod() = default;
+OdometryMethod::OdometryMethod(OdometryMethod&&) noexcept = default;
+
+PointCloud OdometryMethod::preprocess(const PointCloud& cloud, double* seconds) const {
+  const auto start = std::chrono::steady_clock::now();
+  PointCloud out;
+  if (pre_ == "sor") {
+    out = est::statistical_outlier_removal(cloud, impl_->sor).cloud;
+  } else if (pre_ == "voxel") {
+    out = est::voxel_grid(cloud, impl_->voxel).cloud;
+  } else if (pre_ == "dae") {
+    out = impl_->dae->filter(cloud, est::DaeMode::projection);
+  } else if (pre_ == "dae-points") {
+    out = impl_->dae->filter(cloud, est::DaeMode::points);
+  } else {
+    out = cloud;
+  }
+  if (seconds) {
+    *seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  }
+  return out;
+}
+
+MethodResult OdometryMethod::align(const PointCloud& source, const PointCloud& target,
+                                   const geom::Pose& guess) const {
+  MethodResult m;
+  try {
+    if (is_pcl(reg_)) {
+      const auto r = est::register_with_pcl(reg_, source, target, impl_->pcl, guess);
+      m.transform = r.transform;
+      m.registration_s = r.time_s;
+      m.iterations = r.iterations;
+      m.converged = r.converged;
+    } else {
+      const auto r = est::register_clouds(source, target, impl_->ours, guess);
+      m.transform = r.transform;
+      m.registration_s = r.time_s;
+      m.iterations = r.iterations;
+      m.converged = r.converged;
+    }
+  } catch (const std::invalid_argument& e) {
+    throw InputError(name_ + ": " + e.what());
+  }
+  return m;
+}
+
+}  // namespace sb::tools

@@ -1,0 +1,124 @@
+#include "tools/runners/odometry_source.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+
+#include "core/error.hpp"
+#include "core/io/kitti.hpp"
+#include "core/io/nclt.hpp"
+#include "tools/runners/lidar_setup.hpp"
+
+namespace sb::tools {
+
+namespace {
+
+InputError error_at(const scenario::Value& v, const std::string& msg) {
+  return InputError::at_line(v.origin().file, v.origin().line, v.origin().column, msg);
+}
+
+std::vector<std::filesystem::path> bin_files(const scenario::Value& dir_value) {
+  const std::filesystem::path dir = dir_value.as_string();
+  if (dir.empty() || !std::filesystem::is_directory(dir)) {
+    throw error_at(dir_value, "'" + dir.string() + "' is not a folder of .bin scans");
+  }
+  std::vector<std::filesystem::path> files;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    if (e.path().extension() == ".bin") files.push_back(e.path());
+  }
+  std::sort(files.begin(), files.end());
+  if (files.empty()) throw error_at(dir_value, "'" + dir.string() + "' holds no .bin scans");
+  return files;
+}
+
+LidarSequence load_kitti(const scenario::Value& k, std::size_t first, std::size_t count) {
+  LidarSequence seq;
+  seq.name = "kitti";
+  const auto files = bin_files(k.at("velodyne_dir"));
+  if (k.at("poses").as_string().empty()) {
+    throw error_at(k, "a KITTI source needs 'poses' (the ground truth)");
+  }
+  if (k.at("calib").as_string().empty()) {
+    throw error_at(k, "a KITTI source needs 'calib' (its Tr turns camera poses into LIDAR poses)");
+  }
+  const Trajectory cam =
+      io::read_kitti_trajectory(k.at("poses").as_string(), k.at("times").as_string());
+  if (cam.size() < files.size()) {
+    throw error_at(k.at("poses"), "holds " + std::to_string(cam.size()) + " poses for " +
+                                      std::to_string(files.size()) + " scans");
+  }
+  const Trajectory lidar =
+      cam.conjugated(io::read_kitti_calib(k.at("calib").as_string()).velo_to_cam());
+  const std::size_t end = count == 0 ? files.size() : std::min(files.size(), first + count);
+  for (std::size_t i = first; i < end; ++i) {
+    seq.scans.push_back(io::read_kitti_scan(files[i]));
+    seq.ground_truth.push_back(lidar.stamps_s[i], lidar.poses[i]);
+  }
+  return seq;
+}
+
+LidarSequence load_nclt(const scenario::Value& n, std::size_t first, std::size_t count) {
+  LidarSequence seq;
+  seq.name = "nclt";
+  const auto files = bin_files(n.at("velodyne_sync_dir"));
+  if (n.at("ground_truth").as_string().empty()) {
+    throw error_at(n, "an NCLT source needs 'ground_truth' (the ground-truth CSV)");
+  }
+  const Trajectory gt = io::read_nclt_ground_truth(n.at("ground_truth").as_string());
+  const std::size_t end = count == 0 ? files.size() : std::min(files.size(), first + count);
+  for (std::size_t i = first; i < end; ++i) {
+    const double t = 1e-6 * std::stod(files[i].stem().string());
+    if (t < gt.stamps_s.front() || t > gt.stamps_s.back()) continue;  // outside the ground truth
+    seq.scans.push_back(io::read_nclt_sync_scan(files[i]));
+    seq.ground_truth.push_back(t, gt.at(t));
+  }
+  return seq;
+}
+
+LidarSequence load_sim(const scenario::Value& resolved, const RandomStream& root) {
+  LidarSequence seq;
+  seq.name = "sim";
+  auto setup = make_lidar_setup(resolved, root);
+  for (std::size_t k = 0; k < setup->sweeps; ++k) {
+    Scan scan = simulate_sweep(*setup, k, root);
+    seq.ground_truth.push_back(scan.stamp_s, setup->lidar_pose(scan.stamp_s));
+    seq.scans.push_back(std::move(scan.cloud));
+  }
+  return seq;
+}
+
+}  // namespace
+
+void add_odometry_source_schema(scenario::Section& s) {
+  s.add_choice("kind", {"kitti", "nclt", "sim"}, "kitti",
+               "kitti: a KITTI sequence folder; nclt: an NCLT session; sim: the scenario's world, "
+               "platform and lidar sections");
+  s.add_int("first", 0, "first scan used").range(0, 1e9);
+  s.add_int("count", 0, "scans used; 0 = all").range(0, 1e9);
+  scenario::Section& k = s.add_section("kitti", "a KITTI odometry sequence");
+  k.add_path("velodyne_dir", "", "folder of velodyne .bin scans");
+  k.add_path("poses", "", "camera-0 poses (poses/XX.txt; 13 columns with an index also read)");
+  k.add_path("times", "", "times.txt; empty: 0.1 s a frame");
+  k.add_path("calib", "", "calib.txt with Tr");
+  scenario::Section& n = s.add_section("nclt", "an NCLT session");
+  n.add_path("velodyne_sync_dir", "", "folder of velodyne_sync/<utime>.bin scans");
+  n.add_path("ground_truth", "", "ground-truth CSV (utime, x, y, z, roll, pitch, heading)");
+}
+
+LidarSequence load_lidar_sequence(const scenario::Value& resolved, const RandomStream& root) {
+  const scenario::Value& s = resolved.find_path("odometry")->at("source");
+  const std::string kind = s.at("kind").as_string();
+  const auto first = static_cast<std::size_t>(s.at("first").as_int());
+  const auto count = static_cast<std::size_t>(s.at("count").as_int());
+  LidarSequence seq = kind == "kitti"  ? load_kitti(s.at("kitti"), first, count)
+                      : kind == "nclt" ? load_nclt(s.at("nclt"), first, count)
+                                       : load_sim(resolved, root);
+  if (seq.scans.size() < 2) {
+    throw error_at(s, "the source gives " + std::to_string(seq.scans.size()) +
+                          " scan(s); odometry needs at least 2");
+  }
+  spdlog::info("{} sequence: {} scans", seq.name, seq.scans.size());
+  return seq;
+}
+
+}  // namespace sb::tools
