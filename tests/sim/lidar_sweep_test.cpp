@@ -10,6 +10,7 @@
 #include "core/types/point_label.hpp"
 #include "sim/lidar/return_model.hpp"
 #include "sim/lidar/sweep.hpp"
+#include "sim/world/shapes.hpp"
 #include "tests/support/test_paths.hpp"
 
 namespace sb::sim {
@@ -38,40 +39,7 @@ Mesh square(float half) {
   return m;
 }
 
-// Icosphere of radius r, `levels` subdivisions: edge about 1.1 r / 2^levels, facet sag about
-// edge^2 / (8 r) (level 6, r = 2 m: 0.07 mm).
-Mesh icosphere(float r, int levels) {
-  const float t = (1.0f + std::sqrt(5.0f)) / 2.0f;
-  Mesh m;
-  m.vertices = {{-1, t, 0},  {1, t, 0},  {-1, -t, 0}, {1, -t, 0}, {0, -1, t},  {0, 1, t},
-                {0, -1, -t}, {0, 1, -t}, {t, 0, -1},  {t, 0, 1},  {-t, 0, -1}, {-t, 0, 1}};
-  m.triangles = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
-                 {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
-                 {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
-                 {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
-  for (auto& v : m.vertices) v.normalize();
-  for (int level = 0; level < levels; ++level) {
-    std::map<std::pair<int, int>, int> mid;
-    const auto midpoint = [&](int a, int b) {
-      const auto key = std::minmax(a, b);
-      const auto it = mid.find(key);
-      if (it != mid.end()) return it->second;
-      m.vertices.push_back((m.vertices[a] + m.vertices[b]).normalized());
-      const int id = static_cast<int>(m.vertices.size()) - 1;
-      mid[key] = id;
-      return id;
-    };
-    std::vector<Eigen::Vector3i> next;
-    for (const auto& tri : m.triangles) {
-      const int a = midpoint(tri[0], tri[1]), b = midpoint(tri[1], tri[2]),
-                c = midpoint(tri[2], tri[0]);
-      next.insert(next.end(), {{tri[0], a, c}, {tri[1], b, a}, {tri[2], c, b}, {a, b, c}});
-    }
-    m.triangles = next;
-  }
-  for (auto& v : m.vertices) v *= r;
-  return m;
-}
+// Spheres come from sim/world/shapes (icosphere: level 6, r = 2 m has a facet sag of 0.07 mm).
 
 // Vertical cylinder (axis z) of radius r from z0 to z1, n segments (sag r (1 - cos(pi / n))).
 Mesh cylinder(float r, float z0, float z1, int n) {

@@ -105,7 +105,7 @@ struct Problem {
   const KdTree* target = nullptr;
   std::vector<PointGeometry> target_geometry;  // filled on demand for matched target points
   std::vector<std::uint8_t> has_geometry;
-  std::vector<std::uint32_t> todo;
+  std::vector<std::uint32_t> pending;
   std::vector<Eigen::Vector3d> moved;  // T_k s_i
   std::vector<std::uint32_t> match;    // target index or kNoMatch
   std::vector<double> abs_error;       // e_i, or -1 without a match
@@ -116,16 +116,16 @@ struct Problem {
 // Normals and covariances of the matched target points not computed yet. Which points is
 // decided serially in source order and each is a function of its index alone: deterministic.
 void ensure_target_geometry(Problem& pb, const PointGeometryOptions& options) {
-  pb.todo.clear();
+  pb.pending.clear();
   for (std::uint32_t j : pb.match) {
     if (j == kNoMatch || pb.has_geometry[j]) continue;
     pb.has_geometry[j] = 1;
-    pb.todo.push_back(j);
+    pb.pending.push_back(j);
   }
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, pb.todo.size(), 64),
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, pb.pending.size(), 64),
                     [&](const tbb::blocked_range<std::size_t>& r) {
                       for (std::size_t t = r.begin(); t != r.end(); ++t) {
-                        const std::uint32_t j = pb.todo[t];
+                        const std::uint32_t j = pb.pending[t];
                         pb.target_geometry[j] =
                             estimate_point_geometry(*pb.target, pb.target->points()[j], options);
                       }
@@ -245,7 +245,7 @@ RegistrationResult register_clouds(const PointCloud& source, const PointCloud& t
     pb.abs_error.resize(n);
     pb.inlier_error.reserve(n);
     pb.partial.resize((n + kChunk - 1) / kChunk);
-    pb.todo.reserve(n);
+    pb.pending.reserve(n);
     result.source_points = n;
     if (options.factor != RegistrationFactor::kPointToPoint) {
       pb.target_geometry.resize(target_tree.size());
