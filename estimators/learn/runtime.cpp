@@ -2,6 +2,7 @@
 
 #include <ATen/Context.h>
 #include <ATen/Parallel.h>
+#include <malloc.h>
 
 #include <mutex>
 #include <stdexcept>
@@ -14,7 +15,16 @@ std::mutex g_interop_mutex;
 int g_interop_threads = 0;  // 0 until the first set_threads call
 }  // namespace
 
+void keep_tensor_memory() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    mallopt(M_MMAP_THRESHOLD, 64 << 20);
+    mallopt(M_TRIM_THRESHOLD, 256 << 20);
+  });
+}
+
 bool set_threads(int intra_op_threads, int inter_op_threads) {
+  keep_tensor_memory();
   if (intra_op_threads < 1 || inter_op_threads < 1) {
     throw std::invalid_argument("torch threads: intra-op " + std::to_string(intra_op_threads) +
                                 " and inter-op " + std::to_string(inter_op_threads) +

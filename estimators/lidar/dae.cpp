@@ -119,6 +119,7 @@ DaeFilter::~DaeFilter() = default;
 DaeFilter DaeFilter::untrained(const DaeArchitecture& architecture,
                                const ProjectionParams& projection, std::uint64_t seed) {
   check_architecture(architecture, projection, "untrained DAE");
+  learn::keep_tensor_memory();
   learn::seed_torch(seed);
   DaeFilter f;
   f.architecture_ = architecture;
@@ -128,6 +129,7 @@ DaeFilter DaeFilter::untrained(const DaeArchitecture& architecture,
 }
 
 DaeFilter DaeFilter::load(const std::string& path) {
+  learn::keep_tensor_memory();
   const learn::Checkpoint ck = learn::read_checkpoint(path);
   if (ck.get("format") != kDaeFormat) {
     throw InputError::in_file(path, "format '" + ck.get("format") + "' is not '" + kDaeFormat +

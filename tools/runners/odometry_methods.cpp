@@ -5,6 +5,7 @@
 #include <optional>
 
 #include "core/error.hpp"
+#include "estimators/learn/runtime.hpp"
 #include "estimators/lidar/dae.hpp"
 #include "estimators/lidar/filters.hpp"
 #include "estimators/lidar/pcl_registration.hpp"
@@ -65,6 +66,7 @@ OdometryMethod::OdometryMethod(const std::string& name, const scenario::Value& c
   if (pre_ == "dae" || pre_ == "dae-points") {
     const std::string weights = config.at("dae").at("weights").as_string();
     if (weights.empty()) throw fail("method '" + name + "' needs odometry.dae.weights");
+    learn::set_threads(static_cast<int>(r.at("threads").as_int()));
     impl_->dae = est::DaeFilter::load(weights);
     impl_->dae->set_threshold(config.at("dae").at("threshold").as_double());
   } else if (pre_ != "none" && pre_ != "sor" && pre_ != "voxel") {
