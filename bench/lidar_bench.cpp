@@ -16,6 +16,7 @@
 #include <cmath>
 #include <vector>
 
+#include "core/runtime/allocator.hpp"
 #include "sim/lidar/sweep.hpp"
 #include "sim/world/procedural.hpp"
 
@@ -37,6 +38,7 @@ Pose at(double x, double y, double z, double yaw = 0.0) {
 // The default procedural campus (sim/world/procedural): > 400k triangles, walking pedestrians.
 World& scene() {
   static World world = [] {
+    sb::keep_large_allocations();  // as the statebench CLI does
     World w(sb::sim::WorldOptions{kThreads});
     sb::sim::build_world(sb::sim::WorldParams{}, w);
     w.prepare(0.0, 10.0);

@@ -2,11 +2,12 @@
 
 #include <ATen/Context.h>
 #include <ATen/Parallel.h>
-#include <malloc.h>
 
 #include <mutex>
 #include <stdexcept>
 #include <string>
+
+#include "core/runtime/allocator.hpp"
 
 namespace sb::learn {
 
@@ -15,13 +16,7 @@ std::mutex g_interop_mutex;
 int g_interop_threads = 0;  // 0 until the first set_threads call
 }  // namespace
 
-void keep_tensor_memory() {
-  static std::once_flag once;
-  std::call_once(once, [] {
-    mallopt(M_MMAP_THRESHOLD, 64 << 20);
-    mallopt(M_TRIM_THRESHOLD, 256 << 20);
-  });
-}
+void keep_tensor_memory() { keep_large_allocations(); }
 
 bool set_threads(int intra_op_threads, int inter_op_threads) {
   keep_tensor_memory();

@@ -21,10 +21,9 @@ int intra_op_threads();
 // Seeds torch's default CPU generator (weight initialisation, dropout).
 void seed_torch(std::uint64_t seed);
 
-// Keeps freed tensor buffers in the heap for reuse: glibc maps every allocation above its mmap
-// threshold afresh and zero-fills its pages, which made a 600 x 600 forward pass of the light DAE
-// take 70 ms instead of 15 ms. Raises the threshold to 64 MiB (and the trim threshold to 256 MiB),
-// once per process; called by set_threads and by every DaeFilter.
+// Keeps freed tensor buffers in the heap for reuse (sb::keep_large_allocations): without it a
+// 600 x 600 forward pass of the light DAE took 70 ms instead of 14 ms. Called by set_threads and
+// by every DaeFilter.
 void keep_tensor_memory();
 
 }  // namespace sb::learn

@@ -10,6 +10,7 @@
 
 #include "core/error.hpp"
 #include "core/io/atomic_file.hpp"
+#include "core/runtime/allocator.hpp"
 #include "core/scenario/schema.hpp"
 #include "tools/cli/convert.hpp"
 #include "tools/cli/train.hpp"
@@ -72,6 +73,7 @@ int eval_traj(const EvalTrajArgs& a) {
 }  // namespace
 
 int run_cli(int argc, char** argv) {
+  keep_large_allocations();  // sweeps and forward passes reuse their buffers (allocator.hpp)
   // Logs go to stderr; results to stdout and files.
   auto logger = spdlog::stderr_color_mt("statebench");
   logger->set_pattern("[%l] %v");
