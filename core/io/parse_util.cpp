@@ -272,4 +272,23 @@ void require_consistent(const PointCloud& cloud, const std::string& file) {
                 std::to_string(cloud.label.size()) + " labels (expected one of each per point)");
 }
 
+void decode_records(const std::string& file, const std::string& bytes, std::size_t data_offset,
+                    std::size_t stride, std::size_t count, const std::vector<RecordField>& fields,
+                    const char* record_word, const char* field_word, PointCloud& cloud) {
+  cloud.resize(count);
+  for (std::size_t i = 0; i < count; ++i) {
+    const std::size_t record = data_offset + i * stride;
+    for (const RecordField& f : fields) {
+      if (f.attribute == Attribute::none) continue;
+      const double v = load_scalar(f.scalar, bytes.data() + record + f.offset);
+      if (const char* expected = store_attribute(cloud, i, f.attribute, v)) {
+        throw InputError::at_byte(file, record + f.offset,
+                                  std::string(record_word) + " " + std::to_string(i) + " " +
+                                      field_word + " '" + *f.name + "': expected " + expected +
+                                      ", got " + to_text(v));
+      }
+    }
+  }
+}
+
 }  // namespace sb::io::detail

@@ -120,6 +120,21 @@ enum class Attribute { none, x, y, z, intensity, time, ring, label };
 // 0..65535, a label that is not an int32), for the caller to put in its error message.
 const char* store_attribute(PointCloud& cloud, std::size_t i, Attribute attribute, double value);
 
+// One attribute of a fixed-size little-endian binary record (PLY vertices, PCD points).
+struct RecordField {
+  const std::string* name = nullptr;  // as the header names it, for messages
+  Scalar scalar = Scalar::f32;
+  Attribute attribute = Attribute::none;
+  std::size_t offset = 0;  // within the record
+};
+
+// Decodes `count` records of `stride` bytes from bytes[data_offset] into cloud (resized to count).
+// The caller has checked that they fit. A value that does not fit its attribute is an InputError
+// naming its byte offset, e.g. "vertex 3 property 'ring': expected ...".
+void decode_records(const std::string& file, const std::string& bytes, std::size_t data_offset,
+                    std::size_t stride, std::size_t count, const std::vector<RecordField>& fields,
+                    const char* record_word, const char* field_word, PointCloud& cloud);
+
 // The same for a value written as text: float attributes are parsed straight to float (one
 // rounding), ring and label as integers. Returns nullptr on success or what was expected.
 const char* store_attribute_text(PointCloud& cloud, std::size_t i, Attribute attribute,

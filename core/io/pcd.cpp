@@ -283,20 +283,10 @@ void read_binary(const std::string& file, const std::string& bytes, const Header
                                   std::to_string(h.data_offset) + "; the file holds " +
                                   std::to_string(available / h.stride) + " points");
   }
-  const std::size_t n = static_cast<std::size_t>(h.points);
-  cloud.resize(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::size_t record = h.data_offset + i * h.stride;
-    for (const Field& f : h.fields) {
-      if (f.attribute == Attribute::none) continue;
-      const double v = detail::load_scalar(f.scalar, bytes.data() + record + f.offset);
-      if (const char* expected = detail::store_attribute(cloud, i, f.attribute, v)) {
-        throw InputError::at_byte(file, record + f.offset,
-                                  "point " + std::to_string(i) + " field '" + f.name +
-                                      "': expected " + expected + ", got " + detail::to_text(v));
-      }
-    }
-  }
+  std::vector<detail::RecordField> fields;
+  for (const auto& f : h.fields) fields.push_back({&f.name, f.scalar, f.attribute, f.offset});
+  detail::decode_records(file, bytes, h.data_offset, h.stride, static_cast<std::size_t>(h.points),
+                         fields, "point", "field", cloud);
 }
 
 void read_ascii(const std::string& file, const std::string& bytes, const Header& h,

@@ -211,20 +211,11 @@ void read_binary(const std::string& file, const std::string& bytes, const Header
             " bytes from byte " + std::to_string(h.data_offset) + "; the file holds " +
             std::to_string(available / h.stride) + " vertices");
   }
-  const std::size_t n = static_cast<std::size_t>(h.vertex_count);
-  cloud.resize(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::size_t record = h.data_offset + i * h.stride;
-    for (const Property& p : h.properties) {
-      if (p.attribute == Attribute::none) continue;
-      const double v = detail::load_scalar(p.type, bytes.data() + record + p.offset);
-      if (const char* expected = detail::store_attribute(cloud, i, p.attribute, v)) {
-        throw InputError::at_byte(file, record + p.offset,
-                                  "vertex " + std::to_string(i) + " property '" + p.name +
-                                      "': expected " + expected + ", got " + detail::to_text(v));
-      }
-    }
-  }
+  std::vector<detail::RecordField> fields;
+  for (const auto& p : h.properties) fields.push_back({&p.name, p.type, p.attribute, p.offset});
+  detail::decode_records(file, bytes, h.data_offset, h.stride,
+                         static_cast<std::size_t>(h.vertex_count), fields, "vertex", "property",
+                         cloud);
 }
 
 void read_ascii(const std::string& file, const std::string& bytes, const Header& h,
