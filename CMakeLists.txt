@@ -22,7 +22,7 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(spdlog REQUIRED)
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs ml)
 # PCL's VTK configuration needs the MPI C target (DESIGN.md section 3).
 find_package(MPI COMPONENTS C)
 find_package(PCL 1.13 REQUIRED COMPONENTS common kdtree search filters registration)
@@ -77,9 +77,11 @@ statebench_warnings(statebench_sim)
 statebench_sources(ESTIMATOR_SOURCES estimators)
 add_library(statebench_estimators STATIC ${ESTIMATOR_SOURCES})
 target_link_libraries(statebench_estimators PUBLIC statebench_core
-                      PRIVATE nanoflann::nanoflann TBB::tbb ${PCL_LIBRARIES} torch Ceres::ceres)
+                      PRIVATE nanoflann::nanoflann TBB::tbb ${PCL_LIBRARIES} torch Ceres::ceres
+                              opencv_core opencv_imgproc opencv_ml)
 # PCL and LibTorch headers stay inside the estimator sources that need them (compile time).
-target_include_directories(statebench_estimators SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_include_directories(statebench_estimators SYSTEM PRIVATE ${PCL_INCLUDE_DIRS}
+                           ${OpenCV_INCLUDE_DIRS})
 target_compile_definitions(statebench_estimators PRIVATE ${PCL_DEFINITIONS})
 statebench_warnings(statebench_estimators)
 

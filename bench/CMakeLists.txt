@@ -39,3 +39,18 @@ target_link_libraries(statebench_softarm_bench PRIVATE statebench_sim mujoco::mu
                       benchmark::benchmark_main)
 target_compile_definitions(statebench_softarm_bench PRIVATE STATEBENCH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 statebench_warnings(statebench_softarm_bench)
+
+# The forward-looking sonar renderer: frames per second for 256 beams x 1000 bins with multipath on
+# 2 threads (sim/sonar, issue 6 "Targets: Speed").
+add_executable(statebench_sonar_bench sonar_bench.cpp)
+target_link_libraries(statebench_sonar_bench PRIVATE statebench_sim TBB::tbb benchmark::benchmark_main)
+target_compile_definitions(statebench_sonar_bench PRIVATE STATEBENCH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+statebench_warnings(statebench_sonar_bench)
+
+# One ASFM solve with 5 frames and 6 landmarks, and the frame proposer (estimators/sonar).
+statebench_bench(statebench_asfm_bench asfm_bench.cpp)
+target_link_libraries(statebench_asfm_bench PRIVATE statebench_estimators)
+
+# The sonar frame scorers, milliseconds per frame on 2 threads (estimators/sonar).
+statebench_bench(statebench_sonar_scorer_bench sonar_scorer_bench.cpp)
+target_link_libraries(statebench_sonar_scorer_bench PRIVATE statebench_estimators)

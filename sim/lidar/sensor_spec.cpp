@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <string>
 
 #include "core/error.hpp"
@@ -179,8 +180,14 @@ std::vector<std::string> lidar_spec_names(const std::filesystem::path& models_di
   const auto dir = models_dir / "sensors";
   std::error_code ec;
   if (!std::filesystem::is_directory(dir, ec)) return names;
+  // The folder holds sonar specs too: a LIDAR spec is the one with a top-level `lasers:` block.
   for (const auto& entry : std::filesystem::directory_iterator(dir)) {
-    if (entry.path().extension() == ".yaml") names.push_back(entry.path().stem().string());
+    if (entry.path().extension() != ".yaml") continue;
+    std::ifstream in(entry.path());
+    std::string line;
+    bool lidar = false;
+    while (!lidar && std::getline(in, line)) lidar = line.rfind("lasers:", 0) == 0;
+    if (lidar) names.push_back(entry.path().stem().string());
   }
   std::sort(names.begin(), names.end());
   return names;

@@ -15,6 +15,7 @@
 #include "tools/cli/convert.hpp"
 #include "tools/cli/train.hpp"
 #include "tools/cli/train_arm.hpp"
+#include "tools/cli/train_sonar.hpp"
 #include "tools/eval/trajectory_eval.hpp"
 #include "tools/generate/generate_command.hpp"
 #include "tools/run/run_command.hpp"
@@ -230,6 +231,40 @@ int run_cli(int argc, char** argv) {
       ->capture_default_str();
   train_load->add_flag("--force", tl.force, "replace existing arm_load_<width>mm.pt files");
 
+  auto* train_sonar = train->add_subcommand(
+      "sonar-scorer", "a sonar frame scorer, from labelled image-folder sonar logs");
+  train_sonar->footer(
+      "Reads every image log DIR/train/* and DIR/validation/* (the layout `statebench generate` "
+      "writes for sonar scenarios) and the logs given with --train and --validation "
+      "(docs/sonar-logs.md); every frame needs its `informative` label. Writes the weights file "
+      "sonar.scorer.weights reads.");
+  TrainSonarScorerArgs ts;
+  train_sonar->add_option("--data", ts.data, "dataset folder(s) as generate writes them");
+  train_sonar->add_option("--train", ts.train, "labelled image logs to train on");
+  train_sonar->add_option("--validation", ts.validation, "labelled image logs to validate on");
+  train_sonar->add_option("--out", ts.out, "weights file to write")->required();
+  train_sonar->add_option("--kind", ts.kind, "scorer: atrous, cnn2, cnn3 or dct-svm")
+      ->check(CLI::IsMember({"atrous", "cnn2", "cnn3", "dct-svm"}))
+      ->capture_default_str();
+  train_sonar->add_option("--epochs", ts.epochs, "most epochs")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  train_sonar->add_option("--patience", ts.patience, "early stopping patience")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  train_sonar->add_option("--batch-size", ts.batch_size, "frames per Adam step")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  train_sonar->add_option("--learning-rate", ts.learning_rate, "Adam step size")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  train_sonar->add_option("--seed", ts.seed, "seed of weights, shuffling and mirroring")
+      ->capture_default_str();
+  train_sonar->add_option("--threads", ts.threads, "CPU threads")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  train_sonar->add_flag("--force", ts.force, "replace an existing --out file");
+
   auto* run =
       app.add_subcommand("run", "run scenarios: simulate or read, estimate, evaluate, gate");
   RunOptions ro;
@@ -280,6 +315,7 @@ int run_cli(int argc, char** argv) {
     if (train_dae->parsed()) return train_dae_command(td);
     if (train_clf->parsed()) return train_arm_classifier_command(tc);
     if (train_load->parsed()) return train_arm_load_command(tl);
+    if (train_sonar->parsed()) return train_sonar_scorer_command(ts);
     if (generate->parsed()) {
       go.scenario = go_scenario;
       go.out = go_out;

@@ -13,6 +13,7 @@
 #include "tools/generate/lidar_figures.hpp"
 #include "tools/generate/manifest.hpp"
 #include "tools/generate/partial_dir.hpp"
+#include "tools/generate/sonar_dataset.hpp"
 #include "tools/run/scenario_file.hpp"
 #include "tools/runners/lidar_setup.hpp"
 
@@ -35,9 +36,10 @@ int generate_dataset(const GenerateOptions& o) {
   }
   const ScenarioFile sc = load_scenario(o.scenario);
   if (sc.runner->name() == "softarm") return generate_arm_dataset(sc, o);
+  if (sc.runner->name() == "sonar") return generate_sonar_dataset(sc, o);
   if (sc.runner->name() != "lidar") {
     throw UsageError(o.scenario.string() + " is a '" + sc.runner->name() +
-                     "' scenario; generate takes lidar or softarm scenarios");
+                     "' scenario; generate takes lidar, softarm or sonar scenarios");
   }
   DatasetOptions d;
   d.labels = o.labels == "npy"    ? DatasetOptions::Labels::kNpy

@@ -1,6 +1,7 @@
 #include "tools/runners/lidar_runner.hpp"
 #include "tools/runners/odometry_runner.hpp"
 #include "tools/runners/softarm_runner.hpp"
+#include "tools/runners/sonar_runner.hpp"
 #include "tools/runners/trajectory_runner.hpp"
 
 namespace sb::tools {
@@ -10,7 +11,9 @@ const std::vector<const Runner*>& runners() {
   static const LidarRunner lidar;
   static const OdometryRunner odometry;
   static const SoftarmRunner softarm;
-  static const std::vector<const Runner*> all = {&trajectory, &lidar, &odometry, &softarm};
+  static const SonarRunner sonar;
+  static const std::vector<const Runner*> all = {&trajectory, &lidar, &odometry, &softarm,
+                                                 &sonar};
   return all;
 }
 

@@ -1,0 +1,82 @@
+// Sonar logs kept as a folder of images: one polar image per frame (PNG or JPEG), an optional
+// frames.csv of times, navigation and labels, and an optional sonar.yaml giving the polar geometry
+// (docs/sonar-logs.md describes the folder, with examples).
+//
+// Image layout: polar, rows = range bins near to far (top row nearest), columns = beams port to
+// starboard, 8-bit gray (colour images are converted to gray with OpenCV's BGR -> gray weights;
+// an alpha channel is dropped). Pixel values become SonarPing intensities 0..255 unchanged.
+//
+// frames.csv (header row; columns found by name, others ignored):
+//   file                  image path relative to the folder (required)
+//   stamp_s               frame time, seconds, strictly increasing (required)
+//   x_m, y_m, z_m,        sonar pose in the world (sonar frame FRD of core/types/sonar_frame.hpp,
+//   roll_deg, pitch_deg,  world x east, y north, z up; R = Rz(yaw) Ry(pitch) Rx(roll) as in
+//   yaw_deg               core/geometry/se3.hpp): all six or none; sets nav_pose
+//   informative           0 or 1: the frame's label (optional)
+// Without frames.csv every *.png, *.jpg and *.jpeg of the folder is a frame, in filename order,
+// stamped k * frame_period_s.
+//
+// sonar.yaml (every key optional):
+//   layout: polar            the only layout
+//   field_of_view_deg: 120   horizontal sector; beam c is centred at -fov/2 + (c + 0.5) fov / beams
+//   min_range_m: 0           near edge of the first range bin
+//   max_range_m: 10          far edge of the last; bin i is centred at min + (i + 0.5) (max - min)
+//                            / bins
+//   beams, range_bins        image size every frame must have (default: that of the first image)
+//   sound_speed_mps: 1500, frequency_hz: 0, frame_period_s: 0.1
+// The defaults stand in for a sonar nobody described (a 120 deg, 10 m sector, like the Gemini
+// 720i class reference unit of DESIGN.md section 4); give sonar.yaml for real logs.
+#pragma once
+
+#include <cstddef>
+#include <filesystem>
+#include <vector>
+
+#include "core/types/sonar_frame.hpp"
+
+namespace sb::io {
+
+// The polar geometry of an image log (sonar.yaml), in the units of the file.
+struct SonarImageGeometry {
+  double field_of_view_deg = 120.0;
+  double min_range_m = 0.0;
+  double max_range_m = 10.0;
+  std::size_t beams = 0;       // 0: the first image's width
+  std::size_t range_bins = 0;  // 0: the first image's height
+  double sound_speed_mps = 1500.0;
+  double frequency_hz = 0.0;
+  double frame_period_s = 0.1;  // stamps without frames.csv
+};
+
+// Reads an image log. Each frame gets its ping (intensity, bearings, ranges, stamp, index = the
+// frame's position in the log, sound speed, frequency), its navigation when frames.csv has the
+// pose columns and its label when it has `informative`. Throws InputError naming the file and
+// line (frames.csv, sonar.yaml) or the image on: a folder that does not exist or holds no image;
+// missing `file` or `stamp_s` columns, or some but not all pose columns (the header line named);
+// a number that does not parse or is not finite; times that do not increase (both lines named);
+// an `informative` other than 0 or 1; a missing or undecodable image, or one that is not 8-bit;
+// an image whose size differs from sonar.yaml's beams x range_bins or from the first image; an
+// unknown sonar.yaml key, a layout other than polar, a field of view outside (0, 360] deg, ranges
+// with min < 0 or max <= min, a count or period that is not positive.
+std::vector<SonarFrame> read_sonar_image_log(const std::filesystem::path& dir);
+
+struct SonarImageLogWriteOptions {
+  bool overwrite = false;  // replace an existing non-empty folder (otherwise refused)
+};
+
+// Writes frames as an image log: frame_NNNNNN.png (8-bit gray, intensities rounded), frames.csv
+// (file, stamp_s, the pose columns when every frame has navigation, informative when every frame
+// is labelled; stamps and positions in their shortest exact text, angles in degrees with 12
+// significant digits so that write -> read -> write gives the same bytes) and sonar.yaml with the
+// geometry of the first frame (field of view = beam spacing x beams, range edges half a bin
+// beyond the first and last centres). The folder is assembled as "<dir>.partial" and renamed
+// into place, so it appears whole or not at all. Throws InputError naming the folder and the frame
+// (nothing written) when: the folder exists and is not empty and overwrite is false; there are no
+// frames; a frame's ping is inconsistent or has another shape than the first, fewer than 2 beams or
+// bins, bearings or ranges more than half a step away from the even grid of the first frame; an
+// intensity rounds outside 0..255 or is NaN; stamps do not increase; navigation or labels are
+// present on some frames only; the near range edge would be negative.
+void write_sonar_image_log(const std::filesystem::path& dir, const std::vector<SonarFrame>& frames,
+                           const SonarImageLogWriteOptions& options = {});
+
+}  // namespace sb::io

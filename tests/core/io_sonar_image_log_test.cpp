@@ -1,0 +1,234 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "core/geometry/se3.hpp"
+#include "core/io/sonar_image_log.hpp"
+#include "core/random/stream.hpp"
+#include "tests/core/io_test_support.hpp"
+#include "tests/support/test_paths.hpp"
+
+namespace {
+
+using sb::test::input_error_of;
+using sb::test::slurp;
+using sb::test::spit;
+
+// Frames on a 64-beam, 90 deg, 0.5 .. 10.5 m grid (40 bins of 0.25 m) with navigation and labels.
+std::vector<sb::SonarFrame> sample_frames(std::size_t n) {
+  sb::RandomStream rng = sb::RandomStream(11).substream("image_log");
+  std::vector<sb::SonarFrame> frames(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    sb::SonarFrame& f = frames[k];
+    sb::SonarPing& p = f.ping;
+    p.stamp_s = 0.05 * static_cast<double>(k) + 100.0;
+    p.index = k;
+    p.sound_speed_mps = 1480.0;
+    p.frequency_hz = 720e3;
+    for (std::size_t c = 0; c < 64; ++c) {
+      p.bearings_rad.push_back(
+          static_cast<float>(sb::geom::deg2rad(-45.0 + (c + 0.5) * 90.0 / 64)));
+    }
+    for (std::size_t i = 0; i < 40; ++i) p.ranges_m.push_back(0.5f + 0.25f * (i + 0.5f));
+    p.intensity.resize(40, 64);
+    for (Eigen::Index j = 0; j < p.intensity.size(); ++j) {
+      p.intensity.data()[j] = static_cast<float>(rng.uniform_index(256));
+    }
+    f.has_navigation = true;
+    f.nav_pose.linear() = sb::geom::from_euler_rpy(0.1, -0.2, 0.3 + 0.01 * k);
+    f.nav_pose.translation() = Eigen::Vector3d(1.5 + k, -2.25, -3.0);
+    f.labelled = true;
+    f.informative = k % 2 == 1;
+  }
+  return frames;
+}
+
+TEST(IoSonarImageLog, WriteReadRoundTripIsExact) {
+  const auto dir = sb::test::scratch_dir("image_log_round_trip") / "log";
+  const auto frames = sample_frames(3);
+  sb::io::write_sonar_image_log(dir, frames);
+  EXPECT_FALSE(std::filesystem::exists(dir.string() + ".partial"));
+  EXPECT_EQ(slurp(dir / "frames.csv").substr(0, 84),
+            "file,stamp_s,x_m,y_m,z_m,roll_deg,pitch_deg,yaw_deg,informative\n"
+            "frame_000000.png,100");
+  const auto back = sb::io::read_sonar_image_log(dir);
+  ASSERT_EQ(back.size(), 3u);
+  for (std::size_t k = 0; k < 3; ++k) {
+    const sb::SonarFrame& a = back[k];
+    const sb::SonarFrame& b = frames[k];
+    EXPECT_EQ(a.ping.intensity, b.ping.intensity) << "frame " << k;
+    EXPECT_EQ(a.ping.stamp_s, b.ping.stamp_s);
+    EXPECT_EQ(a.ping.index, k);
+    EXPECT_EQ(a.ping.sound_speed_mps, 1480.0);
+    EXPECT_EQ(a.ping.frequency_hz, 720e3);
+    ASSERT_TRUE(a.ping.consistent());
+    for (std::size_t j = 0; j < 64; ++j) {
+      EXPECT_NEAR(a.ping.bearings_rad[j], b.ping.bearings_rad[j], 1e-6);
+    }
+    for (std::size_t i = 0; i < 40; ++i) EXPECT_NEAR(a.ping.ranges_m[i], b.ping.ranges_m[i], 1e-6);
+    EXPECT_TRUE(a.has_navigation);
+    EXPECT_EQ(a.nav_pose.translation(), b.nav_pose.translation());
+    EXPECT_LT((a.nav_pose.linear() - b.nav_pose.linear()).cwiseAbs().maxCoeff(), 1e-12);
+    EXPECT_TRUE(a.labelled);
+    EXPECT_EQ(a.informative, b.informative);
+  }
+  // A second write of what was read gives the same bytes.
+  const auto again = dir.parent_path() / "again";
+  sb::io::write_sonar_image_log(again, back);
+  for (const char* name : {"frame_000000.png", "frame_000002.png", "sonar.yaml", "frames.csv"}) {
+    EXPECT_EQ(slurp(again / name), slurp(dir / name)) << name;
+  }
+}
+
+TEST(IoSonarImageLog, ExistingFoldersAreNotReplacedSilently) {
+  const auto dir = sb::test::scratch_dir("image_log_existing") / "log";
+  std::filesystem::create_directories(dir);
+  spit(dir / "mine.txt", "keep me");
+  const std::string e =
+      input_error_of([&] { sb::io::write_sonar_image_log(dir, sample_frames(1)); });
+  EXPECT_NE(e.find("folder exists and is not empty; refusing to replace it"), std::string::npos);
+  EXPECT_EQ(slurp(dir / "mine.txt"), "keep me");
+  sb::io::write_sonar_image_log(dir, sample_frames(2), {true});
+  EXPECT_FALSE(std::filesystem::exists(dir / "mine.txt"));
+  EXPECT_EQ(sb::io::read_sonar_image_log(dir).size(), 2u);
+  // An empty existing folder is fine; a failed write leaves nothing.
+  const auto empty = dir.parent_path() / "empty";
+  std::filesystem::create_directories(empty);
+  auto bad = sample_frames(2);
+  bad[1].ping.intensity(0, 0) = 300.0f;
+  EXPECT_NE(input_error_of([&] {
+              sb::io::write_sonar_image_log(empty, bad);
+            }).find("frame 1: intensity 300 at bin 0, beam 0 cannot be stored"),
+            std::string::npos);
+  EXPECT_TRUE(std::filesystem::is_empty(empty));
+  EXPECT_FALSE(std::filesystem::exists(empty.string() + ".partial"));
+}
+
+void write_gray(const std::filesystem::path& p, int rows, int cols, int value) {
+  cv::imwrite(p.string(), cv::Mat(rows, cols, CV_8UC1, cv::Scalar(value)));
+}
+
+TEST(IoSonarImageLog, FolderWithoutCsvUsesFilenameOrderColourAndDefaults) {
+  const auto dir = sb::test::scratch_dir("image_log_plain");
+  write_gray(dir / "b.png", 10, 20, 7);
+  cv::imwrite((dir / "a.jpg").string(), cv::Mat(10, 20, CV_8UC3, cv::Scalar(100, 100, 100)));
+  cv::imwrite((dir / "c.png").string(), cv::Mat(10, 20, CV_8UC4, cv::Scalar(0, 0, 255, 255)));
+  spit(dir / "notes.txt", "not an image");
+  const auto frames = sb::io::read_sonar_image_log(dir);
+  ASSERT_EQ(frames.size(), 3u);
+  EXPECT_EQ(frames[0].ping.intensity(0, 0), 100.0f);  // a.jpg: gray stays gray through JPEG
+  EXPECT_EQ(frames[1].ping.intensity(9, 19), 7.0f);   // b.png
+  EXPECT_EQ(frames[2].ping.intensity(0, 0), 76.0f);   // c.png: pure red, 0.299 * 255
+  EXPECT_EQ(frames[2].ping.stamp_s, 0.2);             // k * 0.1 s
+  EXPECT_FALSE(frames[0].has_navigation);
+  EXPECT_FALSE(frames[0].labelled);
+  // Default geometry: 120 deg, 0 .. 10 m.
+  EXPECT_NEAR(sb::geom::rad2deg(frames[0].ping.bearings_rad[0]), -60.0 + 3.0, 1e-5);
+  EXPECT_NEAR(frames[0].ping.ranges_m[9], 9.5, 1e-6);
+  // sonar.yaml sets the geometry and the period.
+  spit(dir / "sonar.yaml",
+       "layout: polar\nfield_of_view_deg: 30\nmin_range_m: 1\nmax_range_m: 2\n"
+       "frame_period_s: 0.5\n");
+  const auto with_yaml = sb::io::read_sonar_image_log(dir);
+  EXPECT_NEAR(sb::geom::rad2deg(with_yaml[0].ping.bearings_rad[19]), 15.0 - 0.75, 1e-5);
+  EXPECT_NEAR(with_yaml[0].ping.ranges_m[0], 1.05, 1e-6);
+  EXPECT_EQ(with_yaml[1].ping.stamp_s, 0.5);
+}
+
+// A log folder with frames.csv text and two 4 x 6 images; returns the error reading it gives.
+std::string csv_error(const std::string& name, const std::string& csv,
+                      const std::string& yaml = "") {
+  const auto dir = sb::test::scratch_dir("image_log_bad_" + name);
+  write_gray(dir / "a.png", 4, 6, 1);
+  write_gray(dir / "b.png", 4, 6, 2);
+  write_gray(dir / "small.png", 3, 6, 2);
+  spit(dir / "broken.png", "not a png");
+  spit(dir / "frames.csv", csv);
+  if (!yaml.empty()) spit(dir / "sonar.yaml", yaml);
+  return input_error_of([&] { sb::io::read_sonar_image_log(dir); });
+}
+
+TEST(IoSonarImageLog, BadInputIsRejectedWithFileAndLine) {
+  auto has = [](const std::string& message, const std::string& part) {
+    return message.find(part) != std::string::npos;
+  };
+  std::string e = csv_error("no_stamp", "file\na.png\n");
+  EXPECT_TRUE(has(e, "frames.csv:1: no column named 'stamp_s'; the header has file")) << e;
+  e = csv_error("partial_pose", "file,stamp_s,x_m,y_m\na.png,0,1,2\n");
+  EXPECT_TRUE(has(e,
+                  "frames.csv:1: pose columns are all or none: missing z_m, roll_deg, "
+                  "pitch_deg, yaw_deg"))
+      << e;
+  e = csv_error("time", "file,stamp_s\na.png,1\nb.png,1\n");
+  EXPECT_TRUE(has(e, "frames.csv:3:2: field 2 ('stamp_s'): time 1 s is not after 1 s on line 2"))
+      << e;
+  e = csv_error("nan", "file,stamp_s\na.png,nan\n");
+  EXPECT_TRUE(has(e, "frames.csv:2:2: field 2 ('stamp_s'): expected a finite number, got 'nan'"))
+      << e;
+  e = csv_error("text", "file,stamp_s\na.png,soon\n");
+  EXPECT_TRUE(has(e, "frames.csv:2:2: ")) << e;
+  EXPECT_TRUE(has(e, "'soon'")) << e;
+  e = csv_error("pose_inf",
+                "file,stamp_s,x_m,y_m,z_m,roll_deg,pitch_deg,yaw_deg\n"
+                "a.png,0,1,2,3,0,0,inf\n");
+  EXPECT_TRUE(has(e, "frames.csv:2:8: field 8 ('yaw_deg'): expected a finite number")) << e;
+  e = csv_error("label", "file,stamp_s,informative\na.png,0,yes\n");
+  EXPECT_TRUE(has(e, "frames.csv:2:3: field 3 ('informative'): expected 0 or 1, got 'yes'")) << e;
+  e = csv_error("missing", "file,stamp_s\na.png,0\nnone.png,1\n");
+  EXPECT_TRUE(has(e, "frames.csv:3: image 'none.png' does not exist")) << e;
+  e = csv_error("broken", "file,stamp_s\nbroken.png,0\n");
+  EXPECT_TRUE(has(e, "frames.csv:2: image 'broken.png' cannot be decoded")) << e;
+  e = csv_error("size", "file,stamp_s\na.png,0\nsmall.png,1\n");
+  EXPECT_TRUE(has(e,
+                  "frames.csv:3: image 'small.png' is 3 x 6 (range bins x beams), expected 4 x "
+                  "6 like the first image"))
+      << e;
+  e = csv_error("yaml_size", "file,stamp_s\na.png,0\n", "beams: 6\nrange_bins: 5\n");
+  EXPECT_TRUE(has(e, "is 4 x 6 (range bins x beams), expected 5 x 6 from ")) << e;
+  e = csv_error("empty", "file,stamp_s\n");
+  EXPECT_TRUE(has(e, "frames.csv:1: the header is followed by no frames")) << e;
+  e = csv_error("yaml_key", "file,stamp_s\na.png,0\n", "layout: polar\nfov: 30\n");
+  EXPECT_TRUE(has(e, "sonar.yaml:2:6: fov: unknown key")) << e;
+  e = csv_error("yaml_layout", "file,stamp_s\na.png,0\n", "layout: cartesian\n");
+  EXPECT_TRUE(has(e, "sonar.yaml:1:9: layout: layout 'cartesian' is not supported")) << e;
+  e = csv_error("yaml_fov", "file,stamp_s\na.png,0\n", "field_of_view_deg: .nan\n");
+  EXPECT_TRUE(has(e, "sonar.yaml:1:20: field_of_view_deg: expected a finite number")) << e;
+  e = csv_error("yaml_range", "file,stamp_s\na.png,0\n", "min_range_m: 3\nmax_range_m: 2\n");
+  EXPECT_TRUE(has(e, "ranges 3 .. 2 m; expected 0 <= min_range_m < max_range_m")) << e;
+  e = csv_error("yaml_count", "file,stamp_s\na.png,0\n", "beams: -4\n");
+  EXPECT_TRUE(has(e, "sonar.yaml:1:8: beams: expected a whole number")) << e;
+  e = input_error_of([] { sb::io::read_sonar_image_log(sb::test::scratch_dir("image_log_none")); });
+  EXPECT_TRUE(has(e, "no frames.csv and no *.png, *.jpg or *.jpeg image")) << e;
+}
+
+TEST(IoSonarImageLog, WriterRejectsMixedFramesAndOffGridPings) {
+  const auto root = sb::test::scratch_dir("image_log_writer");
+  auto expect = [&](const std::vector<sb::SonarFrame>& frames, const std::string& part) {
+    const auto dir = root / "out";
+    const std::string e = input_error_of([&] { sb::io::write_sonar_image_log(dir, frames); });
+    EXPECT_NE(e.find(part), std::string::npos) << e;
+    EXPECT_FALSE(std::filesystem::exists(dir));
+    EXPECT_FALSE(std::filesystem::exists(dir.string() + ".partial"));
+  };
+  expect({}, "no frames");
+  auto f = sample_frames(2);
+  f[1].has_navigation = false;
+  expect(f, "frame 1: navigation on some frames only");
+  f = sample_frames(2);
+  f[1].labelled = false;
+  expect(f, "frame 1: a label on some frames only");
+  f = sample_frames(2);
+  f[1].ping.stamp_s = f[0].ping.stamp_s;
+  expect(f, "frame 1: stamp 100 s; expected finite, strictly increasing stamps");
+  f = sample_frames(2);
+  f[1].ping.bearings_rad[3] += 0.1f;
+  expect(f, "frame 1: beam 3 is off the even bearing grid of frame 0");
+  f = sample_frames(2);
+  f[0].ping.intensity(2, 3) = std::numeric_limits<float>::quiet_NaN();
+  expect(f, "frame 0: intensity nan at bin 2, beam 3");
+}
+
+}  // namespace

@@ -1,0 +1,27 @@
+// What the `statebench train` commands share: the data hash stored in the weights, the refusal to
+// overwrite, and the per-epoch progress.
+#pragma once
+
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "estimators/learn/fit.hpp"
+#include "tools/cli/progress.hpp"
+
+namespace sb::tools {
+
+// SHA-256 of DATA/manifest.json when there is one, else of the list of files read
+// ("<path relative to DATA> <SHA-256 of the file>\n" per file, sorted).
+std::string data_hash(const std::filesystem::path& data,
+                      const std::vector<std::filesystem::path>& files);
+
+// Throws UsageError when `file` exists and force is false; `what` names it ("--out FILE").
+void refuse_overwrite(const std::filesystem::path& file, const std::string& what, bool force);
+
+// On a terminal a bar per epoch on stderr; a log line with the losses for every epoch that
+// improved, every 10th and the last. `bar` holds the bar between calls.
+learn::FitProgressCallback epoch_progress(const std::string& what, std::unique_ptr<Progress>& bar);
+
+}  // namespace sb::tools
