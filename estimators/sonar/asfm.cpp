@@ -37,6 +37,25 @@ struct BearingRangeFactor {
   }
 };
 
+// The sonar only sees within its vertical aperture: a click's landmark lies at an elevation
+// |phi| <= limit in that frame. Zero inside, a whitened excess outside: a one-sided soft bound that
+// keeps an elevation the parallax leaves loose from sliding out of the beam.
+struct ApertureFactor {
+  double limit_rad, inv_sigma;
+
+  template <typename T>
+  bool operator()(const T* q_ws, const T* t_ws, const T* l_w, T* residual) const {
+    const Eigen::Map<const Eigen::Quaternion<T>> q(q_ws);
+    const Eigen::Map<const Vec3<T>> t(t_ws), l(l_w);
+    const Vec3<T> p = q.conjugate() * (l - t);
+    const T horizontal = sqrt(p.x() * p.x() + p.y() * p.y() + T(1e-12));
+    const T phi = atan2(p.z(), horizontal);
+    const T excess = (phi > T(0) ? phi : -phi) - T(limit_rad);
+    residual[0] = excess > T(0) ? excess * T(inv_sigma) : T(0);
+    return true;
+  }
+};
+
 // g(b_i, b_i-1) - u_i: the relative pose T_a^-1 T_b against the one from navigation, rotation as
 // twice the vector part of the error quaternion (the rotation vector for small errors),
 // translation in the frame of pose a.
@@ -102,6 +121,8 @@ void check_options(const AsfmOptions& o) {
   require_positive(o.range_sigma_m, "range_sigma_m");
   require_positive(o.bearing_sigma_rad, "bearing_sigma_rad");
   require_non_negative(o.click_huber_sigmas, "click_huber_sigmas");
+  require_non_negative(o.elevation_limit_rad, "elevation_limit_rad");
+  require_positive(o.elevation_limit_sigma_rad, "elevation_limit_sigma_rad");
   if (o.max_iterations < 1) {
     throw std::invalid_argument("solve_asfm: option max_iterations = " +
                                 std::to_string(o.max_iterations) + "; expected >= 1");
@@ -255,6 +276,12 @@ AsfmResult solve_asfm(const std::vector<AsfmFrame>& frames, const AsfmOptions& o
               new BearingRangeFactor{c.range_m, std::cos(c.bearing_rad), std::sin(c.bearing_rad),
                                      1.0 / options.range_sigma_m, 1.0 / options.bearing_sigma_rad}),
           loss, q[i].coeffs().data(), t[i].data(), result.landmarks[c.feature].data());
+      if (options.elevation_limit_rad > 0.0) {
+        problem.AddResidualBlock(
+            new ceres::AutoDiffCostFunction<ApertureFactor, 1, 4, 3, 3>(new ApertureFactor{
+                options.elevation_limit_rad, 1.0 / options.elevation_limit_sigma_rad}),
+            nullptr, q[i].coeffs().data(), t[i].data(), result.landmarks[c.feature].data());
+      }
     }
   }
 

@@ -62,6 +62,12 @@ struct AsfmOptions {
   // mis-clicked features; it does not remove them.
   double click_huber_sigmas = 0.0;
 
+  // The vertical aperture as a constraint: every clicked landmark lies within +-elevation_limit_rad
+  // of the boresight plane of the frame that clicked it (half the sonar's vertical beamwidth),
+  // enforced as a one-sided soft bound with elevation_limit_sigma_rad. 0 (the default, as Huang
+  // and Kaess): no bound. Helps when few frames leave the elevation loose.
+  double elevation_limit_rad = 0.0;
+  double elevation_limit_sigma_rad = 0.005;
   // Landmarks seen in only one frame have no parallax: their elevation is not observable. By
   // default they are an error; with this set they are dropped (with their clicks) before the
   // frame-count check and listed in AsfmResult::dropped_landmarks.

@@ -85,7 +85,8 @@ report::PngBytes reconstruction_png(const std::map<int, Eigen::Vector3d>& estima
   o.equal_aspect = true;
   o.marker_radius_px = 5;
   o.line_width_px = 1;
-  return report::line_plot({t, e, link}, o);
+  // The error links first, so the feature markers lie on top of their ends.
+  return report::line_plot({link, t, e}, o);
 }
 
 }  // namespace sb::tools

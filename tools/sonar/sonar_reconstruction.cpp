@@ -35,14 +35,18 @@ void add_sonar_experiment_schema(scenario::Section& s) {
   a.add_float("bearing_sigma_deg", 0.0, "deg",
               "click bearing noise; 0: the click noise in beam spacings")
       .range(0.0, 45.0);
-  a.add_float("odometry_sigma_m", 0.02, "m", "navigation between consecutive frames")
+  // A DVL + INS drifts millimetres between frames a second apart (sim/platform/dvl_ins): the
+  // loose 2 cm of a generic odometry factor lets a long chain of frames bend by decimetres.
+  a.add_float("odometry_sigma_m", 0.005, "m", "navigation between consecutive frames")
       .range(1e-6, 100.0);
-  a.add_float("odometry_sigma_deg", 0.3, "deg", "navigation between consecutive frames")
+  a.add_float("odometry_sigma_deg", 0.1, "deg", "navigation between consecutive frames")
       .range(1e-6, 180.0);
   a.add_float("odometry_sigma_m_per_m", 0.01, "", "growth with the distance travelled")
       .range(0.0, 10.0);
   a.add_float("click_huber_sigmas", 0.0, "", "Huber loss on clicks (0: least squares)")
       .range(0.0, 100.0);
+  a.add_bool("aperture_bound", true,
+             "bound each landmark's elevation by the vertical aperture in the frames that see it");
   a.add_int("target", 0, "which target of the scene is reconstructed (index)").range(0, 1000);
   scenario::Section& x = s.add_section("transfer", "Experiment 1: transfer of the scorers");
   x.add_string_list("scorers", {"atrous", "cnn2", "cnn3", "dct-svm"},
@@ -118,6 +122,7 @@ est::AsfmOptions asfm_options(const SonarLab& lab, const scenario::Value& a) {
   o.odometry_sigma_m_per_m = a.at("odometry_sigma_m_per_m").as_double();
   o.click_huber_sigmas = a.at("click_huber_sigmas").as_double();
   o.drop_single_view_landmarks = true;
+  if (a.at("aperture_bound").as_bool()) o.elevation_limit_rad = 0.5 * lab.spec.vertical_aperture_rad;
   return o;
 }
 
@@ -222,13 +227,22 @@ est::ProposerOptions proposer_options(const scenario::Value& p) {
 
 void stream_metrics(const SonarPass& pass, const std::vector<double>& scores, RunContext& ctx) {
   const std::vector<int> labels = labels_of(pass);
+  // How far navigation drifted from the truth over the stream (the sonar head's position).
+  double nav_sq = 0.0, nav_max = 0.0;
+  for (const auto& f : pass.frames) {
+    const double e = (f.nav_pose.translation() - f.true_pose.translation()).norm();
+    nav_sq += e * e;
+    nav_max = std::max(nav_max, e);
+  }
   const std::size_t informative =
       static_cast<std::size_t>(std::count(labels.begin(), labels.end(), 1));
   ctx.metrics["stream"] = {{"frames", pass.frames.size()},
                            {"informative", informative},
                            {"informative_fraction", static_cast<double>(informative) /
                                                         std::max<std::size_t>(1, labels.size())},
-                           {"duration_s", pass.duration_s}};
+                           {"duration_s", pass.duration_s},
+                           {"navigation_rms_m", std::sqrt(nav_sq / std::max<std::size_t>(1, pass.frames.size()))},
+                           {"navigation_max_m", nav_max}};
   if (informative > 0 && informative < labels.size()) {
     ctx.metrics["stream"]["average_precision"] = metrics::average_precision(scores, labels);
   }
