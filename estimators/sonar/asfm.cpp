@@ -123,6 +123,15 @@ void check_options(const AsfmOptions& o) {
   require_non_negative(o.click_huber_sigmas, "click_huber_sigmas");
   require_non_negative(o.elevation_limit_rad, "elevation_limit_rad");
   require_positive(o.elevation_limit_sigma_rad, "elevation_limit_sigma_rad");
+  if (o.initial_elevations_rad.empty()) {
+    throw std::invalid_argument("solve_asfm: option initial_elevations_rad is empty");
+  }
+  for (double e : o.initial_elevations_rad) {
+    if (!std::isfinite(e) || std::abs(e) >= 1.5) {
+      throw std::invalid_argument("solve_asfm: option initial_elevations_rad holds " +
+                                  std::to_string(e) + "; expected finite values within +-1.5 rad");
+    }
+  }
   if (o.max_iterations < 1) {
     throw std::invalid_argument("solve_asfm: option max_iterations = " +
                                 std::to_string(o.max_iterations) + "; expected >= 1");
@@ -215,11 +224,13 @@ int min_frames_for_reconstruction(int landmarks) {
   return (num + den - 1) / den;
 }
 
-AsfmResult solve_asfm(const std::vector<AsfmFrame>& frames, const AsfmOptions& options) {
+namespace {
+
+// One Levenberg-Marquardt solve with every landmark started at `elevation_rad` in its first view.
+AsfmResult solve_from(const std::vector<AsfmFrame>& frames, const AsfmOptions& options,
+                      const std::set<int>& dropped, double elevation_rad) {
   const auto start = std::chrono::steady_clock::now();
-  check_options(options);
   AsfmResult result;
-  const std::set<int> dropped = checked_dropped_landmarks(frames, options);
   result.dropped_landmarks.assign(dropped.begin(), dropped.end());
   const int n = static_cast<int>(frames.size());
 
@@ -230,11 +241,12 @@ AsfmResult solve_asfm(const std::vector<AsfmFrame>& frames, const AsfmOptions& o
     q[i] = Eigen::Quaterniond(frames[i].nav_pose.linear()).normalized();
     t[i] = frames[i].nav_pose.translation();
   }
-  // Landmarks at elevation 0 in their first view (section 5.2.5).
+  // Landmarks at one elevation (0 in the seed, section 5.2.5) in their first view.
   for (const AsfmFrame& f : frames) {
     for (const SonarClick& c : f.clicks) {
       if (dropped.count(c.feature) || result.landmarks.count(c.feature)) continue;
-      result.landmarks[c.feature] = f.nav_pose * geom::sonar_point(c.range_m, c.bearing_rad, 0.0);
+      result.landmarks[c.feature] =
+          f.nav_pose * geom::sonar_point(c.range_m, c.bearing_rad, elevation_rad);
     }
   }
   result.initial_landmarks = result.landmarks;
@@ -317,6 +329,27 @@ AsfmResult solve_asfm(const std::vector<AsfmFrame>& frames, const AsfmOptions& o
   result.report = summary.BriefReport();
   result.solve_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
+}
+
+}  // namespace
+
+AsfmResult solve_asfm(const std::vector<AsfmFrame>& frames, const AsfmOptions& options) {
+  check_options(options);
+  const std::set<int> dropped = checked_dropped_landmarks(frames, options);
+  // A point at +phi and at -phi gives the same click in one view; only parallax tells them
+  // apart, and a start at 0 lies between the two basins. Every start is solved and the lowest
+  // cost kept.
+  AsfmResult best;
+  double seconds = 0.0;
+  bool first = true;
+  for (double elevation : options.initial_elevations_rad) {
+    AsfmResult r = solve_from(frames, options, dropped, elevation);
+    seconds += r.solve_s;
+    if (first || r.final_cost < best.final_cost) best = std::move(r);
+    first = false;
+  }
+  best.solve_s = seconds;
+  return best;
 }
 
 double dimension_sse_cm2(const std::map<int, Eigen::Vector3d>& estimated,

@@ -68,6 +68,11 @@ struct AsfmOptions {
   // and Kaess): no bound. Helps when few frames leave the elevation loose.
   double elevation_limit_rad = 0.0;
   double elevation_limit_sigma_rad = 0.005;
+  // Elevations every landmark starts at in its first view, one solve each; the solution of lowest
+  // cost is returned (its solve_s is the sum). The seed starts at 0 only; a few starts either
+  // side of 0 avoid the mirror solution (+phi and -phi give the same click) that a start at 0
+  // can fall into when few frames give little parallax.
+  std::vector<double> initial_elevations_rad = {0.0};
   // Landmarks seen in only one frame have no parallax: their elevation is not observable. By
   // default they are an error; with this set they are dropped (with their clicks) before the
   // frame-count check and listed in AsfmResult::dropped_landmarks.
@@ -85,7 +90,7 @@ struct AsfmOptions {
 struct AsfmResult {
   std::vector<geom::Pose> poses;                     // sonar -> world, one per input frame
   std::map<int, Eigen::Vector3d> landmarks;          // world, metres, by landmark id
-  std::map<int, Eigen::Vector3d> initial_landmarks;  // the elevation-0 starting guess
+  std::map<int, Eigen::Vector3d> initial_landmarks;  // the starting guess of the kept solve
   std::vector<int> dropped_landmarks;                // single-view ids removed (see the option)
   double initial_cost = 0.0;  // 1/2 sum of squared whitened residuals, before and after
   double final_cost = 0.0;

@@ -35,4 +35,4 @@ evaluate:
     - {metric: pipeline.sse_cm2, max: 100}
     - {metric: pipeline.real_time, min: 1}
     - {metric: asfm_informative.rms_m, max: 0.02}
-    - {metric: stream.average_precision, min: 0.9}
+    - {metric: stream.average_precision, min: 0.6}

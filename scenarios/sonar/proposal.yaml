@@ -3,9 +3,9 @@
 # informative frame, naive subsampling, the association baseline and the atrous proposer.
 name: sonar-proposal
 description: >
-  Twenty seconds at 20 pings a second of a Gemini 720i-class sonar circling a cinder block on a
-  muddy slope, with a scorer trained on the X in the pool only (the block is an object it never
-  saw): which frames each method hands the operator and how well ASFM reconstructs the block.
+  Twenty seconds at 20 pings a second of a Gemini 720i-class sonar passing a cinder block on a
+  muddy slope (it is in view for about eleven), with the shipped scorer, which never saw the
+  block: which frames each method hands the operator and how well ASFM reconstructs the block.
 runner: sonar
 seed: 23
 sonar:
@@ -14,19 +14,26 @@ sonar:
   ping_rate_hz: 20
   max_range_m: 10
   scorer:
-    passes: 8
-    validation_passes: 2
+    weights: ../../models/weights/sonar_atrous.pt
+  proposer:
+    # The shipped scorer gives few frames 0.99 or more; 0.9 keeps its precision on the pool's
+    # validation passes and leaves candidates for five annotations (docs/sonar.md).
+    t_info: 0.9
+  asfm:
+    # The block's bottom corners share range and bearing with its top ones: the operator clicks
+    # them all, ASFM reconstructs the top four.
+    features: top_
   proposal:
     association_runs: 5
   underwater:
     kind: bay
   path:
-    kind: orbit
-    depth_m: 5.5
-    depth_amplitude_m: 0.5
+    kind: pass
+    depth_m: 6.6
+    depth_amplitude_m: 0.3
     depth_period_s: 20
-    orbit:
-      centre_m: [0, 0]
-      radius_m: 4
-      angular_speed_deg_s: 9
-      start_angle_deg: -90
+    pass:
+      start_m: [-1.5, -7]
+      end_m: [-1.5, -1]
+      speed_mps: 0.3
+      facing: along

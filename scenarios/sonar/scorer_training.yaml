@@ -1,11 +1,15 @@
 # The training data of the shipped frame scorer (models/weights/sonar_atrous.pt): random orbits and
-# passes over the X in the pool, written by `statebench generate` as labelled image-folder logs
-# (models/weights/README.md has the commands).
+# passes over PVC pipe targets in the pool and on the bay's muddy slope, and over moored objects,
+# written by `statebench generate` as labelled image-folder logs (models/weights/README.md has the
+# commands). The cinder block is not among them: Experiment 3 scores an object the scorer never
+# saw.
 name: sonar-scorer-training
 description: >
-  Sixteen thirty-second passes over an X of PVC pipes in the pool for training and four for
-  validation, each a random orbit or straight pass with a bob in depth, labelled by the
-  simulator's ground truth (informative: three visible features of the X).
+  Sixteen thirty-second passes for training and four for validation, taken in turn over the X in
+  the pool, the pool with all four pipe shapes, pipe targets on the bay's slope, a moored box and
+  a moored cylinder; each a random
+  orbit or straight pass with a bob in depth, labelled by the simulator's ground truth
+  (informative: three visible features of one target).
 runner: sonar
 seed: 31
 sonar:
@@ -13,6 +17,7 @@ sonar:
   duration_s: 10
   ping_rate_hz: 10
   scorer:
+    scenes: [x-pool, bay-x, multi-pool, bay-triangle, moored-box, bay-square, moored-cylinder, bay-t]
     passes: 16
     validation_passes: 4
     pass_duration_s: 30

@@ -2,7 +2,7 @@
 # frame scorers trained on X-pool frames, tested on objects they never saw.
 name: sonar-transfer
 description: >
-  The atrous CNN, the two- and three-layer CNNs and DCT + SVM, each trained three times on random
+  The atrous CNN, the two- and three-layer CNNs and DCT + SVM, each trained twice on random
   inspection passes over an X in the pool, with and without 600 seeding frames of the
   multi-object pool (X, square, triangle, T), and tested on the multi-object pool with and without
   the X.
@@ -13,10 +13,13 @@ sonar:
   ping_rate_hz: 10
   transfer:
     scorers: [atrous, cnn2, cnn3, dct-svm]
-    x_passes: 16
-    validation_passes: 4
-    seeding_passes: 6
+    x_passes: 8
+    validation_passes: 2
+    seeding_passes: 4
     seeding_frames: 600
-    test_passes: 8
+    test_passes: 4
     pass_duration_s: 30
-    repeats: 3
+    repeats: 2
+  scorer:
+    epochs: 12
+    patience: 4

@@ -238,8 +238,14 @@ void build_bay(const BayParams& b, const RandomStream& root, World& world, Under
   const Eigen::Vector3d base(b.block_x_m, b.block_y_m, s.floor.at(b.block_x_m, b.block_y_m));
   const Eigen::Matrix3d tilt =
       Eigen::AngleAxisd(b.slope_rad, Eigen::Vector3d::UnitX()).toRotationMatrix();
-  add_target(s, world, cinder_block(), placed(base, tilt * yaw(b.block_yaw_rad)), "cinder_block",
-             underwater_materials::kCinderBlock, base);
+  if (b.target == "cinder_block") {
+    add_target(s, world, cinder_block(), placed(base, tilt * yaw(b.block_yaw_rad)),
+               "cinder_block", underwater_materials::kCinderBlock, base);
+  } else {
+    const PipeShape shape = pipe_shape(b.target);
+    add_target(s, world, pipe_target(shape, 1.0, 0.05), placed(base, tilt * yaw(b.block_yaw_rad)),
+               std::string(pipe_shape_name(shape)) + "0", underwater_materials::kPvc, base);
+  }
   s.floor_z_m = base.z();
 }
 
@@ -348,6 +354,8 @@ void add_underwater_schema(Section& u) {
   bs.add_float("block_x_m", b.block_x_m, "m", "block centre, world x").range(-250.0, 250.0);
   bs.add_float("block_y_m", b.block_y_m, "m", "block centre, world y").range(-250.0, 250.0);
   bs.add_float("block_yaw_deg", 30.0, "deg", "block rotation about z").range(-360.0, 360.0);
+  bs.add_choice("target", {"cinder_block", "x", "square", "triangle", "t"}, b.target,
+                "what lies on the slope: the cinder block or a pipe target");
 
   const MooredParams m;
   Section& ms = u.add_section("moored", "object held in mid-water by a line (kind: moored)");
@@ -399,6 +407,7 @@ UnderwaterParams underwater_params(const Value& v) {
   p.bay.block_x_m = num(bay, "block_x_m");
   p.bay.block_y_m = num(bay, "block_y_m");
   p.bay.block_yaw_rad = num(bay, "block_yaw_deg") * kDegToRad;
+  p.bay.target = bay.at("target").as_string();
 
   const Value& moored = v.at("moored");
   p.moored.floor_depth_m = num(moored, "floor_depth_m");

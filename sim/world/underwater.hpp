@@ -18,7 +18,8 @@
 //           (an empty or missing list: one X at the centre)
 //   bay:    depth_m [8] (at x = y = 0), slope_deg [5] (the floor rises to the north),
 //           roughness_m [0.02], roughness_wavelength_m [2], extent_m [40], cell_m [0.25],
-//           block_x_m [0], block_y_m [0], block_yaw_deg [30]
+//           block_x_m [0], block_y_m [0], block_yaw_deg [30],
+//           target: cinder_block | x | square | triangle | t [cinder_block]
 //   moored: floor_depth_m [30], object_depth_m [6] (of the object's centre), shape: box |
 //           cylinder [box], x_m [0], y_m [0], yaw_deg [0], length_m [1], width_m [0.5],
 //           height_m [0.5] (box), diameter_m [0.4] (cylinder), line_diameter_m [0.012],
@@ -76,6 +77,9 @@ struct BayParams {
   double cell_m = 0.25;                 // floor mesh spacing
   double block_x_m = 0.0, block_y_m = 0.0;
   double block_yaw_rad = 0.523598775598;  // 30 deg
+  // What lies on the slope at block_x/y_m: the cinder block, or a PVC pipe target
+  // (x | square | triangle | t, arm 1 m, pipe 5 cm) for data of the bay without the block.
+  std::string target = "cinder_block";
 };
 
 struct MooredParams {

@@ -44,11 +44,12 @@ std::string features_csv(const std::vector<SonarFrame>& frames) {
   return out.str();
 }
 
-void write_passes(const SonarLab& lab, const std::filesystem::path& folder,
-                  const std::string& purpose, std::size_t passes, double duration_s) {
+void write_passes(const SonarLab& lab, const scenario::Value& scorer,
+                  const std::filesystem::path& folder, const std::string& purpose,
+                  std::size_t passes, double duration_s) {
   for (std::size_t i = 0; i < passes; ++i) {
     const LabelledFrames frames =
-        simulate_labelled(lab, x_pool_scene(lab), purpose, i, 1, duration_s);
+        simulate_labelled(lab, scorer_scene(lab, scorer, i), purpose, i, 1, duration_s);
     std::vector<SonarFrame> log(frames.pings.size());
     for (std::size_t k = 0; k < log.size(); ++k) {
       log[k].ping = frames.pings[k];
@@ -98,8 +99,8 @@ int generate_sonar_dataset(const ScenarioFile& sc, const GenerateOptions& o) {
   const double pass_s = c.at("pass_duration_s").as_double();
   const auto train = static_cast<std::size_t>(c.at("passes").as_int());
   const auto val = static_cast<std::size_t>(c.at("validation_passes").as_int());
-  write_passes(lab, partial.path / kSonarTrainDir, "scorer-train", train, pass_s);
-  write_passes(lab, partial.path / kSonarValidationDir, "scorer-validation", val, pass_s);
+  write_passes(lab, c, partial.path / kSonarTrainDir, "scorer-train", train, pass_s);
+  write_passes(lab, c, partial.path / kSonarValidationDir, "scorer-validation", val, pass_s);
 
   std::size_t informative = 0;
   for (const auto& f : pass.frames) informative += f.informative ? 1 : 0;

@@ -8,9 +8,9 @@ namespace sb::tools {
 
 void SonarRunner::add_schema(scenario::Section& top) const {
   scenario::Section& s = top.add_section("sonar", "imaging-sonar mapping experiments");
-  s.add_choice("experiment", {"pipeline", "transfer", "frames", "proposal"}, "pipeline",
-               "pipeline: one stream end to end; transfer: Experiment 1; frames: Experiment 2; "
-               "proposal: Experiment 3");
+  s.add_choice("experiment", {"pipeline", "transfer", "frames", "proposal", "realism"},
+               "pipeline", "pipeline: one stream end to end; transfer: Experiment 1; frames: "
+               "Experiment 2; proposal: Experiment 3; realism: simulated beside real frames");
   add_sonar_lab_schema(s);
   add_scorer_schema(s);
   add_sonar_experiment_schema(s);
@@ -28,6 +28,7 @@ void SonarRunner::run(RunContext& ctx) const {
   if (experiment == "transfer") return run_transfer_experiment(lab, s, ctx);
   if (experiment == "frames") return run_frames_experiment(lab, s, ctx);
   if (experiment == "proposal") return run_proposal_experiment(lab, s, ctx);
+  if (experiment == "realism") return run_realism_experiment(lab, s, ctx);
   run_sonar_pipeline(lab, s, ctx);
 }
 

@@ -5,6 +5,7 @@
 //   transfer  Experiment 1: average precision of the four scorers trained on X-pool data, with
 //             and without multi-object seeding, tested with and without the X
 //   frames    Experiment 2: reconstruction SSE for every 3..6 of 7 proposed frames
+//   realism   simulated frames beside a real log
 //   proposal  Experiment 3: a cinder-block stream; frames proposed and SSE of every frame, every
 //             informative frame, naive subsampling, the association baseline and the proposer
 #pragma once
@@ -22,5 +23,8 @@ void run_sonar_pipeline(const SonarLab& lab, const scenario::Value& sonar, RunCo
 void run_transfer_experiment(const SonarLab& lab, const scenario::Value& sonar, RunContext& ctx);
 void run_frames_experiment(const SonarLab& lab, const scenario::Value& sonar, RunContext& ctx);
 void run_proposal_experiment(const SonarLab& lab, const scenario::Value& sonar, RunContext& ctx);
+// The realism report: simulated frames beside a real log (histogram, speckle fit, mean
+// intensity against range) and the scorer on the real frames.
+void run_realism_experiment(const SonarLab& lab, const scenario::Value& sonar, RunContext& ctx);
 
 }  // namespace sb::tools

@@ -45,9 +45,15 @@ void add_sonar_experiment_schema(scenario::Section& s) {
       .range(0.0, 10.0);
   a.add_float("click_huber_sigmas", 0.0, "", "Huber loss on clicks (0: least squares)")
       .range(0.0, 100.0);
+  a.add_float_list("elevation_starts_deg", {-5.0, 0.0, 5.0}, "deg",
+                   "elevations the landmarks start at, one solve each, the lowest cost kept (the "
+                   "seed: [0])");
   a.add_bool("aperture_bound", true,
              "bound each landmark's elevation by the vertical aperture in the frames that see it");
   a.add_int("target", 0, "which target of the scene is reconstructed (index)").range(0, 1000);
+  a.add_string("features", "",
+               "reconstruct only the target's features whose name holds this (e.g. top_: a "
+               "block's top corners; its bottom corners share their range and bearing)");
   scenario::Section& x = s.add_section("transfer", "Experiment 1: transfer of the scorers");
   x.add_string_list("scorers", {"atrous", "cnn2", "cnn3", "dct-svm"},
                     {"atrous", "cnn2", "cnn3", "dct-svm"}, "scorers compared");
@@ -62,6 +68,9 @@ void add_sonar_experiment_schema(scenario::Section& s) {
   x.add_int("repeats", 3, "trainings per scorer (mean and std)").range(1, 1000);
   scenario::Section& f = s.add_section("frames", "Experiment 2: number of frames");
   f.add_int("proposed", 7, "frames proposed (2n + 1 for n = 3)").range(3, 20);
+  scenario::Section& rl = s.add_section("realism", "simulated frames beside a real log");
+  rl.add_path("real", "", "an Oculus message file, an ARIS file or an image-folder log");
+  rl.add_int("range_bands", 32, "range bands of the mean-intensity profile").range(1, 100000);
   scenario::Section& q = s.add_section("proposal", "Experiment 3: selecting informative subsets");
   q.add_int("association_runs", 5, "runs of the random association baseline").range(1, 1000);
 }
@@ -96,10 +105,17 @@ class Operator {
   std::map<std::size_t, SonarAnnotation> cache_;
 };
 
-std::set<int> target_landmarks(const sim::UnderwaterScene& scene, int target) {
+// The landmarks ASFM reconstructs: the target's features whose name holds `filter` (all when it is
+// empty).
+std::set<int> target_landmarks(const sim::UnderwaterScene& scene, const scenario::Value& asfm) {
+  const int target = static_cast<int>(asfm.at("target").as_int());
+  const std::string filter = asfm.at("features").as_string();
   std::set<int> ids;
-  for (std::size_t i = 0; i < scene.features.size(); ++i)
-    if (scene.feature_target[i] == target) ids.insert(static_cast<int>(i));
+  for (std::size_t i = 0; i < scene.features.size(); ++i) {
+    if (scene.feature_target[i] != target) continue;
+    if (filter.empty() || scene.feature_names[i].find(filter) != std::string::npos)
+      ids.insert(static_cast<int>(i));
+  }
   if (ids.empty()) {
     throw InputError("sonar.asfm.target " + std::to_string(target) + ": the " + scene.kind +
                      " scene has " + std::to_string(scene.target_names.size()) + " target(s)");
@@ -122,6 +138,9 @@ est::AsfmOptions asfm_options(const SonarLab& lab, const scenario::Value& a) {
   o.odometry_sigma_m_per_m = a.at("odometry_sigma_m_per_m").as_double();
   o.click_huber_sigmas = a.at("click_huber_sigmas").as_double();
   o.drop_single_view_landmarks = true;
+  o.initial_elevations_rad.clear();
+  for (double e : a.at("elevation_starts_deg").as_doubles())
+    o.initial_elevations_rad.push_back(geom::deg2rad(e));
   if (a.at("aperture_bound").as_bool()) o.elevation_limit_rad = 0.5 * lab.spec.vertical_aperture_rad;
   return o;
 }
@@ -282,7 +301,7 @@ void run_sonar_pipeline(const SonarLab& lab, const scenario::Value& s, RunContex
   std::size_t proposed_informative = 0;
   for (std::size_t k : run.proposed) proposed_informative += pass.frames[k].informative ? 1 : 0;
   const std::set<int> landmarks =
-      target_landmarks(pass.scene, static_cast<int>(s.at("asfm").at("target").as_int()));
+      target_landmarks(pass.scene, s.at("asfm"));
   const Reconstruction r =
       reconstruct(pass, op, run.proposed, landmarks, asfm_options(lab, s.at("asfm")));
   nlohmann::json& m = ctx.metrics["pipeline"];
@@ -357,7 +376,7 @@ void run_frames_experiment(const SonarLab& lab, const scenario::Value& s, RunCon
   const est::ProposalRun run =
       est::run_proposer(stamps_of(pass), scores, po, [&](std::size_t k) { return op.seconds(k); });
   const std::set<int> landmarks =
-      target_landmarks(pass.scene, static_cast<int>(s.at("asfm").at("target").as_int()));
+      target_landmarks(pass.scene, s.at("asfm"));
   const est::AsfmOptions ao = asfm_options(lab, s.at("asfm"));
   const std::size_t n = run.proposed.size();
   ctx.metrics["frames"]["proposed"] = n;
@@ -422,7 +441,7 @@ void run_proposal_experiment(const SonarLab& lab, const scenario::Value& s, RunC
   const est::ProposerOptions po = proposer_options(s.at("proposer"));
   Operator op(lab, pass, "proposal");
   const std::set<int> landmarks =
-      target_landmarks(pass.scene, static_cast<int>(s.at("asfm").at("target").as_int()));
+      target_landmarks(pass.scene, s.at("asfm"));
   const est::AsfmOptions ao = asfm_options(lab, s.at("asfm"));
   const std::vector<double> stamps = stamps_of(pass);
 

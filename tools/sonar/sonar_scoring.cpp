@@ -14,8 +14,12 @@ void add_scorer_schema(scenario::Section& s) {
   scenario::Section& c = s.add_section("scorer", "the frame scorer (estimators/sonar)");
   c.add_choice("kind", {"atrous", "cnn2", "cnn3", "dct-svm"}, "atrous", "scorer network");
   c.add_path("weights", "", "a trained scorer to use instead of training one");
-  c.add_int("passes", 8, "X-pool training passes (random orbits and passes)").range(1, 100000);
-  c.add_int("validation_passes", 3, "X-pool validation passes").range(1, 100000);
+  c.add_string_list("scenes", {"x-pool"},
+                    {"x-pool", "multi-pool", "moored-box", "moored-cylinder", "bay-x",
+                     "bay-square", "bay-triangle", "bay-t"},
+                    "scenes of the training passes, taken in turn (the seed: the X in the pool)");
+  c.add_int("passes", 8, "training passes (random orbits and passes)").range(1, 100000);
+  c.add_int("validation_passes", 3, "validation passes").range(1, 100000);
   c.add_float("pass_duration_s", 30.0, "s", "duration of each training pass").range(1.0, 36000.0);
   c.add_int("epochs", 40, "upper bound of training epochs").range(1, 100000);
   c.add_int("patience", 6, "early stopping patience").range(1, 10000);
@@ -94,14 +98,44 @@ sim::UnderwaterParams multi_pool_scene(const SonarLab& lab, bool with_x) {
   return p;
 }
 
+sim::UnderwaterParams scorer_scene(const SonarLab& lab, const scenario::Value& c,
+                                   std::size_t index) {
+  const auto& items = c.at("scenes").items();
+  const std::string name = items.empty() ? "x-pool" : items[index % items.size()].text();
+  if (name == "multi-pool") return multi_pool_scene(lab, true);
+  if (name.rfind("bay-", 0) == 0) {
+    // A pipe target on the bay's muddy slope, where the cinder block lies in Experiment 3.
+    sim::UnderwaterParams p;
+    p.kind = "bay";
+    p.seed = lab.scene.seed;
+    p.bay.target = name.substr(4);
+    return p;
+  }
+  if (name == "moored-box" || name == "moored-cylinder") {
+    sim::UnderwaterParams p;
+    p.kind = "moored";
+    p.seed = lab.scene.seed;
+    p.moored.shape = name == "moored-box" ? "box" : "cylinder";
+    return p;
+  }
+  return x_pool_scene(lab);
+}
+
 LabelledFrames simulate_labelled(const SonarLab& lab, const sim::UnderwaterParams& scene,
                                  const std::string& purpose, std::size_t first, std::size_t passes,
                                  double duration_s) {
   LabelledFrames out;
   Progress progress("simulate " + purpose + " passes", passes);
-  // Pool targets lie on the floor; the vehicle flies 0.8 m to 2.2 m below the surface.
-  const double depth_max = scene.kind == "pool" ? std::max(0.5, scene.pool.depth_m - 0.8) : 5.0;
-  const double depth_min = std::min(0.8, depth_max);
+  // Pool targets lie on the floor: the vehicle flies from 0.8 m below the surface to 0.8 m above
+  // the floor. A moored object is looked at from 0.5 m to 2 m above its centre.
+  double depth_min = 0.8, depth_max = std::max(0.8, scene.pool.depth_m - 0.8);
+  if (scene.kind == "moored") {
+    depth_min = std::max(0.5, scene.moored.object_depth_m - 2.0);
+    depth_max = std::max(depth_min, scene.moored.object_depth_m - 0.5);
+  } else if (scene.kind == "bay") {
+    depth_min = std::max(0.5, scene.bay.depth_m - 2.0);
+    depth_max = std::max(depth_min, scene.bay.depth_m - 1.0);
+  }
   for (std::size_t i = 0; i < passes; ++i) {
     RandomStream rng = lab.stream(purpose + "/path", first + i);
     // The target looked at: one of the scene's, drawn.
@@ -157,10 +191,13 @@ est::FrameScorer obtain_scorer(const SonarLab& lab, const scenario::Value& c, Ru
   const double duration = c.at("pass_duration_s").as_double();
   const auto passes = static_cast<std::size_t>(c.at("passes").as_int());
   const auto val_passes = static_cast<std::size_t>(c.at("validation_passes").as_int());
-  const sim::UnderwaterParams scene = x_pool_scene(lab);
-  const LabelledFrames train = simulate_labelled(lab, scene, "scorer-train", 0, passes, duration);
-  const LabelledFrames val =
-      simulate_labelled(lab, scene, "scorer-validation", 0, val_passes, duration);
+  LabelledFrames train, val;
+  for (std::size_t i = 0; i < passes; ++i)
+    train.append(simulate_labelled(lab, scorer_scene(lab, c, i), "scorer-train", i, 1, duration));
+  for (std::size_t i = 0; i < val_passes; ++i) {
+    val.append(
+        simulate_labelled(lab, scorer_scene(lab, c, i), "scorer-validation", i, 1, duration));
+  }
   spdlog::info("scorer training: {} frames ({} informative), validation {} ({} informative)",
                train.pings.size(), train.positives(), val.pings.size(), val.positives());
   est::FrameScorer scorer = est::FrameScorer::train(

@@ -35,6 +35,12 @@ sim::UnderwaterParams x_pool_scene(const SonarLab& lab);
 // The pool with every target shape (multi), or every shape but the X.
 sim::UnderwaterParams multi_pool_scene(const SonarLab& lab, bool with_x);
 
+// The training scene of pass `index` of sonar.scorer: its `scenes` list taken in turn (x-pool,
+// multi-pool, moored-box, moored-cylinder, bay-x, bay-square, bay-triangle, bay-t: a pipe target
+// on the bay's slope).
+sim::UnderwaterParams scorer_scene(const SonarLab& lab, const scenario::Value& scorer,
+                                   std::size_t index);
+
 // `passes` random inspection passes (random_inspection around a random target of the scene) of
 // duration_s each, numbered first..first+passes-1 under `purpose`.
 LabelledFrames simulate_labelled(const SonarLab& lab, const sim::UnderwaterParams& scene,
