@@ -67,11 +67,10 @@ TEST(CliValidate, TypoNamesFileLineColumnAndNearestKey) {
   std::ofstream(dir / "runner.yaml") << "name: x\nrunner: trajectroy\n";
   const auto r2 = test::run_command(exe() + " validate " + q(dir / "runner.yaml"));
   EXPECT_EQ(r2.exit_code, 2);
-  EXPECT_NE(
-      r2.err.find(
-          "runner.yaml:2:9: 'runner' must be one of trajectory, lidar, odometry, softarm; got 'trajectroy' "
-          "(did you mean 'trajectory'?)"),
-      std::string::npos)
+  EXPECT_NE(r2.err.find("runner.yaml:2:9: 'runner' must be one of trajectory, lidar, odometry, "
+                        "softarm, sonar; got 'trajectroy' "
+                        "(did you mean 'trajectory'?)"),
+            std::string::npos)
       << r2.err;
 }
 
