@@ -18,6 +18,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "estimators/learn/module_io.hpp"
+
 namespace sb::est {
 
 namespace {
@@ -197,34 +199,10 @@ std::int64_t ScorerNetwork::parameter_count() const {
   return n;
 }
 
-std::string ScorerNetwork::save() const {
-  torch::serialize::OutputArchive archive;
-  impl_->module->save(archive);
-  std::ostringstream out;
-  archive.save_to(out);
-  return out.str();
-}
+std::string ScorerNetwork::save() const { return learn::save_module(*impl_->module); }
 
 void ScorerNetwork::load(const std::string& bytes) {
-  // Module::load replaces tensors whatever their shape: compare them with the architecture's.
-  std::vector<std::vector<int64_t>> shapes;
-  for (const auto& p : impl_->module->parameters()) shapes.push_back(p.sizes().vec());
-  try {
-    torch::serialize::InputArchive archive;
-    std::istringstream in(bytes);
-    archive.load_from(in);
-    impl_->module->load(archive);
-  } catch (const c10::Error& e) {
-    throw std::runtime_error(e.what_without_backtrace());
-  }
-  const auto params = impl_->module->parameters();
-  for (std::size_t i = 0; i < params.size(); ++i) {
-    if (params[i].sizes().vec() != shapes[i]) {
-      throw std::runtime_error("parameter " + std::to_string(i) + " has shape " +
-                               c10::str(params[i].sizes()) + ", the architecture needs " +
-                               c10::str(c10::IntArrayRef(shapes[i])));
-    }
-  }
+  learn::load_module(*impl_->module, bytes);
   impl_->module->to_channels_last();
   impl_->module->eval();
 }
