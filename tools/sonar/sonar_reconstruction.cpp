@@ -8,6 +8,7 @@
 #include <set>
 
 #include "core/error.hpp"
+#include "core/io/sonar_annotations.hpp"
 #include "core/metrics/classification.hpp"
 #include "core/metrics/summary.hpp"
 #include "core/report/figure.hpp"
@@ -304,6 +305,10 @@ void run_sonar_pipeline(const SonarLab& lab, const scenario::Value& s, RunContex
       target_landmarks(pass.scene, s.at("asfm"));
   const Reconstruction r =
       reconstruct(pass, op, run.proposed, landmarks, asfm_options(lab, s.at("asfm")));
+  // The operator's clicks on the proposed frames, in the format of core/io/sonar_annotations.
+  std::vector<SonarAnnotation> clicks;
+  for (std::size_t k : run.proposed) clicks.push_back(op.at(k));
+  io::write_sonar_annotations(ctx.dir / "annotations.csv", clicks);
   nlohmann::json& m = ctx.metrics["pipeline"];
   m = reconstruction_json(r);
   m["proposed"] = run.proposed.size();
