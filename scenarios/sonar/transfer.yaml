@@ -2,7 +2,7 @@
 # frame scorers trained on X-pool frames, tested on objects they never saw.
 name: sonar-transfer
 description: >
-  The atrous CNN, the two- and three-layer CNNs and DCT + SVM, each trained twice on random
+  The atrous CNN, the two- and three-layer CNNs and DCT + SVM, each trained three times on random
   inspection passes over an X in the pool, with and without 600 seeding frames of the
   multi-object pool (X, square, triangle, T), and tested on the multi-object pool with and without
   the X.
@@ -19,7 +19,10 @@ sonar:
     seeding_frames: 600
     test_passes: 4
     pass_duration_s: 30
-    repeats: 2
+    repeats: 3
+    # Half the passes circle a random point of the pool rather than a target, so the test pools
+    # hold frames without a target (about half informative, not 88 %).
+    off_target_fraction: 0.5
   scorer:
     epochs: 12
     patience: 4

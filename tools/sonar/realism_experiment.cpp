@@ -44,8 +44,8 @@ report::PngBytes side_by_side(const SonarPing& real, const SonarPing& simulated)
     const std::vector<float> v(f.gray.begin(), f.gray.end());
     canvas.scalar_image(v.data(), f.height, f.width, 0.0, 255.0, report::Colormap::kGray,
                         report::Rgb{0, 0, 0}, k * (w + 30), 50 + h - f.height, f.width, f.height);
-    canvas.text(k == 0 ? "real" : "simulated", k * (w + 30) + 10, 35, 0.9,
-                report::Rgb{0, 0, 0}, 2, 0.0, 1.0);
+    canvas.text(k == 0 ? "real" : "simulated", k * (w + 30) + 10, 35, 0.9, report::Rgb{0, 0, 0}, 2,
+                0.0, 1.0);
   }
   return canvas.png();
 }
@@ -64,7 +64,8 @@ void run_realism_experiment(const SonarLab& lab, const scenario::Value& s, RunCo
   const std::vector<SonarPing> real = read_real(real_path);
   if (real.empty()) throw InputError::in_file(real_path, "holds no ping");
   const double duration = s.at("duration_s").as_double();
-  const SonarPass pass = simulate_pass(lab, lab.scene, lab.path, duration, lab.stream("realism", 0));
+  const SonarPass pass =
+      simulate_pass(lab, lab.scene, lab.path, duration, lab.stream("realism", 0));
   std::vector<SonarPing> simulated;
   for (const auto& f : pass.frames) simulated.push_back(f.ping);
 
@@ -123,8 +124,8 @@ void run_realism_experiment(const SonarLab& lab, const scenario::Value& s, RunCo
   po.title = "mean intensity against range";
   po.x_label = "range [m]";
   po.y_label = "mean image value";
-  ctx.figures.push_back({"realism_range.png", "Mean intensity against range.",
-                         report::line_plot({pa, pb}, po)});
+  ctx.figures.push_back(
+      {"realism_range.png", "Mean intensity against range.", report::line_plot({pa, pb}, po)});
   ctx.figures.push_back({"realism_frames.png", "A real frame beside a simulated one (fan images).",
                          side_by_side(real.front(), simulated[simulated.size() / 2])});
 

@@ -67,6 +67,9 @@ void add_sonar_experiment_schema(scenario::Section& s) {
   x.add_int("test_passes", 8, "test passes of each test pool").range(1, 100000);
   x.add_float("pass_duration_s", 30.0, "s", "duration of every pass").range(1.0, 36000.0);
   x.add_int("repeats", 3, "trainings per scorer (mean and std)").range(1, 1000);
+  x.add_float("off_target_fraction", 0.5, "",
+              "share of the passes that circle a random point of the pool, not a target")
+      .range(0.0, 1.0);
   scenario::Section& f = s.add_section("frames", "Experiment 2: number of frames");
   f.add_int("proposed", 7, "frames proposed (2n + 1 for n = 3)").range(3, 20);
   scenario::Section& rl = s.add_section("realism", "simulated frames beside a real log");
@@ -142,7 +145,8 @@ est::AsfmOptions asfm_options(const SonarLab& lab, const scenario::Value& a) {
   o.initial_elevations_rad.clear();
   for (double e : a.at("elevation_starts_deg").as_doubles())
     o.initial_elevations_rad.push_back(geom::deg2rad(e));
-  if (a.at("aperture_bound").as_bool()) o.elevation_limit_rad = 0.5 * lab.spec.vertical_aperture_rad;
+  if (a.at("aperture_bound").as_bool())
+    o.elevation_limit_rad = 0.5 * lab.spec.vertical_aperture_rad;
   return o;
 }
 
@@ -256,13 +260,14 @@ void stream_metrics(const SonarPass& pass, const std::vector<double>& scores, Ru
   }
   const std::size_t informative =
       static_cast<std::size_t>(std::count(labels.begin(), labels.end(), 1));
-  ctx.metrics["stream"] = {{"frames", pass.frames.size()},
-                           {"informative", informative},
-                           {"informative_fraction", static_cast<double>(informative) /
-                                                        std::max<std::size_t>(1, labels.size())},
-                           {"duration_s", pass.duration_s},
-                           {"navigation_rms_m", std::sqrt(nav_sq / std::max<std::size_t>(1, pass.frames.size()))},
-                           {"navigation_max_m", nav_max}};
+  ctx.metrics["stream"] = {
+      {"frames", pass.frames.size()},
+      {"informative", informative},
+      {"informative_fraction",
+       static_cast<double>(informative) / std::max<std::size_t>(1, labels.size())},
+      {"duration_s", pass.duration_s},
+      {"navigation_rms_m", std::sqrt(nav_sq / std::max<std::size_t>(1, pass.frames.size()))},
+      {"navigation_max_m", nav_max}};
   if (informative > 0 && informative < labels.size()) {
     ctx.metrics["stream"]["average_precision"] = metrics::average_precision(scores, labels);
   }
@@ -301,8 +306,7 @@ void run_sonar_pipeline(const SonarLab& lab, const scenario::Value& s, RunContex
       est::run_proposer(stamps_of(pass), scores, po, [&](std::size_t k) { return op.seconds(k); });
   std::size_t proposed_informative = 0;
   for (std::size_t k : run.proposed) proposed_informative += pass.frames[k].informative ? 1 : 0;
-  const std::set<int> landmarks =
-      target_landmarks(pass.scene, s.at("asfm"));
+  const std::set<int> landmarks = target_landmarks(pass.scene, s.at("asfm"));
   const Reconstruction r =
       reconstruct(pass, op, run.proposed, landmarks, asfm_options(lab, s.at("asfm")));
   // The operator's clicks on the proposed frames, in the format of core/io/sonar_annotations.
@@ -380,8 +384,7 @@ void run_frames_experiment(const SonarLab& lab, const scenario::Value& s, RunCon
   Operator op(lab, pass, "frames");
   const est::ProposalRun run =
       est::run_proposer(stamps_of(pass), scores, po, [&](std::size_t k) { return op.seconds(k); });
-  const std::set<int> landmarks =
-      target_landmarks(pass.scene, s.at("asfm"));
+  const std::set<int> landmarks = target_landmarks(pass.scene, s.at("asfm"));
   const est::AsfmOptions ao = asfm_options(lab, s.at("asfm"));
   const std::size_t n = run.proposed.size();
   ctx.metrics["frames"]["proposed"] = n;
@@ -445,8 +448,7 @@ void run_proposal_experiment(const SonarLab& lab, const scenario::Value& s, RunC
   stream_metrics(pass, scores, ctx);
   const est::ProposerOptions po = proposer_options(s.at("proposer"));
   Operator op(lab, pass, "proposal");
-  const std::set<int> landmarks =
-      target_landmarks(pass.scene, s.at("asfm"));
+  const std::set<int> landmarks = target_landmarks(pass.scene, s.at("asfm"));
   const est::AsfmOptions ao = asfm_options(lab, s.at("asfm"));
   const std::vector<double> stamps = stamps_of(pass);
 

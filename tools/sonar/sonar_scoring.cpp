@@ -15,8 +15,8 @@ void add_scorer_schema(scenario::Section& s) {
   c.add_choice("kind", {"atrous", "cnn2", "cnn3", "dct-svm"}, "atrous", "scorer network");
   c.add_path("weights", "", "a trained scorer to use instead of training one");
   c.add_string_list("scenes", {"x-pool"},
-                    {"x-pool", "multi-pool", "moored-box", "moored-cylinder", "bay-x",
-                     "bay-square", "bay-triangle", "bay-t"},
+                    {"x-pool", "multi-pool", "moored-box", "moored-cylinder", "bay-x", "bay-square",
+                     "bay-triangle", "bay-t"},
                     "scenes of the training passes, taken in turn (the seed: the X in the pool)");
   c.add_int("passes", 8, "training passes (random orbits and passes)").range(1, 100000);
   c.add_int("validation_passes", 3, "validation passes").range(1, 100000);
@@ -123,7 +123,7 @@ sim::UnderwaterParams scorer_scene(const SonarLab& lab, const scenario::Value& c
 
 LabelledFrames simulate_labelled(const SonarLab& lab, const sim::UnderwaterParams& scene,
                                  const std::string& purpose, std::size_t first, std::size_t passes,
-                                 double duration_s) {
+                                 double duration_s, double off_target_fraction) {
   LabelledFrames out;
   Progress progress("simulate " + purpose + " passes", passes);
   // Pool targets lie on the floor: the vehicle flies from 0.8 m below the surface to 0.8 m above
@@ -141,8 +141,11 @@ LabelledFrames simulate_labelled(const SonarLab& lab, const sim::UnderwaterParam
     // The target looked at: one of the scene's, drawn.
     sim::World probe;
     const sim::UnderwaterScene built = sim::build_underwater(scene, probe);
-    const Eigen::Vector3d c =
-        built.target_centres.at(rng.uniform_index(built.target_centres.size()));
+    Eigen::Vector3d c = built.target_centres.at(rng.uniform_index(built.target_centres.size()));
+    if (off_target_fraction > 0.0 && scene.kind == "pool" && rng.bernoulli(off_target_fraction)) {
+      c.x() = rng.uniform(-0.5, 0.5) * (scene.pool.length_m - 4.0);
+      c.y() = rng.uniform(-0.5, 0.5) * (scene.pool.width_m - 4.0);
+    }
     const sim::InspectionPathParams path =
         random_inspection(c.head<2>(), depth_min, depth_max, duration_s, rng);
     const SonarPass pass =

@@ -42,10 +42,12 @@ sim::UnderwaterParams scorer_scene(const SonarLab& lab, const scenario::Value& s
                                    std::size_t index);
 
 // `passes` random inspection passes (random_inspection around a random target of the scene) of
-// duration_s each, numbered first..first+passes-1 under `purpose`.
+// duration_s each, numbered first..first+passes-1 under `purpose`. With off_target_fraction > 0
+// that share of the passes circles a random point of the pool instead (more frames without a
+// target in view).
 LabelledFrames simulate_labelled(const SonarLab& lab, const sim::UnderwaterParams& scene,
                                  const std::string& purpose, std::size_t first, std::size_t passes,
-                                 double duration_s);
+                                 double duration_s, double off_target_fraction = 0.0);
 
 // The training options of sonar.scorer.training with the lab's thread count.
 est::ScorerTrainOptions scorer_train_options(const scenario::Value& scorer, int threads,

@@ -48,19 +48,20 @@ void run_transfer_experiment(const SonarLab& lab, const scenario::Value& s, RunC
   const auto test_passes = static_cast<std::size_t>(c.at("test_passes").as_int());
   const auto seeding_frames = static_cast<std::size_t>(c.at("seeding_frames").as_int());
   const int repeats = static_cast<int>(c.at("repeats").as_int());
+  const double off = c.at("off_target_fraction").as_double();
 
   const LabelledFrames x_train =
-      simulate_labelled(lab, x_pool_scene(lab), "transfer/x", 0, x_passes, duration);
-  const LabelledFrames x_val =
-      simulate_labelled(lab, x_pool_scene(lab), "transfer/x-validation", 0, val_passes, duration);
+      simulate_labelled(lab, x_pool_scene(lab), "transfer/x", 0, x_passes, duration, off);
+  const LabelledFrames x_val = simulate_labelled(lab, x_pool_scene(lab), "transfer/x-validation", 0,
+                                                 val_passes, duration, off);
   const LabelledFrames seeding =
       first_frames(simulate_labelled(lab, multi_pool_scene(lab, true), "transfer/seeding", 0,
                                      seed_passes, duration),
                    seeding_frames);
   const LabelledFrames test_x = simulate_labelled(lab, multi_pool_scene(lab, true),
                                                   "transfer/test-x", 0, test_passes, duration);
-  const LabelledFrames test_nox = simulate_labelled(lab, multi_pool_scene(lab, false),
-                                                    "transfer/test-no-x", 0, test_passes, duration);
+  const LabelledFrames test_nox = simulate_labelled(
+      lab, multi_pool_scene(lab, false), "transfer/test-no-x", 0, test_passes, duration, off);
   for (const auto* set : {&x_train, &x_val, &test_x, &test_nox}) {
     if (set->positives() == 0 || set->positives() == set->pings.size()) {
       throw InputError("sonar.transfer: a data set has " + std::to_string(set->positives()) +
