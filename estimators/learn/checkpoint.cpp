@@ -105,4 +105,14 @@ Checkpoint read_checkpoint(const std::filesystem::path& path) {
   return out;
 }
 
+Checkpoint read_checkpoint(const std::filesystem::path& path, const std::string& format,
+                           const std::string& what) {
+  Checkpoint ck = read_checkpoint(path);
+  if (ck.get("format") != format) {
+    throw InputError::in_file(path.string(), "format '" + ck.get("format") + "' is not '" + format +
+                                                 "' (not a " + what + " weights file)");
+  }
+  return ck;
+}
+
 }  // namespace sb::learn

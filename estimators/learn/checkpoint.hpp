@@ -35,4 +35,9 @@ void write_checkpoint(const std::filesystem::path& path, const Checkpoint& check
 // malformed header line (with its line number) or is truncated (with the byte counts).
 Checkpoint read_checkpoint(const std::filesystem::path& path);
 
+// As above, and throws InputError naming the file when its `format` key is not `format`:
+// "format 'F' is not 'FORMAT' (not a WHAT weights file)".
+Checkpoint read_checkpoint(const std::filesystem::path& path, const std::string& format,
+                           const std::string& what);
+
 }  // namespace sb::learn

@@ -130,11 +130,7 @@ DaeFilter DaeFilter::untrained(const DaeArchitecture& architecture,
 
 DaeFilter DaeFilter::load(const std::string& path) {
   learn::keep_tensor_memory();
-  const learn::Checkpoint ck = learn::read_checkpoint(path);
-  if (ck.get("format") != kDaeFormat) {
-    throw InputError::in_file(path, "format '" + ck.get("format") + "' is not '" + kDaeFormat +
-                                        "' (not a DAE weights file)");
-  }
+  const learn::Checkpoint ck = learn::read_checkpoint(path, kDaeFormat, "DAE");
   DaeFilter f;
   f.source_ = path;
   f.architecture_.width = static_cast<int>(ck.number("arch.width"));

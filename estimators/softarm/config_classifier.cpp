@@ -262,11 +262,7 @@ void ConfigClassifier::save(const std::string& path) const {
 
 ConfigClassifier ConfigClassifier::load(const std::string& path) {
   learn::keep_tensor_memory();
-  const learn::Checkpoint ck = learn::read_checkpoint(path);
-  if (ck.get("format") != kFormat) {
-    throw InputError::in_file(path, "format '" + ck.get("format") + "' is not '" + kFormat +
-                                        "' (not a configuration-classifier weights file)");
-  }
+  const learn::Checkpoint ck = learn::read_checkpoint(path, kFormat, "configuration-classifier");
   if (meta_int(ck, "features.count") != kSweepFeatureCount) {
     throw InputError::in_file(path, "features.count=" + ck.get("features.count") + "; expected " +
                                         std::to_string(kSweepFeatureCount) + " (u_base, κ_base)");

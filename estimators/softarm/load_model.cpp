@@ -225,11 +225,7 @@ void LoadModel::save(const std::string& path) const {
 
 LoadModel LoadModel::load(const std::string& path) {
   learn::keep_tensor_memory();
-  const learn::Checkpoint ck = learn::read_checkpoint(path);
-  if (ck.get("format") != kFormat) {
-    throw InputError::in_file(path, "format '" + ck.get("format") + "' is not '" + kFormat +
-                                        "' (not a load-model weights file)");
-  }
+  const learn::Checkpoint ck = learn::read_checkpoint(path, kFormat, "load-model");
   LoadModel lm;
   lm.source_ = path;
   lm.width_mm_ = meta_int(ck, "width_mm");

@@ -398,11 +398,7 @@ void FrameScorer::save(const std::string& path) const {
 
 FrameScorer FrameScorer::load(const std::string& path) {
   learn::keep_tensor_memory();
-  const learn::Checkpoint ck = learn::read_checkpoint(path);
-  if (ck.get("format") != kFormat) {
-    throw InputError::in_file(path, "format '" + ck.get("format") + "' is not '" + kFormat +
-                                        "' (not a sonar frame-scorer weights file)");
-  }
+  const learn::Checkpoint ck = learn::read_checkpoint(path, kFormat, "sonar frame-scorer");
   FrameScorer s;
   s.source_ = path;
   s.kind_ = parse_scorer_kind(ck.get("kind"), path);
