@@ -39,9 +39,11 @@ est::AsfmOptions solver_options(double drift_m, double drift_deg) {
   return o;
 }
 
-void BM_AsfmSolve5Frames6Landmarks(benchmark::State& state) {
-  const test::AsfmScene scene = scene_of(5, 45.0, 0.01, 0.2);
-  const est::AsfmOptions options = solver_options(0.01, 0.2);
+// One solve of `frames` frames over an arc of arc_deg with the given navigation drift per step.
+void solve_scene(benchmark::State& state, int frames, double arc_deg, double drift_m,
+                 double drift_deg) {
+  const test::AsfmScene scene = scene_of(frames, arc_deg, drift_m, drift_deg);
+  const est::AsfmOptions options = solver_options(drift_m, drift_deg);
   est::AsfmResult r;
   for (auto _ : state) {
     r = est::solve_asfm(scene.frames, options);
@@ -51,20 +53,15 @@ void BM_AsfmSolve5Frames6Landmarks(benchmark::State& state) {
   state.counters["rms_aligned_cm"] =
       100.0 * est::landmark_error(r.landmarks, scene.landmarks).rms_aligned_m;
 }
+
+void BM_AsfmSolve5Frames6Landmarks(benchmark::State& state) {
+  solve_scene(state, 5, 45.0, 0.01, 0.2);
+}
 BENCHMARK(BM_AsfmSolve5Frames6Landmarks)->Unit(benchmark::kMillisecond);
 
 // The "every frame" baseline's problem size: 400 frames (20 s at 20 Hz) over a 90 deg arc.
 void BM_AsfmSolve400Frames6Landmarks(benchmark::State& state) {
-  const test::AsfmScene scene = scene_of(400, 90.0, 0.0005, 0.01);
-  const est::AsfmOptions options = solver_options(0.0005, 0.01);
-  est::AsfmResult r;
-  for (auto _ : state) {
-    r = est::solve_asfm(scene.frames, options);
-    benchmark::DoNotOptimize(r.final_cost);
-  }
-  state.counters["iterations"] = r.iterations;
-  state.counters["rms_aligned_cm"] =
-      100.0 * est::landmark_error(r.landmarks, scene.landmarks).rms_aligned_m;
+  solve_scene(state, 400, 90.0, 0.0005, 0.01);
 }
 BENCHMARK(BM_AsfmSolve400Frames6Landmarks)->Unit(benchmark::kMillisecond);
 

@@ -136,11 +136,12 @@ LabelledFrames simulate_labelled(const SonarLab& lab, const sim::UnderwaterParam
     depth_min = std::max(0.5, scene.bay.depth_m - 2.0);
     depth_max = std::max(depth_min, scene.bay.depth_m - 1.0);
   }
+  // The scene's target centres, for the paths (each pass then builds the scene it renders).
+  sim::World probe;
+  const sim::UnderwaterScene built = sim::build_underwater(scene, probe);
   for (std::size_t i = 0; i < passes; ++i) {
     RandomStream rng = lab.stream(purpose + "/path", first + i);
     // The target looked at: one of the scene's, drawn.
-    sim::World probe;
-    const sim::UnderwaterScene built = sim::build_underwater(scene, probe);
     Eigen::Vector3d c = built.target_centres.at(rng.uniform_index(built.target_centres.size()));
     if (off_target_fraction > 0.0 && scene.kind == "pool" && rng.bernoulli(off_target_fraction)) {
       c.x() = rng.uniform(-0.5, 0.5) * (scene.pool.length_m - 4.0);
