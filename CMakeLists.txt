@@ -12,6 +12,13 @@ endif()
 
 option(STATEBENCH_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(STATEBENCH_BUILD_BENCH "Build the Google Benchmark programs" ON)
+# AddressSanitizer + UndefinedBehaviorSanitizer on every statebench target (`make test-asan`).
+option(STATEBENCH_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+if(STATEBENCH_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 # Real data used by the tests; the repository expects shared/ beside it.
 set(STATEBENCH_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH "Folder holding data/real")
 

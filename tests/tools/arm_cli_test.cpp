@@ -137,6 +137,8 @@ TEST_F(ArmCli, GenerateWritesTheArmLogLayoutWithAManifest) {
     }
     expected.insert(std::string("training/") + c + "/sweep_0000.csv");
   }
+  // One record per sweep: the unit records of --resume and merge (docs/scaling.md).
+  for (int u = 0; u < 10; ++u) expected.insert(".units/00000" + std::to_string(u) + ".json");
   std::set<std::string> on_disk;
   for (const auto& e : fs::recursive_directory_iterator(data())) {
     if (e.is_regular_file() && e.path().filename() != "manifest.json") {

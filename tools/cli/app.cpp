@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 
 #include "core/error.hpp"
 #include "core/io/atomic_file.hpp"
@@ -18,6 +19,7 @@
 #include "tools/cli/train_sonar.hpp"
 #include "tools/eval/trajectory_eval.hpp"
 #include "tools/generate/generate_command.hpp"
+#include "tools/generate/merge_command.hpp"
 #include "tools/run/run_command.hpp"
 #include "tools/run/scenario_file.hpp"
 
@@ -135,12 +137,15 @@ int run_cli(int argc, char** argv) {
   convert->add_flag("--force", co.force, "replace an existing output file");
 
   auto* generate = app.add_subcommand(
-      "generate", "write a simulated dataset: LIDAR sweeps (KITTI layout) or soft-arm logs");
+      "generate",
+      "write a simulated dataset (LIDAR sweeps, soft-arm logs, sonar image logs), or one shard");
   generate->footer(
-      "A lidar scenario gives the KITTI layout; the options above other than --out apply to it "
-      "only. A softarm scenario gives arm logs (docs/arm-log.md): characterisation.csv, "
-      "calibration/<configuration>/sweep_NNNN.csv, validation/..., training/... and "
-      "manifest.json, the input of `statebench train arm-classifier` and `train arm-load`.");
+      "A lidar scenario gives the KITTI layout; --labels, --ply, --nclt and --no-timestamps apply "
+      "to it only. A softarm scenario gives arm logs (docs/arm-log.md), a sonar scenario image "
+      "logs (docs/sonar-logs.md). With --shard-count N the command makes shard I of N (I from "
+      "--shard-index, SLURM_ARRAY_TASK_ID or JOB_COMPLETION_INDEX); `statebench merge` joins "
+      "the shards (docs/scaling.md). --resume continues an interrupted run or repairs a "
+      "finished one, making again only what is missing or does not match its hash.");
   GenerateOptions go;
   std::string go_scenario, go_out;
   generate->add_option("scenario", go_scenario, "a lidar or softarm scenario file")->required();
@@ -153,6 +158,28 @@ int run_cli(int argc, char** argv) {
   generate->add_flag("--figures", go.figures, "top-down projection and range image PNGs");
   bool no_timestamps = false;
   generate->add_flag("--no-timestamps", no_timestamps, "skip the per-point timestamp files");
+  std::optional<std::size_t> shard_index;
+  std::size_t shard_count = 1;
+  bool resume = false;
+  generate->add_option("--shard-index", shard_index,
+                       "the shard to make, from 0 (default: SLURM_ARRAY_TASK_ID, then "
+                       "JOB_COMPLETION_INDEX)");
+  generate->add_option("--shard-count", shard_count, "split the dataset into this many shards")
+      ->capture_default_str();
+  generate->add_flag("--resume", resume,
+                     "continue DIR.partial, or verify DIR, making only missing or corrupt units");
+
+  auto* merge = app.add_subcommand(
+      "merge", "verify the shards of a generated dataset and join them into one dataset");
+  merge->footer(
+      "Every shard's files are checked against its manifest; the shards must come from one "
+      "scenario and seed and together hold every unit once. The result is byte-identical to "
+      "an unsharded `statebench generate` of the same scenario.");
+  std::vector<std::string> merge_shards;
+  std::string merge_out;
+  merge->add_option("shards", merge_shards, "shard folders written by generate --shard-count")
+      ->required();
+  merge->add_option("--out", merge_out, "new folder for the merged dataset")->required();
 
   auto* train = app.add_subcommand("train", "train the learned estimators");
   train->require_subcommand(1);
@@ -285,7 +312,7 @@ int run_cli(int argc, char** argv) {
       const std::string near = scenario::nearest(command, names);
       if (!near.empty()) msg += "; did you mean '" + near + "'?";
       std::cerr << msg
-                << "\n(commands: validate, eval, convert, generate, train, run; run with --help "
+                << "\n(commands: validate, eval, convert, generate, merge, train, run; run with --help "
                    "for usage)\n";
       return 2;
     }
@@ -320,7 +347,12 @@ int run_cli(int argc, char** argv) {
       go.scenario = go_scenario;
       go.out = go_out;
       go.timestamps = !no_timestamps;
+      go.shard = resolve_shard(shard_index, shard_count, resume);
       return generate_dataset(go);
+    }
+    if (merge->parsed()) {
+      std::vector<std::filesystem::path> shards(merge_shards.begin(), merge_shards.end());
+      return merge_datasets(shards, merge_out);
     }
     if (run->parsed()) {
       for (const auto& p : run_paths) ro.scenarios.emplace_back(p);

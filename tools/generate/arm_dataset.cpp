@@ -13,9 +13,9 @@
 #include "core/io/arm_log.hpp"
 #include "core/io/atomic_file.hpp"
 #include "sim/softarm/procedures.hpp"
-#include "tools/cli/progress.hpp"
 #include "tools/generate/manifest.hpp"
-#include "tools/generate/partial_dir.hpp"
+#include "tools/generate/generate_command.hpp"
+#include "tools/generate/generation.hpp"
 #include "tools/softarm/arm_setup.hpp"
 
 namespace sb::tools {
@@ -72,65 +72,84 @@ int generate_arm_dataset(const ScenarioFile& sc, const GenerateOptions& o) {
        static_cast<std::size_t>(a.at("classification").at("validation_sweeps").as_int()), false},
       {kArmTrainingDir, "load-training",
        static_cast<std::size_t>(a.at("load_model").at("training_sweeps").as_int()), true}};
-  std::size_t total = 0;
-  for (const SweepSet& s : sets) total += s.count * lab.configurations.size();
-  spdlog::info("{}: {} sweeps of {} arm configuration(s), {} threads", sc.name, total,
-               lab.configurations.size(), lab.threads);
-
-  PartialDir partial{o.out.string() + ".partial"};
-  std::filesystem::remove_all(partial.path);
-  std::filesystem::create_directories(partial.path);
-  const std::string resolved_yaml = scenario::to_yaml(sc.resolved);
-  io::write_file_atomic(partial.path / "scenario.resolved.yaml", resolved_yaml);
-
-  // The quasistatic model's input, measured on the simulated test stand as the runner does.
-  const ActuatorCharacterisation table = sim::characterise_actuator(
-      lab.spec(lab.configurations.front().name), sim::CharacterisationOptions{});
-  io::write_actuator_table(partial.path / kArmCharacterisationFile, table);
-
-  Progress progress("generate " + sc.name, total);
-  std::size_t done = 0, samples = 0;
-  // Sweeps are simulated a few at a time (in parallel within a chunk) and written as they come.
-  const std::size_t chunk = 2 * static_cast<std::size_t>(lab.threads);
-  for (const SweepSet& set : sets) {
+  // Unit u is sweep `index` of one set and configuration; units run set by set, configuration
+  // by configuration.
+  struct Unit {
+    const SweepSet* set;
+    const ArmConfiguration* configuration;
+    std::size_t index;
+  };
+  std::vector<Unit> units;
+  for (const SweepSet& s : sets) {
     for (const ArmConfiguration& c : lab.configurations) {
-      const std::filesystem::path folder = partial.path / set.folder / c.name;
-      std::filesystem::create_directories(folder);
-      for (std::size_t first = 0; first < set.count; first += chunk) {
-        const std::size_t n = std::min(chunk, set.count - first);
-        const std::vector<ArmLog> logs =
-            set.training ? simulate_training_sweeps(lab, c.name, set.purpose, first, n)
-                         : simulate_calibration_sweeps(lab, c.name, set.purpose, first, n);
-        for (std::size_t i = 0; i < logs.size(); ++i) {
-          io::write_arm_log(folder / arm_sweep_file_name(first + i, set.count),
-                            without_markers(logs[i]));
-          samples += logs[i].samples.size();
-        }
-        done += n;
-        progress.update(done);
-      }
+      for (std::size_t i = 0; i < s.count; ++i) units.push_back({&s, &c, i});
     }
   }
-  progress.finish();
+  spdlog::info("{}: {} sweeps of {} arm configuration(s), {} threads", sc.name, units.size(),
+               lab.configurations.size(), lab.threads);
+  const std::string resolved_yaml = scenario::to_yaml(sc.resolved);
 
   nlohmann::json configurations = nlohmann::json::array();
   for (const ArmConfiguration& c : lab.configurations) configurations.push_back(c.name);
   nlohmann::json sweeps;
   for (const SweepSet& s : sets) sweeps[s.folder] = s.count;
-  const nlohmann::json header = {{"scenario", sc.name},
-                                 {"scenario_sha256", sha256_hex(resolved_yaml)},
-                                 {"seed", sc.seed},
-                                 {"runner", "softarm"},
-                                 {"format", "arm logs (docs/arm-log.md)"},
-                                 {"configurations", configurations},
-                                 {"sweeps_per_configuration", sweeps},
-                                 {"samples", samples},
-                                 {"libraries", library_versions()}};
-  const nlohmann::json manifest = make_manifest(partial.path, header);
-  io::write_file_atomic(partial.path / "manifest.json", manifest.dump(2) + "\n");
-  std::filesystem::rename(partial.path, o.out);
-  partial.keep = true;
-  std::cout << "generated " << total << " sweeps (" << samples << " samples) of "
+  DatasetPlan plan;
+  plan.header = {{"scenario", sc.name},
+                 {"scenario_sha256", sha256_hex(resolved_yaml)},
+                 {"seed", sc.seed},
+                 {"runner", "softarm"},
+                 {"format", "arm logs (docs/arm-log.md)"},
+                 {"configurations", configurations},
+                 {"sweeps_per_configuration", sweeps},
+                 {"libraries", library_versions()}};
+  plan.units = units.size();
+  plan.unit_name = "sweeps";
+  // Sweeps are simulated a few at a time, in parallel within a batch.
+  plan.batch = 2 * static_cast<std::size_t>(lab.threads);
+  plan.write_common = [&](const std::filesystem::path& dir) {
+    io::write_file_atomic(dir / "scenario.resolved.yaml", resolved_yaml);
+    // The quasistatic model's input, measured on the simulated test stand as the runner does.
+    const ActuatorCharacterisation table = sim::characterise_actuator(
+        lab.spec(lab.configurations.front().name), sim::CharacterisationOptions{});
+    io::write_actuator_table(dir / kArmCharacterisationFile, table);
+    for (const SweepSet& s : sets) {
+      for (const ArmConfiguration& c : lab.configurations) {
+        std::filesystem::create_directories(dir / s.folder / c.name);
+      }
+    }
+  };
+  auto file_of = [](const Unit& u) {
+    return std::string(u.set->folder) + "/" + u.configuration->name + "/" +
+           arm_sweep_file_name(u.index, u.set->count);
+  };
+  plan.unit_paths = [&](std::size_t k) { return std::vector<std::string>{file_of(units[k])}; };
+  plan.make_units = [&](const std::vector<std::size_t>& todo, const std::filesystem::path& dir) {
+    std::vector<std::map<std::string, std::uint64_t>> totals;
+    // Runs of consecutive sweeps of one set and configuration are simulated together.
+    for (std::size_t at = 0; at < todo.size();) {
+      std::size_t end = at + 1;
+      while (end < todo.size() && todo[end] == todo[end - 1] + 1 &&
+             units[todo[end]].set == units[todo[at]].set &&
+             units[todo[end]].configuration == units[todo[at]].configuration) {
+        ++end;
+      }
+      const Unit& u = units[todo[at]];
+      const std::string& name = u.configuration->name;
+      const std::vector<ArmLog> logs =
+          u.set->training
+              ? simulate_training_sweeps(lab, name, u.set->purpose, u.index, end - at)
+              : simulate_calibration_sweeps(lab, name, u.set->purpose, u.index, end - at);
+      for (std::size_t i = 0; i < logs.size(); ++i) {
+        io::write_arm_log(dir / file_of(units[todo[at + i]]), without_markers(logs[i]));
+        totals.push_back({{"samples", logs[i].samples.size()}});
+      }
+      at = end;
+    }
+    return totals;
+  };
+  const GenerationResult r = generate_sharded(plan, o.out, o.shard);
+  const std::uint64_t samples = r.totals.count("samples") ? r.totals.at("samples") : 0;
+  std::cout << generation_summary(r, o.shard, "sweeps") << " (" << samples << " samples) of "
             << lab.configurations.size()
             << (lab.configurations.size() == 1 ? " configuration" : " configurations") << " into "
             << o.out.string() << "\n";

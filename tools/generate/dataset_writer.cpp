@@ -41,7 +41,33 @@ DatasetWriter::DatasetWriter(std::filesystem::path dir, DatasetOptions options)
     : dir_(std::move(dir)), options_(options) {}
 
 void DatasetWriter::add(const Scan& scan, const geom::Pose& lidar_pose_world) {
-  const std::size_t k = poses_.size();
+  write_sweep(poses_.size(), scan);
+  poses_.push_back(lidar_pose_world);
+  stamps_s_.push_back(scan.stamp_s);
+}
+
+void DatasetWriter::finish() { write_sequence(poses_, stamps_s_); }
+
+std::uint64_t DatasetWriter::nclt_utime(double stamp_s) const {
+  return static_cast<std::uint64_t>(std::llround((options_.nclt_start_utime_s + stamp_s) * 1e6));
+}
+
+std::vector<std::string> DatasetWriter::sweep_files(std::size_t k, double stamp_s) const {
+  std::vector<std::string> files = {"velodyne/" + frame_name(k, ".bin")};
+  if (options_.labels == DatasetOptions::Labels::kLabel) {
+    files.push_back("labels/" + frame_name(k, ".label"));
+  } else if (options_.labels == DatasetOptions::Labels::kNpy) {
+    files.push_back("labels/" + frame_name(k, ".npy"));
+  }
+  if (options_.timestamps) files.push_back("timestamps/" + frame_name(k, ".npy"));
+  if (options_.ply) files.push_back("ply/" + frame_name(k, ".ply"));
+  if (options_.nclt) {
+    files.push_back("nclt/velodyne_sync/" + std::to_string(nclt_utime(stamp_s)) + ".bin");
+  }
+  return files;
+}
+
+void DatasetWriter::write_sweep(std::size_t k, const Scan& scan) const {
   const PointCloud& c = scan.cloud;
   io::write_kitti_scan(dir_ / "velodyne" / frame_name(k, ".bin"), c);
   if (options_.labels == DatasetOptions::Labels::kLabel) {
@@ -61,26 +87,24 @@ void DatasetWriter::add(const Scan& scan, const geom::Pose& lidar_pose_world) {
   if (options_.nclt) {
     PointCloud frd = c;
     for (auto& p : frd.xyz) p = Eigen::Vector3f(p.x(), -p.y(), -p.z());
-    const auto utime = static_cast<std::uint64_t>(
-        std::llround((options_.nclt_start_utime_s + scan.stamp_s) * 1e6));
-    io::write_nclt_sync_scan(dir_ / "nclt" / "velodyne_sync" / (std::to_string(utime) + ".bin"),
-                             frd);
+    io::write_nclt_sync_scan(
+        dir_ / "nclt" / "velodyne_sync" / (std::to_string(nclt_utime(scan.stamp_s)) + ".bin"),
+        frd);
   }
-  poses_.push_back(lidar_pose_world);
-  stamps_s_.push_back(scan.stamp_s);
 }
 
-void DatasetWriter::finish() {
+void DatasetWriter::write_sequence(const std::vector<geom::Pose>& poses,
+                                   const std::vector<double>& stamps_s) const {
   const geom::Pose tr_inv = geom::inverse(options_.tr);
-  const geom::Pose first_inv = poses_.empty() ? geom::Pose::Identity() : geom::inverse(poses_[0]);
+  const geom::Pose first_inv = poses.empty() ? geom::Pose::Identity() : geom::inverse(poses[0]);
   std::vector<geom::Pose> camera;
-  camera.reserve(poses_.size());
-  for (const auto& p : poses_) {
+  camera.reserve(poses.size());
+  for (const auto& p : poses) {
     camera.push_back(
         geom::compose(geom::compose(options_.tr, geom::compose(first_inv, p)), tr_inv));
   }
   io::write_kitti_poses(dir_ / "poses.txt", camera);
-  io::write_kitti_times(dir_ / "times.txt", stamps_s_);
+  io::write_kitti_times(dir_ / "times.txt", stamps_s);
   double m[12];
   geom::to_3x4(options_.tr, m);
   std::string calib = "Tr:";
@@ -96,9 +120,9 @@ void DatasetWriter::finish() {
     ned.linear() = enu_to_ned();
     geom::Pose frd = geom::Pose::Identity();
     frd.linear() = kFluToFrd;
-    for (std::size_t k = 0; k < poses_.size(); ++k) {
-      gt.push_back(options_.nclt_start_utime_s + stamps_s_[k],
-                   geom::compose(geom::compose(ned, poses_[k]), frd));
+    for (std::size_t k = 0; k < poses.size(); ++k) {
+      gt.push_back(options_.nclt_start_utime_s + stamps_s[k],
+                   geom::compose(geom::compose(ned, poses[k]), frd));
     }
     io::write_nclt_ground_truth(dir_ / "nclt" / "ground_truth.csv", gt);
   }

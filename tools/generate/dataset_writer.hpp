@@ -40,7 +40,17 @@ class DatasetWriter {
   void finish();
   std::size_t count() const { return poses_.size(); }
 
+  // The same in pieces, for a sharded generation: sweep k's files alone (each sweep's files
+  // depend on that sweep only), and the sequence files from every sweep's pose and start time.
+  void write_sweep(std::size_t k, const Scan& scan) const;
+  void write_sequence(const std::vector<geom::Pose>& lidar_poses_world,
+                      const std::vector<double>& stamps_s) const;
+  // The files write_sweep writes for sweep k starting at stamp_s, relative to the folder.
+  std::vector<std::string> sweep_files(std::size_t k, double stamp_s) const;
+
  private:
+  std::uint64_t nclt_utime(double stamp_s) const;
+
   std::filesystem::path dir_;
   DatasetOptions options_;
   std::vector<geom::Pose> poses_;

@@ -1,13 +1,16 @@
-// `statebench generate SCENARIO --out DIR`: a simulated LIDAR dataset on disk.
+// `statebench generate SCENARIO --out DIR [--shard-index I --shard-count N] [--resume]`: a
+// simulated dataset on disk, or shard I of N of it.
 //
-// The scenario is a lidar scenario (runner: lidar). DIR must not exist; the dataset is written to
-// DIR.partial and renamed to DIR when complete, so a failure leaves no half-written dataset. The
-// layout is the KITTI odometry one (see dataset_writer.hpp), plus manifest.json (scenario hash,
-// seed, library versions, every file with its SHA-256).
+// A lidar scenario gives the KITTI odometry layout (see dataset_writer.hpp), a softarm scenario
+// arm logs, a sonar scenario image logs. The dataset is assembled in DIR.partial and renamed to
+// DIR when complete, with manifest.json (scenario hash, seed, library versions, every file with
+// its SHA-256) written last; generation.hpp describes sharding and --resume.
 #pragma once
 
 #include <filesystem>
 #include <string>
+
+#include "tools/generate/generation.hpp"
 
 namespace sb::tools {
 
@@ -19,7 +22,13 @@ struct GenerateOptions {
   bool ply = false;
   bool nclt = false;
   bool figures = false;  // figures/NNNNNN_top_down.png and _range.png for every sweep
+  ShardOptions shard;     // which shard to make, and whether to resume (generation.hpp)
 };
+
+// What a generation made, for its closing line: "generated ...", with the shard and what a
+// --resume kept.
+std::string generation_summary(const GenerationResult& r, const ShardOptions& shard,
+                               const std::string& unit_name);
 
 int generate_dataset(const GenerateOptions& options);
 
