@@ -12,6 +12,7 @@ packages=(
   libpcl-dev libtorch-dev libnanoflann-dev
   libmujoco-dev libqhull-dev libceres-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  clang libclang-rt-14-dev
 )
 
 missing=()

@@ -12,15 +12,15 @@
 #include <torch/nn/modules/container/modulelist.h>
 #include <torch/nn/modules/linear.h>
 #include <torch/optim/adam.h>
-#include <torch/serialize/archive.h>
 
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <sstream>
 #include <stdexcept>
 #include <vector>
+
+#include "estimators/learn/module_io.hpp"
 
 namespace sb::est {
 
@@ -274,37 +274,6 @@ std::size_t count_parameters(const torch::nn::Module& m) {
   return n;
 }
 
-std::string save_module(const torch::nn::Module& m) {
-  torch::serialize::OutputArchive archive;
-  m.save(archive);
-  std::ostringstream out;
-  archive.save_to(out);
-  return out.str();
-}
-
-// Module::load replaces tensors whatever their shape: compare them with the architecture's.
-void load_module(torch::nn::Module& m, const std::string& bytes) {
-  std::vector<std::vector<int64_t>> shapes;
-  for (const auto& p : m.parameters()) shapes.push_back(p.sizes().vec());
-  try {
-    torch::serialize::InputArchive archive;
-    std::istringstream in(bytes);
-    archive.load_from(in);
-    m.load(archive);
-  } catch (const c10::Error& e) {
-    throw std::runtime_error(e.what_without_backtrace());
-  }
-  const auto params = m.parameters();
-  for (std::size_t i = 0; i < params.size(); ++i) {
-    if (params[i].sizes().vec() != shapes[i]) {
-      throw std::runtime_error("parameter " + std::to_string(i) + " has shape " +
-                               c10::str(params[i].sizes()) + ", the architecture needs " +
-                               c10::str(c10::IntArrayRef(shapes[i])));
-    }
-  }
-  m.eval();
-}
-
 }  // namespace
 
 // --- classifier ----------------------------------------------------------------------------------
@@ -366,8 +335,11 @@ double SweepClassifierNet::loss(const float* input, const std::int64_t* labels, 
 }
 
 std::size_t SweepClassifierNet::parameter_count() const { return count_parameters(*impl_->module); }
-std::string SweepClassifierNet::save() const { return save_module(*impl_->module); }
-void SweepClassifierNet::load(const std::string& bytes) { load_module(*impl_->module, bytes); }
+std::string SweepClassifierNet::save() const { return learn::save_module(*impl_->module); }
+void SweepClassifierNet::load(const std::string& bytes) {
+  learn::load_module(*impl_->module, bytes);
+  impl_->module->eval();
+}
 
 // --- load-model regressor ------------------------------------------------------------------------
 
@@ -445,7 +417,10 @@ double relu_lstm_gradient_difference(int batch, int steps, int inputs, int units
 }
 
 std::size_t LoadRegressorNet::parameter_count() const { return count_parameters(*impl_->module); }
-std::string LoadRegressorNet::save() const { return save_module(*impl_->module); }
-void LoadRegressorNet::load(const std::string& bytes) { load_module(*impl_->module, bytes); }
+std::string LoadRegressorNet::save() const { return learn::save_module(*impl_->module); }
+void LoadRegressorNet::load(const std::string& bytes) {
+  learn::load_module(*impl_->module, bytes);
+  impl_->module->eval();
+}
 
 }  // namespace sb::est

@@ -12,6 +12,7 @@
 #include <stdexcept>
 
 #include "core/error.hpp"
+#include "core/io/atomic_file.hpp"
 
 namespace sb::sim {
 
@@ -387,17 +388,19 @@ Mesh load_mesh(const std::filesystem::path& path) {
 
 void save_obj(const Mesh& mesh, const std::filesystem::path& path,
               const std::string& header_comment) {
-  std::FILE* f = std::fopen(path.string().c_str(), "w");
-  if (!f) throw std::runtime_error("cannot write " + path.string());
-  if (!header_comment.empty()) std::fprintf(f, "# %s\n", header_comment.c_str());
+  std::string text;
+  char line[128];
+  if (!header_comment.empty()) text += "# " + header_comment + "\n";
   for (const auto& v : mesh.vertices) {
-    std::fprintf(f, "v %.9g %.9g %.9g\n", double(v.x()), double(v.y()), double(v.z()));
+    std::snprintf(line, sizeof(line), "v %.9g %.9g %.9g\n", double(v.x()), double(v.y()),
+                  double(v.z()));
+    text += line;
   }
-  for (const auto& t : mesh.triangles)
-    std::fprintf(f, "f %d %d %d\n", t(0) + 1, t(1) + 1, t(2) + 1);
-  const bool ok = std::fflush(f) == 0;
-  std::fclose(f);
-  if (!ok) throw std::runtime_error("cannot write " + path.string());
+  for (const auto& t : mesh.triangles) {
+    std::snprintf(line, sizeof(line), "f %d %d %d\n", t(0) + 1, t(1) + 1, t(2) + 1);
+    text += line;
+  }
+  io::write_file_atomic(path, text);
 }
 
 }  // namespace sb::sim

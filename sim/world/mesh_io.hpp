@@ -27,8 +27,9 @@ Mesh load_ply_mesh(const std::filesystem::path& path);
 Mesh load_mesh(const std::filesystem::path& path);
 
 // Writes `mesh` as OBJ (`v x y z` with 9 significant digits, so that floats read back exactly,
-// then `f a b c`, 1-based), after a comment line `# header_comment` when that is not empty.
-// Throws std::runtime_error when the file cannot be written.
+// then `f a b c`, 1-based), after a comment line `# header_comment` when that is not empty. The
+// file appears whole or not at all (io::write_file_atomic); throws InputError naming it when it
+// cannot be written.
 void save_obj(const Mesh& mesh, const std::filesystem::path& path,
               const std::string& header_comment = "");
 

@@ -53,6 +53,16 @@ std::string slurp(const std::filesystem::path& p) {
 }
 }  // namespace
 
+std::map<std::string, std::string> file_tree(const std::filesystem::path& dir) {
+  std::map<std::string, std::string> out;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(dir)) {
+    if (e.is_regular_file()) {
+      out[std::filesystem::relative(e.path(), dir).generic_string()] = slurp(e.path());
+    }
+  }
+  return out;
+}
+
 CommandResult run_command(const std::string& command_line) {
   const auto dir = scratch_dir("cmd");
   const auto out = dir / "stdout";

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <filesystem>
+#include <map>
 #include <string>
 
 namespace sb::test {
@@ -15,6 +16,10 @@ std::filesystem::path real_data_dir();
 std::filesystem::path statebench_exe();
 // A fresh empty folder for one test; every such folder is removed when the test program exits.
 std::filesystem::path scratch_dir(const std::string& name);
+
+// Every regular file under dir (paths relative to it, with '/') and its bytes: two folders hold
+// the same bytes exactly when their trees compare equal.
+std::map<std::string, std::string> file_tree(const std::filesystem::path& dir);
 
 // Runs a command line through /bin/sh; returns the exit code and captures stdout and stderr.
 struct CommandResult {

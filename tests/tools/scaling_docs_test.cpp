@@ -54,15 +54,6 @@ const Block& block_with(const std::vector<Block>& blocks, const std::string& lan
   return none;
 }
 
-std::map<std::string, std::string> tree(const fs::path& dir) {
-  std::map<std::string, std::string> out;
-  for (const auto& e : fs::recursive_directory_iterator(dir)) {
-    if (e.is_regular_file()) {
-      out[fs::relative(e.path(), dir).generic_string()] = io::read_file(e.path());
-    }
-  }
-  return out;
-}
 
 class ToolsScalingDocs : public ::testing::Test {
  protected:
@@ -90,7 +81,7 @@ class ToolsScalingDocs : public ::testing::Test {
                                        q(scenario_) + " --out " + q(full));
       ASSERT_EQ(g.exit_code, 0) << g.err;
     }
-    EXPECT_TRUE(tree(data / "merged") == tree(full)) << data << "/merged differs";
+    EXPECT_TRUE(test::file_tree(data / "merged") == test::file_tree(full)) << data << "/merged differs";
   }
 
   fs::path dir_, scenario_;

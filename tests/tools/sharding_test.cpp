@@ -76,20 +76,10 @@ sonar:
   return p;
 }
 
-// Every regular file under dir, relative, with its bytes.
-std::map<std::string, std::string> tree(const fs::path& dir) {
-  std::map<std::string, std::string> out;
-  for (const auto& e : fs::recursive_directory_iterator(dir)) {
-    if (e.is_regular_file()) {
-      out[fs::relative(e.path(), dir).generic_string()] = io::read_file(e.path());
-    }
-  }
-  return out;
-}
 
 // The first difference between two dataset folders, or "" when they hold the same bytes.
 std::string difference(const fs::path& a, const fs::path& b) {
-  const auto ta = tree(a), tb = tree(b);
+  const auto ta = test::file_tree(a), tb = test::file_tree(b);
   for (const auto& [path, bytes] : ta) {
     const auto it = tb.find(path);
     if (it == tb.end()) return path + " only in " + a.string();
