@@ -311,8 +311,16 @@ GenerationResult generate_sharded(const DatasetPlan& plan, const fs::path& out,
     spdlog::info("{}: repairing a finished dataset", out.string());
     fs::rename(out, partial);
   } else if (fs::exists(partial)) {
+    // Its identity: generation.json, or — when a kill came between its removal and the rename —
+    // the manifest written just before.
     if (fs::exists(partial / kGenerationFile)) {
       check_identity(want, read_json(partial / kGenerationFile), partial);
+    } else if (fs::exists(partial / "manifest.json")) {
+      check_identity(want, manifest_identity(read_json(partial / "manifest.json"), plan), partial);
+    } else if (has_records(partial)) {
+      throw UsageError(partial.string() +
+                       " holds finished units but no record of the generation that made them; "
+                       "remove it to start over");
     }
   }
   Assembly assembly{partial};
