@@ -32,5 +32,6 @@ foreach(scenario ${ci_scenarios})
            COMMAND statebench run ${scenario} --out ${CMAKE_BINARY_DIR}/ci-runs)
 endforeach()
 
-# The end-to-end tests call the CLI.
+# The end-to-end tests call the CLI (the core tests run it on bad reader input).
 add_dependencies(statebench_tool_tests statebench)
+add_dependencies(statebench_core_tests statebench)

@@ -107,6 +107,8 @@ CsvTable parse_csv_text(const std::string& file, std::string_view text, const Cs
     table.header = std::move(c.rows[0]);
     table.header_line = c.lines[0];
     first = 1;
+  } else if (options.has_header) {
+    table.header_line = 1;  // an empty file: errors about the header name line 1, where it is due
   }
   const std::size_t width =
       options.has_header ? table.header.size() : (c.rows.empty() ? 0 : c.rows[0].size());

@@ -23,7 +23,8 @@ struct CsvOptions {
 struct CsvTable {
   std::string source;                          // file it was read from, named in errors
   std::vector<std::string> header;             // column names; empty without has_header
-  std::size_t header_line = 0;                 // line of the header row (0 without one)
+  std::size_t header_line = 0;                 // line of the header row (0 without one; 1 when
+                                               // has_header but the file holds no row)
   std::vector<std::vector<std::string>> rows;  // data rows, all as wide as the first row
   std::vector<std::size_t> row_lines;          // line (from 1) where each row starts
 

@@ -1,5 +1,7 @@
 #include "core/io/kitti.hpp"
 
+#include <cmath>
+
 #include "core/error.hpp"
 #include "core/io/atomic_file.hpp"
 #include "core/io/parse_util.hpp"
@@ -180,7 +182,14 @@ KittiCalib read_kitti_calib(const std::filesystem::path& path) {
     for (auto& t : tokens) t.column += colon + 1;
     std::vector<double> values;
     values.reserve(tokens.size());
-    for (const auto& t : tokens) values.push_back(detail::double_at(file, line, t, "a number"));
+    for (const auto& t : tokens) {
+      const double v = detail::double_at(file, line, t, "a number");
+      if (!std::isfinite(v)) {
+        throw InputError::at_line(file, line.number, t.column,
+                                  "expected a finite number, got " + detail::quoted(t.text));
+      }
+      values.push_back(v);
+    }
     calib.entries[key] = std::move(values);
   }
   return calib;

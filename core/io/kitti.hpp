@@ -66,7 +66,8 @@ struct KittiCalib {
   geom::Pose velo_to_cam() const;
 };
 
-// Reads a calib file. Throws InputError::at_line on a line that is not "Key: numbers".
+// Reads a calib file. Throws InputError::at_line on a line that is not "Key: numbers" and on a
+// number that is not finite (nan, inf).
 KittiCalib read_kitti_calib(const std::filesystem::path& path);
 
 // Poses as a Trajectory of camera 0 in the frame of camera 0 at frame 0, each rotation projected

@@ -1,5 +1,6 @@
 #include "core/io/pcd.hpp"
 
+#include <algorithm>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -89,7 +90,7 @@ Header parse_header(const std::string& file, std::string_view bytes) {
   std::size_t type_line = 0, size_line = 0;
   while (true) {
     if (!lines.next(line)) {
-      throw InputError::at_line(file, line.number, 0,
+      throw InputError::at_line(file, std::max<std::size_t>(line.number, 1), 0,
                                 "header ends without a DATA line; expected a PCD header "
                                 "(VERSION, FIELDS, ..., DATA ascii|binary)");
     }

@@ -1,6 +1,7 @@
 #include "core/io/sonar_annotations.hpp"
 
 #include <cmath>
+#include <limits>
 #include <map>
 #include <set>
 #include <sstream>
@@ -42,10 +43,11 @@ std::vector<SonarAnnotation> read_sonar_annotations(const std::filesystem::path&
                                 "frame " + t.rows[r][c_frame] + " is not a frame of the log (" +
                                     std::to_string(frames.size()) + " frames, 0-based)");
     }
-    if (feature_v < 0 || feature_v != std::floor(feature_v)) {
-      throw InputError::at_line(
-          t.source, line, c_feature + 1,
-          "feature " + t.rows[r][c_feature] + "; expected a landmark id, an integer >= 0");
+    constexpr double kMaxFeature = std::numeric_limits<int>::max();
+    if (feature_v < 0 || feature_v != std::floor(feature_v) || feature_v > kMaxFeature) {
+      throw InputError::at_line(t.source, line, c_feature + 1,
+                                "feature " + t.rows[r][c_feature] +
+                                    "; expected a landmark id, an integer in 0..2147483647");
     }
     const auto k = static_cast<std::size_t>(frame_v);
     const int feature = static_cast<int>(feature_v);

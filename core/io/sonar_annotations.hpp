@@ -20,8 +20,9 @@ namespace sb::io {
 // Reads the clicks against the frames they annotate: each click's range and bearing are read from
 // its frame's ping tables. Returns one annotation per annotated frame, in frame order. Throws
 // InputError naming the file and line for a missing column, a number that does not parse or is
-// not finite, a frame index past the log, a negative feature id, a feature clicked twice in one
-// frame, and a click outside its frame's image (the pixel, the image size and the line).
+// not finite, a frame index past the log, a feature id that is not an integer in 0..2^31-1, a
+// feature clicked twice in one frame, and a click outside its frame's image (the pixel, the image
+// size and the line).
 std::vector<SonarAnnotation> read_sonar_annotations(const std::filesystem::path& path,
                                                     const std::vector<SonarFrame>& frames);
 

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cctype>
+#include <climits>
 #include <cmath>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -17,6 +18,7 @@
 #include "core/geometry/se3.hpp"
 #include "core/io/atomic_file.hpp"
 #include "core/io/csv.hpp"
+#include "core/io/image_header.hpp"
 #include "core/io/parse_util.hpp"
 
 namespace sb::io {
@@ -167,7 +169,22 @@ SonarPing::Image load_image(const std::filesystem::path& path, const std::string
   if (!std::filesystem::is_regular_file(path, ec)) {
     throw InputError(where + ": image " + detail::quoted(name) + " does not exist");
   }
-  const cv::Mat raw = cv::imread(path.string(), cv::IMREAD_UNCHANGED);
+  const std::string bytes = read_file(path);
+  detail::check_declared_image(bytes, name, where);
+  if (bytes.empty() || bytes.size() > static_cast<std::size_t>(INT_MAX)) {
+    throw InputError(where + ": image " + detail::quoted(name) + " holds " +
+                     std::to_string(bytes.size()) +
+                     " bytes and cannot be decoded; expected a PNG or JPEG file");
+  }
+  cv::Mat raw;
+  try {
+    raw = cv::imdecode(
+        cv::Mat(1, static_cast<int>(bytes.size()), CV_8U, const_cast<char*>(bytes.data())),
+        cv::IMREAD_UNCHANGED);
+  } catch (const cv::Exception& e) {  // e.g. more pixels than OpenCV's CV_IO_MAX_IMAGE_PIXELS
+    throw InputError(where + ": image " + detail::quoted(name) +
+                     " cannot be decoded (OpenCV: " + e.err + "); expected a PNG or JPEG file");
+  }
   if (raw.empty()) {
     throw InputError(where + ": image " + detail::quoted(name) +
                      " cannot be decoded; expected a PNG or JPEG file");
@@ -291,9 +308,12 @@ std::vector<Entry> entries_from_csv(const std::filesystem::path& dir) {
 std::vector<Entry> entries_from_folder(const std::filesystem::path& dir,
                                        const SonarImageGeometry& g) {
   std::vector<std::filesystem::path> images;
-  for (const auto& item : std::filesystem::directory_iterator(dir)) {
-    if (item.is_regular_file() && is_image_name(item.path())) images.push_back(item.path());
+  std::error_code ec;
+  for (std::filesystem::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    std::error_code type_ec;
+    if (it->is_regular_file(type_ec) && is_image_name(it->path())) images.push_back(it->path());
   }
+  if (ec) throw InputError::in_file(dir.string(), "cannot list the folder: " + ec.message());
   std::sort(images.begin(), images.end());
   if (images.empty()) {
     throw InputError::in_file(dir.string(),

@@ -55,6 +55,8 @@ struct SonarImageGeometry {
 // missing `file` or `stamp_s` columns, or some but not all pose columns (the header line named);
 // a number that does not parse or is not finite; times that do not increase (both lines named);
 // an `informative` other than 0 or 1; a missing or undecodable image, or one that is not 8-bit;
+// a PNG or JPEG header declaring more pixels than the file can code (checked before decoding, so
+// a few bytes cannot claim a gigapixel image; core/io/image_header.hpp);
 // an image whose size differs from sonar.yaml's beams x range_bins or from the first image; an
 // unknown sonar.yaml key, a layout other than polar, a field of view outside (0, 360] deg, ranges
 // with min < 0 or max <= min, a count or period that is not positive.

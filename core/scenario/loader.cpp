@@ -10,7 +10,9 @@ namespace {
 
 Value read_recursive(const std::filesystem::path& path, std::vector<std::filesystem::path>& stack,
                      std::vector<std::filesystem::path>& files) {
-  const auto canonical = std::filesystem::weakly_canonical(path);
+  std::error_code ec;
+  auto canonical = std::filesystem::weakly_canonical(path, ec);
+  if (ec) canonical = path.lexically_normal();  // still unique enough to find a cycle
   if (std::find(stack.begin(), stack.end(), canonical) != stack.end()) {
     std::string chain;
     for (const auto& p : stack) chain += p.filename().string() + " -> ";
@@ -43,9 +45,21 @@ Value read_recursive(const std::filesystem::path& path, std::vector<std::filesys
       }
       std::filesystem::path target(name->text());
       if (target.is_relative()) target = path.parent_path() / target;
-      if (!std::filesystem::exists(target)) {
+      std::error_code exists_ec;
+      const bool exists = std::filesystem::exists(target, exists_ec);
+      if (exists_ec) {  // a name too long, a folder without permission, ...
+        throw InputError::at_line(
+            path.string(), name->origin().line, name->origin().column,
+            "included file '" + name->text() + "' cannot be looked up: " + exists_ec.message());
+      }
+      if (!exists) {
         throw InputError::at_line(path.string(), name->origin().line, name->origin().column,
                                   "included file '" + name->text() + "' does not exist");
+      }
+      if (std::filesystem::is_directory(target, exists_ec)) {
+        throw InputError::at_line(
+            path.string(), name->origin().line, name->origin().column,
+            "included file '" + name->text() + "' is a folder; expected a YAML file");
       }
       merged = merge(merged, read_recursive(target, stack, files));
     }
@@ -58,8 +72,10 @@ Value read_recursive(const std::filesystem::path& path, std::vector<std::filesys
 }  // namespace
 
 Document read_document(const std::filesystem::path& path) {
-  if (!std::filesystem::exists(path)) {
-    throw InputError::in_file(path.string(), "no such scenario file");
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) {
+    throw InputError::in_file(path.string(), ec ? "cannot be looked up: " + ec.message()
+                                                : std::string("no such scenario file"));
   }
   Document d;
   std::vector<std::filesystem::path> stack;

@@ -19,6 +19,11 @@ struct Document {
   std::vector<std::filesystem::path> files;  // the file and every file it included
 };
 
+// Reads path and its includes. Throws InputError naming the file (and line:column where there is
+// one) on: a missing file, or one that cannot be looked up (a name too long, no permission); an
+// include naming a folder; a YAML syntax error or an alias expansion past 250,000 values
+// (core/scenario/value.hpp); a file that is not a map; a bad or missing `include` entry; an
+// include cycle.
 Document read_document(const std::filesystem::path& path);
 
 }  // namespace sb::scenario

@@ -20,8 +20,20 @@ Origin origin_of(const YAML::Node& node, const std::string& file) {
   return {file, static_cast<std::size_t>(m.line) + 1, static_cast<std::size_t>(m.column) + 1};
 }
 
-Value convert(const YAML::Node& node, const std::string& file) {
+// Values one document may hold once YAML aliases are expanded. yaml-cpp keeps an alias as a shared
+// node, but a Value tree copies it, so a few hundred bytes of aliases repeating aliases ("billion
+// laughs") would otherwise expand to billions of values; no scenario comes near this count.
+constexpr std::size_t kMaxValues = 250000;
+
+Value convert(const YAML::Node& node, const std::string& file, std::size_t& budget) {
   const Origin origin = origin_of(node, file);
+  if (budget == 0) {
+    throw InputError::at_line(file, origin.line, origin.column,
+                              "the document expands to more than " + std::to_string(kMaxValues) +
+                                  " values (YAML aliases repeating aliases?); expected at most " +
+                                  std::to_string(kMaxValues));
+  }
+  --budget;
   switch (node.Type()) {
     case YAML::NodeType::Null:
     case YAML::NodeType::Undefined: {
@@ -33,7 +45,7 @@ Value convert(const YAML::Node& node, const std::string& file) {
       return Value::scalar(node.Scalar(), origin);
     case YAML::NodeType::Sequence: {
       Value v = Value::sequence(origin);
-      for (const auto& item : node) v.push_back(convert(item, file));
+      for (const auto& item : node) v.push_back(convert(item, file, budget));
       return v;
     }
     case YAML::NodeType::Map: {
@@ -48,7 +60,7 @@ Value convert(const YAML::Node& node, const std::string& file) {
           const Origin ko = origin_of(kv.first, file);
           throw InputError::at_line(file, ko.line, ko.column, "duplicate key '" + key + "'");
         }
-        v.set(key, convert(kv.second, file), origin_of(kv.first, file));
+        v.set(key, convert(kv.second, file, budget), origin_of(kv.first, file));
       }
       return v;
     }
@@ -228,7 +240,8 @@ Value parse_yaml(const std::string& text, const std::string& file) {
     throw InputError::at_line(file, static_cast<std::size_t>(e.mark.line) + 1,
                               static_cast<std::size_t>(e.mark.column) + 1, e.msg);
   }
-  Value v = convert(root, file);
+  std::size_t budget = kMaxValues;
+  Value v = convert(root, file, budget);
   if (v.is_null()) {
     v = Value::map({file, 1, 1});
   }

@@ -76,7 +76,8 @@ class Value {
 };
 
 // Parses YAML text; `file` names it in origins and errors. Throws InputError on a syntax error,
-// with the line and column yaml-cpp reports.
+// with the line and column yaml-cpp reports, and when aliases expand the document to more than
+// 250,000 values (the line and column of the value past the limit).
 Value parse_yaml(const std::string& text, const std::string& file);
 Value load_yaml_file(const std::filesystem::path& path);
 
