@@ -24,6 +24,13 @@ statebench_test_program(statebench_estimator_tests estimators statebench_estimat
 statebench_test_program(statebench_tool_tests tools statebench_tools nlohmann_json::nlohmann_json
                         yaml-cpp)
 
+# gcc 12 warns falsely of a maybe-uninitialized value inside libstdc++'s <regex> under the
+# sanitizers (its manual advises against -Werror with them): off for the files that use std::regex.
+if(STATEBENCH_SANITIZE)
+  set_source_files_properties(core/architecture_test.cpp tools/scaling_docs_test.cpp
+                              PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+endif()
+
 # Every scenario in scenarios/ci/ is a gate: `statebench run` exits 1 when one of its gates fails.
 file(GLOB ci_scenarios CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/scenarios/ci/*.yaml")
 foreach(scenario ${ci_scenarios})
