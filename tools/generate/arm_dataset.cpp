@@ -123,24 +123,24 @@ int generate_arm_dataset(const ScenarioFile& sc, const GenerateOptions& o) {
            arm_sweep_file_name(u.index, u.set->count);
   };
   plan.unit_paths = [&](std::size_t k) { return std::vector<std::string>{file_of(units[k])}; };
-  plan.make_units = [&](const std::vector<std::size_t>& todo, const std::filesystem::path& dir) {
+  plan.make_units = [&](const std::vector<std::size_t>& wanted, const std::filesystem::path& dir) {
     std::vector<std::map<std::string, std::uint64_t>> totals;
     // Runs of consecutive sweeps of one set and configuration are simulated together.
-    for (std::size_t at = 0; at < todo.size();) {
+    for (std::size_t at = 0; at < wanted.size();) {
       std::size_t end = at + 1;
-      while (end < todo.size() && todo[end] == todo[end - 1] + 1 &&
-             units[todo[end]].set == units[todo[at]].set &&
-             units[todo[end]].configuration == units[todo[at]].configuration) {
+      while (end < wanted.size() && wanted[end] == wanted[end - 1] + 1 &&
+             units[wanted[end]].set == units[wanted[at]].set &&
+             units[wanted[end]].configuration == units[wanted[at]].configuration) {
         ++end;
       }
-      const Unit& u = units[todo[at]];
+      const Unit& u = units[wanted[at]];
       const std::string& name = u.configuration->name;
       const std::vector<ArmLog> logs =
           u.set->training
               ? simulate_training_sweeps(lab, name, u.set->purpose, u.index, end - at)
               : simulate_calibration_sweeps(lab, name, u.set->purpose, u.index, end - at);
       for (std::size_t i = 0; i < logs.size(); ++i) {
-        io::write_arm_log(dir / file_of(units[todo[at + i]]), without_markers(logs[i]));
+        io::write_arm_log(dir / file_of(units[wanted[at + i]]), without_markers(logs[i]));
         totals.push_back({{"samples", logs[i].samples.size()}});
       }
       at = end;
