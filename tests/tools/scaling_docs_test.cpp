@@ -54,7 +54,6 @@ const Block& block_with(const std::vector<Block>& blocks, const std::string& lan
   return none;
 }
 
-
 class ToolsScalingDocs : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -81,7 +80,8 @@ class ToolsScalingDocs : public ::testing::Test {
                                        q(scenario_) + " --out " + q(full));
       ASSERT_EQ(g.exit_code, 0) << g.err;
     }
-    EXPECT_TRUE(test::file_tree(data / "merged") == test::file_tree(full)) << data << "/merged differs";
+    EXPECT_TRUE(test::file_tree(data / "merged") == test::file_tree(full))
+        << data << "/merged differs";
   }
 
   fs::path dir_, scenario_;
@@ -99,18 +99,19 @@ TEST_F(ToolsScalingDocs, TheSlurmArrayScriptMakesShardsThatMergeToTheUnshardedRu
   std::ofstream(sbatch) << script.text;
   const fs::path data = dir_ / "slurm";
   for (int i = 0; i < tasks; ++i) {
-    const auto r = test::run_command(
-        "cd " + q(dir_) + " && env -u JOB_COMPLETION_INDEX " + path_ + " SLURM_ARRAY_TASK_ID=" +
-        std::to_string(i) + " SLURM_ARRAY_TASK_COUNT=" + std::to_string(tasks) + " SCENARIO=" +
-        q(scenario_) + " DATA=" + q(data) + " bash " + q(sbatch));
+    const auto r =
+        test::run_command("cd " + q(dir_) + " && env -u JOB_COMPLETION_INDEX " + path_ +
+                          " SLURM_ARRAY_TASK_ID=" + std::to_string(i) +
+                          " SLURM_ARRAY_TASK_COUNT=" + std::to_string(tasks) +
+                          " SCENARIO=" + q(scenario_) + " DATA=" + q(data) + " bash " + q(sbatch));
     ASSERT_EQ(r.exit_code, 0) << "task " << i << ": " << r.err;
     EXPECT_NE(r.out.find("shard " + std::to_string(i) + " of 4"), std::string::npos) << r.out;
   }
   // A requeued task passes --resume and finds its shard whole.
-  const auto again = test::run_command(
-      "cd " + q(dir_) + " && env -u JOB_COMPLETION_INDEX " + path_ +
-      " SLURM_ARRAY_TASK_ID=1 SLURM_ARRAY_TASK_COUNT=4 SCENARIO=" + q(scenario_) +
-      " DATA=" + q(data) + " bash " + q(sbatch));
+  const auto again =
+      test::run_command("cd " + q(dir_) + " && env -u JOB_COMPLETION_INDEX " + path_ +
+                        " SLURM_ARRAY_TASK_ID=1 SLURM_ARRAY_TASK_COUNT=4 SCENARIO=" + q(scenario_) +
+                        " DATA=" + q(data) + " bash " + q(sbatch));
   ASSERT_EQ(again.exit_code, 0) << again.err;
   EXPECT_NE(again.out.find("nothing to make"), std::string::npos) << again.out;
   expect_merge_equals_unsharded(data);
@@ -130,7 +131,8 @@ TEST_F(ToolsScalingDocs, TheKubernetesIndexedJobMakesShardsThatMergeToTheUnshard
   const auto args = container["args"].as<std::vector<std::string>>();
   ASSERT_EQ(args.size(), 1u);
   std::map<std::string, std::string> env;
-  for (const auto& e : container["env"]) env[e["name"].as<std::string>()] = e["value"].as<std::string>();
+  for (const auto& e : container["env"])
+    env[e["name"].as<std::string>()] = e["value"].as<std::string>();
   ASSERT_TRUE(env.count("SCENARIO") && env.count("DATA"));
   // The pod's variables, with the scenario and the volume pointed at this test's files.
   const fs::path data = dir_ / "k8s";

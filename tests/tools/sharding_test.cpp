@@ -76,7 +76,6 @@ sonar:
   return p;
 }
 
-
 // The first difference between two dataset folders, or "" when they hold the same bytes.
 std::string difference(const fs::path& a, const fs::path& b) {
   const auto ta = test::file_tree(a), tb = test::file_tree(b);
@@ -104,11 +103,11 @@ void flip_byte(const fs::path& file, std::size_t offset) {
 
 // Shards made with every way of giving the index, merged out of order, equal the unsharded run.
 void expect_shards_merge_to_unsharded(const fs::path& dir, const fs::path& scenario) {
-  const auto full = test::run_command(exe() + " generate " + q(scenario) + " --out " +
-                                      q(dir / "full"));
+  const auto full =
+      test::run_command(exe() + " generate " + q(scenario) + " --out " + q(dir / "full"));
   ASSERT_EQ(full.exit_code, 0) << full.err;
-  const std::vector<std::string> index_by = {
-      "--shard-index 0", "--shard-index 1", "SLURM_ARRAY_TASK_ID=2", "JOB_COMPLETION_INDEX=3"};
+  const std::vector<std::string> index_by = {"--shard-index 0", "--shard-index 1",
+                                             "SLURM_ARRAY_TASK_ID=2", "JOB_COMPLETION_INDEX=3"};
   std::string shards;
   for (int i = 3; i >= 0; --i) {
     const std::string& how = index_by[static_cast<std::size_t>(i)];
@@ -199,8 +198,7 @@ TEST(ToolsSharding, KilledAtARandomPointAndResumedGivesTheSameDataset) {
     // Without --resume the interrupted run is neither continued nor removed.
     const auto refused = test::run_command(exe() + " generate " + q(sc) + " --out " + q(out));
     EXPECT_EQ(refused.exit_code, 2);
-    EXPECT_NE(refused.err.find("holds an interrupted generation: pass --resume"),
-              std::string::npos)
+    EXPECT_NE(refused.err.find("holds an interrupted generation: pass --resume"), std::string::npos)
         << refused.err;
     ASSERT_TRUE(fs::exists(out.string() + ".partial"));
     const auto resumed =
@@ -231,8 +229,7 @@ TEST(ToolsSharding, AFlippedByteIsFoundAndMadeAgain) {
   const auto repaired =
       test::run_command(exe() + " generate " + q(sc) + " --out " + q(dir / "b") + " --resume");
   ASSERT_EQ(repaired.exit_code, 0) << repaired.err;
-  EXPECT_NE(repaired.err.find("velodyne/000003.bin: does not match its SHA-256"),
-            std::string::npos)
+  EXPECT_NE(repaired.err.find("velodyne/000003.bin: does not match its SHA-256"), std::string::npos)
       << repaired.err;
   EXPECT_NE(repaired.out.find("(1 made, 4 kept)"), std::string::npos) << repaired.out;
   EXPECT_EQ(difference(dir / "a", dir / "b"), "");
@@ -301,8 +298,8 @@ TEST(ToolsSharding, BadShardOptionsAndMismatchedShardsAreRefused) {
     EXPECT_FALSE(fs::exists(dir / "m"));
   }
   // --resume into a folder of another generation is refused, and the folder left as it was.
-  const auto other_resume = test::run_command(exe() + " generate " + q(other) + " --out " +
-                                              q(dir / "a0") + " --resume");
+  const auto other_resume =
+      test::run_command(exe() + " generate " + q(other) + " --out " + q(dir / "a0") + " --resume");
   EXPECT_EQ(other_resume.exit_code, 2);
   EXPECT_NE(other_resume.err.find("was made by another scenario, seed, build or sharding"),
             std::string::npos)

@@ -311,9 +311,10 @@ int run_cli(int argc, char** argv) {
       std::string msg = "statebench: unknown command '" + command + "'";
       const std::string near = scenario::nearest(command, names);
       if (!near.empty()) msg += "; did you mean '" + near + "'?";
-      std::cerr << msg
-                << "\n(commands: validate, eval, convert, generate, merge, train, run; run with --help "
-                   "for usage)\n";
+      std::cerr
+          << msg
+          << "\n(commands: validate, eval, convert, generate, merge, train, run; run with --help "
+             "for usage)\n";
       return 2;
     }
   }

@@ -13,9 +13,9 @@
 #include "core/io/arm_log.hpp"
 #include "core/io/atomic_file.hpp"
 #include "sim/softarm/procedures.hpp"
-#include "tools/generate/manifest.hpp"
 #include "tools/generate/generate_command.hpp"
 #include "tools/generate/generation.hpp"
+#include "tools/generate/manifest.hpp"
 #include "tools/softarm/arm_setup.hpp"
 
 namespace sb::tools {

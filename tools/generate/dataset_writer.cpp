@@ -88,8 +88,7 @@ void DatasetWriter::write_sweep(std::size_t k, const Scan& scan) const {
     PointCloud frd = c;
     for (auto& p : frd.xyz) p = Eigen::Vector3f(p.x(), -p.y(), -p.z());
     io::write_nclt_sync_scan(
-        dir_ / "nclt" / "velodyne_sync" / (std::to_string(nclt_utime(scan.stamp_s)) + ".bin"),
-        frd);
+        dir_ / "nclt" / "velodyne_sync" / (std::to_string(nclt_utime(scan.stamp_s)) + ".bin"), frd);
   }
 }
 

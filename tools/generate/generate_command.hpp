@@ -22,7 +22,7 @@ struct GenerateOptions {
   bool ply = false;
   bool nclt = false;
   bool figures = false;  // figures/NNNNNN_top_down.png and _range.png for every sweep
-  ShardOptions shard;     // which shard to make, and whether to resume (generation.hpp)
+  ShardOptions shard;    // which shard to make, and whether to resume (generation.hpp)
 };
 
 // What a generation made, for its closing line: "generated ...", with the shard and what a

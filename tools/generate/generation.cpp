@@ -3,8 +3,8 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
-#include <cstdlib>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <system_error>
 
@@ -103,9 +103,9 @@ struct UnitRecord {
 // Unit `unit`'s record when it exists, parses, and every file it names (and no other file under
 // the unit's paths) is on disk with its size and SHA-256.
 // Files in `checked` were hashed moments ago and are not hashed again.
-std::optional<UnitRecord> verified_record(const DatasetPlan& plan, const fs::path& dir,
-                                          std::size_t unit,
-                                          const std::map<std::string, FileEntry>* checked = nullptr) {
+std::optional<UnitRecord> verified_record(
+    const DatasetPlan& plan, const fs::path& dir, std::size_t unit,
+    const std::map<std::string, FileEntry>* checked = nullptr) {
   const fs::path path = dir / record_name(unit, plan.units);
   if (!fs::is_regular_file(path)) return std::nullopt;
   UnitRecord r;
@@ -181,8 +181,7 @@ struct Assembly {
   }
 };
 
-void check_identity(const nlohmann::json& want, const nlohmann::json& have,
-                    const fs::path& where) {
+void check_identity(const nlohmann::json& want, const nlohmann::json& have, const fs::path& where) {
   const std::string d = first_difference(want, have);
   if (!d.empty()) {
     throw UsageError(where.string() + " was made by another scenario, seed, build or sharding (" +
@@ -378,9 +377,8 @@ GenerationResult generate_sharded(const DatasetPlan& plan, const fs::path& out,
     summed.push_back(k);
   }
   if (shard.count > 1) {
-    header["shard"] = {{"index", shard.index}, {"count", shard.count},
-                       {"first", result.first}, {"last", result.last},
-                       {"units", plan.units},   {"summed", summed}};
+    header["shard"] = {{"index", shard.index}, {"count", shard.count}, {"first", result.first},
+                       {"last", result.last},  {"units", plan.units},  {"summed", summed}};
   }
   fs::remove(partial / kGenerationFile);
   const nlohmann::json manifest = make_manifest(partial, header, &known);

@@ -65,12 +65,12 @@ struct DatasetPlan {
 };
 
 struct GenerationResult {
-  std::size_t made = 0;     // units made by this run
-  std::size_t kept = 0;     // units found complete and verified (--resume)
-  std::size_t first = 0;    // the shard's units [first, last)
+  std::size_t made = 0;   // units made by this run
+  std::size_t kept = 0;   // units found complete and verified (--resume)
+  std::size_t first = 0;  // the shard's units [first, last)
   std::size_t last = 0;
   std::map<std::string, std::uint64_t> totals;  // summed over the shard's units
-  bool untouched = false;   // --resume on a finished dataset that verified: nothing was written
+  bool untouched = false;  // --resume on a finished dataset that verified: nothing was written
 };
 
 // The checks generate_sharded makes on `out` before any work, for a caller to fail fast: without

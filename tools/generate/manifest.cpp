@@ -90,8 +90,9 @@ nlohmann::json make_manifest(const std::filesystem::path& dir, nlohmann::json he
     const std::uint64_t bytes = std::filesystem::file_size(dir / f);
     const auto it = known ? known->find(path) : std::map<std::string, FileEntry>::const_iterator{};
     const bool reuse = known && it != known->end() && it->second.bytes == bytes;
-    list.push_back(
-        {{"path", path}, {"bytes", bytes}, {"sha256", reuse ? it->second.sha256 : sha256_file(dir / f)}});
+    list.push_back({{"path", path},
+                    {"bytes", bytes},
+                    {"sha256", reuse ? it->second.sha256 : sha256_file(dir / f)}});
   }
   header["files"] = list;
   return header;
@@ -109,7 +110,8 @@ nlohmann::json read_json(const std::filesystem::path& path) {
 std::vector<FileEntry> manifest_files(const nlohmann::json& manifest,
                                       const std::string& manifest_path) {
   if (!manifest.is_object() || !manifest.contains("files") || !manifest["files"].is_array()) {
-    throw InputError::in_file(manifest_path, "has no \"files\" list; expected a statebench manifest");
+    throw InputError::in_file(manifest_path,
+                              "has no \"files\" list; expected a statebench manifest");
   }
   std::vector<FileEntry> out;
   std::size_t i = 0;

@@ -208,8 +208,8 @@ int merge_datasets(const std::vector<fs::path>& shard_dirs, const fs::path& out)
   io::write_file_atomic(partial / "manifest.json", manifest.dump(2) + "\n");
   fs::rename(partial, out);
   guard.done = true;
-  std::cout << "merged " << shards.size() << " shards (" << ref.units << " units, "
-            << known.size() << " files) into " << out.string() << "\n";
+  std::cout << "merged " << shards.size() << " shards (" << ref.units << " units, " << known.size()
+            << " files) into " << out.string() << "\n";
   return 0;
 }
 

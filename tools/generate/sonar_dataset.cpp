@@ -13,8 +13,8 @@
 #include "core/report/canvas.hpp"
 #include "core/report/format.hpp"
 #include "tools/cli/progress.hpp"
-#include "tools/generate/manifest.hpp"
 #include "tools/generate/generation.hpp"
+#include "tools/generate/manifest.hpp"
 #include "tools/sonar/sonar_scoring.hpp"
 #include "tools/sonar/sonar_setup.hpp"
 
@@ -44,8 +44,9 @@ std::string features_csv(const std::vector<SonarFrame>& frames) {
   return out.str();
 }
 
-void write_pass(const SonarLab& lab, const scenario::Value& scorer, const std::filesystem::path& folder,
-                const std::string& purpose, std::size_t i, double duration_s) {
+void write_pass(const SonarLab& lab, const scenario::Value& scorer,
+                const std::filesystem::path& folder, const std::string& purpose, std::size_t i,
+                double duration_s) {
   const LabelledFrames frames =
       simulate_labelled(lab, scorer_scene(lab, scorer, i), purpose, i, 1, duration_s);
   std::vector<SonarFrame> log(frames.pings.size());
@@ -65,7 +66,8 @@ void write_fans(const std::vector<SonarFrame>& frames, const std::filesystem::pa
     canvas.scalar_image(v.data(), fan.height, fan.width, 0, 255, report::Colormap::kGray,
                         report::Rgb{0, 0, 0}, 0, 0, fan.width, fan.height);
     const auto png = canvas.png();
-    io::write_file_atomic(folder / (numbered("", k, 6) + ".png"), std::string(png.begin(), png.end()));
+    io::write_file_atomic(folder / (numbered("", k, 6) + ".png"),
+                          std::string(png.begin(), png.end()));
   }
 }
 
@@ -103,8 +105,9 @@ int generate_sonar_dataset(const ScenarioFile& sc, const GenerateOptions& o) {
     io::write_file_atomic(dir / "scenario.resolved.yaml", resolved_yaml);
   };
   auto pass_folder = [&](std::size_t u) {
-    return u <= train ? std::string(kSonarTrainDir) + "/" + numbered("pass_", u - 1, 4)
-                      : std::string(kSonarValidationDir) + "/" + numbered("pass_", u - 1 - train, 4);
+    return u <= train
+               ? std::string(kSonarTrainDir) + "/" + numbered("pass_", u - 1, 4)
+               : std::string(kSonarValidationDir) + "/" + numbered("pass_", u - 1 - train, 4);
   };
   plan.unit_paths = [&](std::size_t u) {
     if (u > 0) return std::vector<std::string>{pass_folder(u)};
@@ -133,7 +136,8 @@ int generate_sonar_dataset(const ScenarioFile& sc, const GenerateOptions& o) {
       if (o.figures) write_fans(pass.frames, dir / "fan");
       std::uint64_t informative = 0;
       for (const auto& f : pass.frames) informative += f.informative ? 1 : 0;
-      totals.push_back({{"stream_frames", pass.frames.size()}, {"stream_informative", informative}});
+      totals.push_back(
+          {{"stream_frames", pass.frames.size()}, {"stream_informative", informative}});
     }
     return totals;
   };
