@@ -2,6 +2,7 @@
 
 #include <ATen/Context.h>
 #include <ATen/Parallel.h>
+#include <torch/cuda.h>
 
 #include <mutex>
 #include <stdexcept>
@@ -42,5 +43,27 @@ bool set_threads(int intra_op_threads, int inter_op_threads) {
 int intra_op_threads() { return at::get_num_threads(); }
 
 void seed_torch(std::uint64_t seed) { at::manual_seed(seed); }
+
+Device parse_device(const std::string& name) {
+  if (name == "cpu") return Device::kCpu;
+  if (name == "cuda") return Device::kCuda;
+  throw std::invalid_argument("unknown device '" + name + "': expected cpu or cuda");
+}
+
+const char* device_name(Device device) { return device == Device::kCuda ? "cuda" : "cpu"; }
+
+bool cuda_available() { return torch::cuda::is_available(); }
+
+void require_device(Device device) {
+  if (device == Device::kCpu) return;
+  if (!at::hasCUDA()) {
+    throw std::runtime_error(
+        "device cuda: this LibTorch build has no CUDA support (use cpu, or build against a CUDA "
+        "build of LibTorch)");
+  }
+  if (!torch::cuda::is_available()) {
+    throw std::runtime_error("device cuda: LibTorch has CUDA but sees no GPU");
+  }
+}
 
 }  // namespace sb::learn

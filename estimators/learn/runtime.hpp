@@ -5,8 +5,24 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
 
 namespace sb::learn {
+
+// Where a network trains and infers. CPU is the default everywhere; CUDA needs a CUDA build of
+// LibTorch and a GPU it can see (the Debian package is CPU-only).
+enum class Device { kCpu, kCuda };
+
+// "cpu" or "cuda"; throws std::invalid_argument naming both for anything else.
+Device parse_device(const std::string& name);
+const char* device_name(Device device);
+
+// Whether this LibTorch build has CUDA and sees at least one GPU.
+bool cuda_available();
+
+// Throws std::runtime_error saying why when `device` cannot be used here (cuda without a CUDA
+// build of LibTorch or without a GPU).
+void require_device(Device device);
 
 // Sets the intra-op thread count (threads one operator such as a convolution uses; >= 1) and, on
 // the first call of the process only, the inter-op count (parallel operators; >= 1). LibTorch

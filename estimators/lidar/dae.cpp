@@ -161,6 +161,14 @@ DaeFilter DaeFilter::load(const std::string& path) {
   return f;
 }
 
+void DaeFilter::set_device(learn::Device device) {
+  try {
+    net_->to_device(device);
+  } catch (const std::runtime_error& e) {
+    throw InputError((source_.empty() ? std::string("untrained DAE") : source_) + ": " + e.what());
+  }
+}
+
 DaeFilter DaeFilter::load(const std::string& path, const ProjectionParams& expected) {
   DaeFilter f = load(path);
   if (!same(f.projection_, expected)) {

@@ -25,6 +25,7 @@
 
 #include "core/types/point_cloud.hpp"
 #include "estimators/learn/fit.hpp"
+#include "estimators/learn/runtime.hpp"
 #include "estimators/lidar/projection.hpp"
 
 namespace sb::est {
@@ -99,6 +100,9 @@ class DaeFilter {
   // Per-pixel probability that the pixel holds a clean point (0 for empty pixels).
   std::vector<float> probability(const TopDownProjection& projection) const;
 
+  // Runs the network on `device` from now on (default cpu). Throws InputError saying why when the
+  // device cannot be used here (no CUDA build of LibTorch, or no GPU).
+  void set_device(learn::Device device);
   double threshold() const { return threshold_; }
   void set_threshold(double threshold);  // in (0, 1); default 0.5
   const ProjectionParams& projection() const { return projection_; }
@@ -143,6 +147,11 @@ struct DaeTrainOptions {
   double noise_fraction = 0.15;      // uniform noise points per clean point (seed: 15 %)
   DaeNoiseSource noise = DaeNoiseSource::automatic;
   double threshold = 0.5;  // keep threshold stored in the weights file
+  // Only the first this fraction of each folder's scans (in name order) is used, before
+  // max_scans; the seed protocol trains on the first 0.8 of each session and registers pairs
+  // from the rest. In (0, 1].
+  double first_fraction = 1.0;
+  learn::Device device = learn::Device::kCpu;  // cuda: a CUDA build of LibTorch and a GPU
 };
 
 struct DaeTrainResult {

@@ -95,9 +95,11 @@ struct DaeModule : torch::nn::Module {
   torch::nn::Conv2d head{nullptr};
 };
 
-torch::Tensor images(const float* data, int n, int channels, int size) {
+torch::Tensor images(const float* data, int n, int channels, int size,
+                     const torch::Device& device) {
   // from_blob does not own the memory: clone into a tensor laid out as ChannelsLast.
   return torch::from_blob(const_cast<float*>(data), {n, channels, size, size}, torch::kFloat)
+      .to(device)
       .contiguous(torch::MemoryFormat::ChannelsLast);
 }
 
@@ -106,12 +108,13 @@ torch::Tensor images(const float* data, int n, int channels, int size) {
 struct DaeNetwork::Impl {
   std::shared_ptr<DaeModule> module;
   std::unique_ptr<torch::optim::Adam> adam;
+  torch::Device device{torch::kCPU};
 
   torch::Tensor masked_bce(const float* input, const float* target, const float* weight, int n,
                            int size) {
-    const torch::Tensor logits = module->forward(images(input, n, 2, size));
-    const torch::Tensor t = images(target, n, 1, size);
-    const torch::Tensor w = images(weight, n, 1, size);
+    const torch::Tensor logits = module->forward(images(input, n, 2, size, device));
+    const torch::Tensor t = images(target, n, 1, size, device);
+    const torch::Tensor w = images(weight, n, 1, size, device);
     const torch::Tensor per_pixel = F::binary_cross_entropy_with_logits(
         logits, t, F::BinaryCrossEntropyWithLogitsFuncOptions().reduction(torch::kNone));
     return (per_pixel * w).sum() / w.sum().clamp_min(1.0);
@@ -126,11 +129,21 @@ DaeNetwork::DaeNetwork(const DaeArchitecture& architecture) : impl_(std::make_un
 
 DaeNetwork::~DaeNetwork() = default;
 
+void DaeNetwork::to_device(learn::Device device) {
+  learn::require_device(device);
+  if (impl_->adam) throw std::logic_error("DaeNetwork: to_device() before start_training()");
+  impl_->device = device == learn::Device::kCuda ? torch::Device(torch::kCUDA) : torch::kCPU;
+  impl_->module->to(impl_->device);
+  impl_->module->to_channels_last();
+}
+
 void DaeNetwork::predict(const float* input, int size, float* probability) const {
   torch::NoGradGuard no_grad;
   impl_->module->eval();
   const torch::Tensor p =
-      torch::sigmoid(impl_->module->forward(images(input, 1, 2, size))).contiguous();
+      torch::sigmoid(impl_->module->forward(images(input, 1, 2, size, impl_->device)))
+          .to(torch::kCPU)
+          .contiguous();
   std::copy(p.data_ptr<float>(), p.data_ptr<float>() + static_cast<std::size_t>(size) * size,
             probability);
 }
@@ -170,10 +183,20 @@ double DaeNetwork::loss(const float* input, const float* target, const float* we
   return impl_->masked_bce(input, target, weight, n, size).item<double>();
 }
 
-std::string DaeNetwork::save() const { return learn::save_module(*impl_->module); }
+std::string DaeNetwork::save() const {
+  if (impl_->device.is_cpu()) return learn::save_module(*impl_->module);
+  // Weights files are always CPU tensors, so a file written on a GPU loads anywhere.
+  impl_->module->to(torch::kCPU);
+  std::string bytes = learn::save_module(*impl_->module);
+  impl_->module->to(impl_->device);
+  impl_->module->to_channels_last();
+  return bytes;
+}
 
 void DaeNetwork::load(const std::string& bytes) {
+  impl_->module->to(torch::kCPU);
   learn::load_module(*impl_->module, bytes);
+  impl_->module->to(impl_->device);
   impl_->module->to_channels_last();
   impl_->module->eval();
 }

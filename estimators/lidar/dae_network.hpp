@@ -7,6 +7,7 @@
 #include <memory>
 #include <string>
 
+#include "estimators/learn/runtime.hpp"
 #include "estimators/lidar/dae.hpp"
 
 namespace sb::est {
@@ -18,6 +19,10 @@ class DaeNetwork {
   ~DaeNetwork();
   DaeNetwork(const DaeNetwork&) = delete;
   DaeNetwork& operator=(const DaeNetwork&) = delete;
+
+  // Moves the weights (and every later batch) to `device`; call before start_training. Throws
+  // std::runtime_error when the device cannot be used (learn::require_device).
+  void to_device(learn::Device device);
 
   // Sigmoid probabilities of one image (evaluation mode, no gradients).
   void predict(const float* input, int size, float* probability) const;

@@ -114,7 +114,7 @@ PointCloud read_scan(const fs::path& bin, const fs::path& dir) {
   return c;
 }
 
-std::vector<fs::path> list_scans(const fs::path& dir, int max_scans) {
+std::vector<fs::path> list_scans(const fs::path& dir, int max_scans, double first_fraction) {
   const fs::path velo = dir / "velodyne";
   if (!fs::is_directory(velo)) {
     throw InputError::in_file(dir.string(),
@@ -126,6 +126,11 @@ std::vector<fs::path> list_scans(const fs::path& dir, int max_scans) {
     if (e.is_regular_file() && e.path().extension() == ".bin") scans.push_back(e.path());
   }
   std::sort(scans.begin(), scans.end());
+  if (first_fraction < 1.0 && !scans.empty()) {
+    const auto keep =
+        static_cast<std::size_t>(std::ceil(first_fraction * static_cast<double>(scans.size())));
+    scans.resize(std::clamp<std::size_t>(keep, 1, scans.size()));
+  }
   if (max_scans > 0 && scans.size() > static_cast<std::size_t>(max_scans)) {
     std::vector<fs::path> picked;
     for (int i = 0; i < max_scans; ++i) {
@@ -155,10 +160,11 @@ void check_options(const DaeTrainOptions& o) {
                                 std::to_string(o.validation_fraction) + " not in (0, 1)");
   }
   if (!(o.noise_fraction >= 0 && o.noise_fraction <= 10) || !(o.learning_rate > 0) ||
-      o.threads < 1 || !(o.threshold > 0 && o.threshold < 1)) {
+      o.threads < 1 || !(o.threshold > 0 && o.threshold < 1) ||
+      !(o.first_fraction > 0 && o.first_fraction <= 1)) {
     throw std::invalid_argument(
-        "train_dae: noise fraction must be in [0, 10], learning rate > 0, threads >= 1 and "
-        "threshold in (0, 1)");
+        "train_dae: noise fraction must be in [0, 10], learning rate > 0, threads >= 1, "
+        "threshold in (0, 1) and first fraction in (0, 1]");
   }
   check_architecture(o.architecture, o.projection, "train_dae");
 }
@@ -173,6 +179,11 @@ DaeTrainResult train_samples(const std::vector<Sample>& train, const std::vector
   learn::set_threads(o.threads, 1);
   learn::seed_torch(RandomStream(o.seed).substream("dae/torch").next_u64());
   DaeNetwork net(o.architecture);
+  try {
+    net.to_device(o.device);
+  } catch (const std::runtime_error& e) {
+    throw InputError(std::string("train_dae: ") + e.what());
+  }
   net.start_training(o.learning_rate);
   const int size = o.projection.size();
   const std::size_t pixels = static_cast<std::size_t>(size) * size;
@@ -237,6 +248,8 @@ DaeTrainResult train_samples(const std::vector<Sample>& train, const std::vector
   m["data.train_scans"] = std::to_string(train.size());
   m["data.validation_scans"] = std::to_string(val.size());
   m["data.noise_fraction"] = num(o.noise_fraction);
+  m["data.first_fraction"] = num(o.first_fraction);
+  m["train.device"] = learn::device_name(o.device);
   m["train.seed"] = std::to_string(o.seed);
   m["train.epochs_run"] = std::to_string(r.fit.validation_loss.size());
   m["train.best_epoch"] = std::to_string(r.fit.best_epoch);
@@ -306,7 +319,7 @@ DaeTrainResult train_dae(const DaeTrainOptions& options, const std::string& out_
     const fs::path manifest = fs::path(dir) / "manifest.json";
     manifests += fs::exists(manifest) ? io::read_file(manifest) : "(no manifest: " + dir + ")";
     manifests.push_back('\0');
-    const std::vector<fs::path> scans = list_scans(dir, per_dir);
+    const std::vector<fs::path> scans = list_scans(dir, per_dir, options.first_fraction);
     const std::size_t n_val = held_out(scans.size(), options.validation_fraction);
     for (std::size_t i = 0; i < scans.size(); ++i, ++index) {
       (i + n_val < scans.size() ? train : val)

@@ -199,6 +199,18 @@ int run_cli(int argc, char** argv) {
   train_dae->add_option("--threads", td.threads, "CPU threads")->capture_default_str();
   train_dae->add_option("--max-scans", td.max_scans, "at most this many scans a folder (0: all)")
       ->capture_default_str();
+  train_dae
+      ->add_option("--first-fraction", td.first_fraction,
+                   "use only the first this fraction of each folder's scans (the seed protocol: "
+                   "0.8, the rest left to the odometry pairs)")
+      ->check(CLI::Range(1e-6, 1.0))
+      ->capture_default_str();
+  train_dae
+      ->add_option("--device", td.device,
+                   "cpu, or cuda with a CUDA build of LibTorch and a GPU (the Debian package is "
+                   "CPU-only)")
+      ->check(CLI::IsMember({"cpu", "cuda"}))
+      ->capture_default_str();
   train_dae->add_flag("--force", td.force, "replace an existing --out file");
 
   auto* train_clf = train->add_subcommand(

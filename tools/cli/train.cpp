@@ -28,6 +28,13 @@ int train_dae_command(const TrainDaeArgs& a) {
   o.seed = a.seed;
   o.threads = a.threads;
   o.max_scans = a.max_scans;
+  o.first_fraction = a.first_fraction;
+  o.device = learn::parse_device(a.device);  // CLI checks the name
+  try {
+    learn::require_device(o.device);  // before reading any data
+  } catch (const std::runtime_error& e) {
+    throw UsageError(e.what());
+  }
 
   std::unique_ptr<Progress> bar;
   int bar_epoch = 0;

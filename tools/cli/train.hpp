@@ -18,6 +18,8 @@ struct TrainDaeArgs {
   std::uint64_t seed = 1;
   int threads = 2;
   int max_scans = 0;
+  double first_fraction = 1.0;
+  std::string device = "cpu";
   bool force = false;
 };
 

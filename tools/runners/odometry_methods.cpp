@@ -59,6 +59,7 @@ OdometryMethod::OdometryMethod(const std::string& name, const scenario::Value& c
     impl_->ours.max_correspondence_distance_m = r.at("max_correspondence_m").as_double();
     impl_->ours.max_iterations = static_cast<int>(r.at("max_iterations").as_int());
     impl_->ours.threads = static_cast<int>(r.at("threads").as_int());
+    impl_->ours.source_voxel_m = r.at("source_voxel_m").as_double();
   }
   impl_->sor.mean_k = static_cast<int>(config.at("sor").at("mean_k").as_int());
   impl_->sor.std_multiplier = config.at("sor").at("std_multiplier").as_double();
@@ -69,12 +70,21 @@ OdometryMethod::OdometryMethod(const std::string& name, const scenario::Value& c
     learn::set_threads(static_cast<int>(r.at("threads").as_int()));
     impl_->dae = est::DaeFilter::load(weights);
     impl_->dae->set_threshold(config.at("dae").at("threshold").as_double());
+    const scenario::Value& device = config.at("dae").at("device");
+    try {
+      impl_->dae->set_device(learn::parse_device(device.as_string()));
+    } catch (const InputError& e) {
+      throw InputError::at_line(device.origin().file, device.origin().line, device.origin().column,
+                                e.what());
+    }
   } else if (pre_ != "none" && pre_ != "sor" && pre_ != "voxel") {
     throw fail("unknown pre-processing '" + pre_ + "'");
   }
 }
 
 OdometryMethod::~OdometryMethod() = default;
+
+const est::DaeFilter* OdometryMethod::dae() const { return impl_->dae ? &*impl_->dae : nullptr; }
 OdometryMethod::OdometryMethod(OdometryMethod&&) noexcept = default;
 
 PointCloud OdometryMethod::preprocess(const PointCloud& cloud, double* seconds) const {

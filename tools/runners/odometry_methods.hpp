@@ -11,6 +11,10 @@
 #include "core/scenario/value.hpp"
 #include "core/types/point_cloud.hpp"
 
+namespace sb::est {
+class DaeFilter;
+}
+
 namespace sb::tools {
 
 struct MethodResult {
@@ -31,6 +35,8 @@ class OdometryMethod {
 
   const std::string& name() const { return name_; }
   const std::string& preprocessing() const { return pre_; }
+  // The network of a dae or dae-points pre-processing; nullptr for the others.
+  const est::DaeFilter* dae() const;
   // The pre-processed cloud and the seconds it took.
   PointCloud preprocess(const PointCloud& cloud, double* seconds) const;
   MethodResult align(const PointCloud& source, const PointCloud& target,

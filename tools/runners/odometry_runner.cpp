@@ -13,6 +13,7 @@
 #include "estimators/common/dead_reckoning.hpp"
 #include "tools/eval/trajectory_eval.hpp"
 #include "tools/runners/lidar_setup.hpp"
+#include "tools/runners/odometry_figures.hpp"
 #include "tools/runners/odometry_methods.hpp"
 #include "tools/runners/odometry_source.hpp"
 
@@ -21,23 +22,35 @@ namespace sb::tools {
 namespace {
 
 struct PairIndex {
+  std::size_t sequence = 0;    // which sequence (session) the pair comes from
   std::size_t target, source;  // source is registered onto target
 };
 
 // The seed protocol: pairs (i, i + gap) drawn at random from the last `held_out` of the sequence.
-std::vector<PairIndex> sample_pairs(std::size_t scans, double held_out, std::size_t count,
-                                    std::size_t max_gap, RandomStream rng) {
-  const std::size_t begin =
-      std::min(scans - 2, static_cast<std::size_t>(static_cast<double>(scans) * (1.0 - held_out)));
+std::vector<PairIndex> sample_pairs(std::size_t sequence, std::size_t scans, double held_out,
+                                    std::size_t count, std::size_t max_gap, RandomStream rng) {
+  const std::size_t begin = held_out_begin(scans, held_out);
   std::vector<PairIndex> pairs;
   for (std::size_t k = 0; k < count; ++k) {
     const std::size_t gap = 1 + rng.uniform_index(max_gap);
     const std::size_t span = scans - begin;
     if (span <= gap) continue;
     const std::size_t i = begin + rng.uniform_index(span - gap);
-    pairs.push_back({i, i + gap});
+    pairs.push_back({sequence, i, i + gap});
   }
   return pairs;
+}
+
+// The seed's figure of registered pairs shows point-ICP, DAE + plane-ICP and IRLS-ICP; a run
+// without any of them shows its first method.
+bool overlay_wanted(const std::string& name, const std::vector<OdometryMethod>& methods) {
+  const std::vector<std::string> shown = {"point-icp", "dae+plane-icp", "irls-icp"};
+  bool any = false;
+  for (const auto& m : methods) {
+    any = any || std::find(shown.begin(), shown.end(), m.name()) != shown.end();
+  }
+  if (!any) return name == methods.front().name();
+  return std::find(shown.begin(), shown.end(), name) != shown.end();
 }
 
 nlohmann::json summary_json(const metrics::Summary& s) {
@@ -74,6 +87,10 @@ void OdometryRunner::add_schema(scenario::Section& top) const {
   r.add_float("max_correspondence_m", 1.0, "m", "farthest nearest-neighbour pair").range(0.01, 100);
   r.add_int("max_iterations", 50, "iteration cap").range(1, 10000);
   r.add_int("threads", 2, "threads of the registration").range(1, 256);
+  r.add_float("source_voxel_m", 0.5, "m",
+              "our methods register one source point per voxel of this edge; 0 registers every "
+              "point (the seed protocol: standard ICP on raw clouds)")
+      .range(0.0, 100.0);
   scenario::Section& sor = o.add_section("sor", "statistical outlier removal (the seed's values)");
   sor.add_int("mean_k", 500, "neighbours of each point").range(1, 100000);
   sor.add_float("std_multiplier", 0.25, "", "kept within mean + this x std").range(0.0, 100.0);
@@ -82,11 +99,19 @@ void OdometryRunner::add_schema(scenario::Section& top) const {
   scenario::Section& dae = o.add_section("dae", "the denoising autoencoder");
   dae.add_path("weights", "", "weights file (models/weights/...); needed by dae methods");
   dae.add_float("threshold", 0.5, "", "keep pixels whose output exceeds this").range(0.0, 1.0);
+  dae.add_choice("device", {"cpu", "cuda"}, "cpu",
+                 "where the network runs; cuda needs a CUDA build of LibTorch and a GPU");
 }
 
 void OdometryRunner::check(const scenario::Value& resolved) const {
   const scenario::Value& o = resolved.at("odometry");
-  if (o.at("source").at("kind").as_string() == "sim") check_lidar_sections(resolved);
+  const scenario::Value& source = o.at("source");
+  if (source.at("kind").as_string() == "sim") check_lidar_sections(resolved);
+  if (source.at("kind").as_string() == "sessions" && o.at("protocol").as_string() == "sequential") {
+    throw InputError::at_line(source.origin().file, source.origin().line, source.origin().column,
+                              "the sequential protocol runs on one sequence; a 'sessions' source "
+                              "takes the pairs protocol");
+  }
   for (const auto& m : o.at("methods").items()) {
     if (m.text().rfind("dae", 0) == 0 && o.at("dae").at("weights").as_string().empty()) {
       throw InputError::at_line(m.origin().file, m.origin().line, m.origin().column,
@@ -97,30 +122,38 @@ void OdometryRunner::check(const scenario::Value& resolved) const {
 
 void OdometryRunner::run(RunContext& ctx) const {
   const scenario::Value& o = ctx.scenario.at("odometry");
-  const LidarSequence seq = load_lidar_sequence(ctx.scenario, ctx.rng);
+  const bool sequential = o.at("protocol").as_string() == "sequential";
+  const scenario::Value& p = o.at("pairs");
+  const double held_out = sequential ? 1.0 : p.at("held_out_fraction").as_double();
+  const std::vector<LidarSequence> seqs = load_lidar_sequences(ctx.scenario, ctx.rng, held_out);
   std::vector<OdometryMethod> methods;
   for (const auto& m : o.at("methods").items()) methods.emplace_back(m.text(), o, m);
-  const bool sequential = o.at("protocol").as_string() == "sequential";
 
-  // Pre-processing once per scan and method, timed.
+  std::vector<PairIndex> pairs;
+  if (sequential) {
+    for (std::size_t k = 1; k < seqs[0].scans.size(); ++k) pairs.push_back({0, k - 1, k});
+  } else {
+    // The pairs are shared out evenly over the sequences; one sequence keeps the stream it had.
+    const auto count = static_cast<std::size_t>(p.at("count").as_int());
+    const auto max_gap = static_cast<std::size_t>(p.at("max_gap_frames").as_int());
+    for (std::size_t s = 0; s < seqs.size(); ++s) {
+      const std::size_t share = count / seqs.size() + (s < count % seqs.size() ? 1 : 0);
+      const RandomStream rng = seqs.size() == 1
+                                   ? ctx.rng.substream("odometry/pairs")
+                                   : ctx.rng.substream("odometry/pairs/" + std::to_string(s));
+      const auto some = sample_pairs(s, seqs[s].scans.size(), held_out, share, max_gap, rng);
+      pairs.insert(pairs.end(), some.begin(), some.end());
+    }
+  }
+  std::vector<std::vector<bool>> needed(seqs.size());
+  for (std::size_t s = 0; s < seqs.size(); ++s) needed[s].assign(seqs[s].scans.size(), false);
+  for (const auto& pr : pairs)
+    needed[pr.sequence][pr.target] = needed[pr.sequence][pr.source] = true;
+
   report::Table sizes("Cloud size after pre-processing");
   sizes.add_column("pre-processing", report::NumberFormat::kFixed, 0)
       .add_column("mean points", report::NumberFormat::kFixed, 0)
       .add_column("mean time [s]", report::NumberFormat::kFixed, 4);
-
-  std::vector<PairIndex> pairs;
-  if (sequential) {
-    for (std::size_t k = 1; k < seq.scans.size(); ++k) pairs.push_back({k - 1, k});
-  } else {
-    const scenario::Value& p = o.at("pairs");
-    pairs = sample_pairs(seq.scans.size(), p.at("held_out_fraction").as_double(),
-                         static_cast<std::size_t>(p.at("count").as_int()),
-                         static_cast<std::size_t>(p.at("max_gap_frames").as_int()),
-                         ctx.rng.substream("odometry/pairs"));
-  }
-  std::vector<bool> needed(seq.scans.size(), false);
-  for (const auto& pr : pairs) needed[pr.target] = needed[pr.source] = true;
-
   report::Table errors("Registration error");
   errors.add_column("method", report::NumberFormat::kFixed, 0)
       .add_column("translation [m]", report::NumberFormat::kFixed, 0)
@@ -128,24 +161,57 @@ void OdometryRunner::run(RunContext& ctx) const {
       .add_column("max translation [m]", report::NumberFormat::kFixed, 4)
       .add_column("max rotation [deg]", report::NumberFormat::kFixed, 4)
       .add_column("time [s]", report::NumberFormat::kFixed, 4);
-  std::vector<report::Sample> box;
-  std::map<std::string, bool> pre_done;
-  nlohmann::json& out = ctx.metrics["methods"];
-  for (const auto& method : methods) {
-    std::vector<PointCloud> clouds(seq.scans.size());
-    std::vector<double> pre_s(seq.scans.size(), 0.0);
-    std::vector<double> pre_points;
-    double pre_total = 0.0;
-    for (std::size_t k = 0; k < seq.scans.size(); ++k) {
-      if (!needed[k]) continue;
-      clouds[k] = method.preprocess(seq.scans[k], &pre_s[k]);
-      pre_points.push_back(static_cast<double>(clouds[k].size()));
-      pre_total += pre_s[k];
+
+  // Pre-processing once per scan and pre-processing (methods that share one share its clouds),
+  // timed; the clouds of a pre-processing are dropped after the last method that uses it.
+  struct Processed {
+    std::vector<std::vector<PointCloud>> clouds;  // [sequence][scan]
+    std::vector<std::vector<double>> seconds;
+    metrics::Summary points;
+    double mean_s = 0.0;
+  };
+  std::map<std::string, Processed> processed;
+  const auto preprocessed = [&](std::size_t m) -> const Processed& {
+    const OdometryMethod& method = methods[m];
+    auto it = processed.find(method.preprocessing());
+    if (it != processed.end()) return it->second;
+    Processed out;
+    out.clouds.resize(seqs.size());
+    out.seconds.resize(seqs.size());
+    std::vector<double> points;
+    double total = 0.0;
+    for (std::size_t s = 0; s < seqs.size(); ++s) {
+      out.clouds[s].resize(seqs[s].scans.size());
+      out.seconds[s].assign(seqs[s].scans.size(), 0.0);
+      for (std::size_t k = 0; k < seqs[s].scans.size(); ++k) {
+        if (!needed[s][k]) continue;
+        out.clouds[s][k] = method.preprocess(seqs[s].scans[k], &out.seconds[s][k]);
+        points.push_back(static_cast<double>(out.clouds[s][k].size()));
+        total += out.seconds[s][k];
+      }
     }
-    const metrics::Summary pts = metrics::summarize(pre_points);
-    if (!pre_done[method.preprocessing()]) {
-      pre_done[method.preprocessing()] = true;
-      sizes.add_row({method.preprocessing(), pts.mean, pre_total / static_cast<double>(pts.count)});
+    out.points = metrics::summarize(points);
+    out.mean_s = total / static_cast<double>(std::max<std::size_t>(1, points.size()));
+    sizes.add_row({method.preprocessing(), out.points.mean, out.mean_s});
+    return processed.emplace(method.preprocessing(), std::move(out)).first->second;
+  };
+
+  const bool figures = ctx.scenario.find_path("outputs.figures")->as_bool() && !pairs.empty();
+  bool dae_figure_done = false;
+  std::vector<report::Sample> box;
+  nlohmann::json& out = ctx.metrics["methods"];
+  for (std::size_t m = 0; m < methods.size(); ++m) {
+    const OdometryMethod& method = methods[m];
+    const Processed& pre = preprocessed(m);
+    if (figures && method.dae() && !dae_figure_done) {
+      dae_figure_done = true;
+      const PairIndex& first = pairs.front();
+      ctx.figures.push_back(
+          {"dae_projection.png",
+           "The top-down projection of a scan (left) and the pixels the DAE "
+           "keeps (right), scan " +
+               std::to_string(first.target) + " of " + seqs[first.sequence].name + ".",
+           dae_projection_figure(seqs[first.sequence].scans[first.target], *method.dae())});
     }
 
     std::vector<double> t_err, r_err, time_s;
@@ -153,24 +219,34 @@ void OdometryRunner::run(RunContext& ctx) const {
     geom::Pose last = geom::Pose::Identity();
     for (std::size_t n = 0; n < pairs.size(); ++n) {
       const PairIndex& pr = pairs[n];
-      const geom::Pose gt =
-          geom::between(seq.ground_truth.poses[pr.target], seq.ground_truth.poses[pr.source]);
+      const Trajectory& truth = seqs[pr.sequence].ground_truth;
+      const geom::Pose gt = geom::between(truth.poses[pr.target], truth.poses[pr.source]);
       geom::Pose guess = geom::Pose::Identity();
       if (sequential && n > 0) {
-        const double dt_last =
-            seq.ground_truth.stamps_s[pr.target] - seq.ground_truth.stamps_s[pairs[n - 1].target];
-        const double dt =
-            seq.ground_truth.stamps_s[pr.source] - seq.ground_truth.stamps_s[pr.target];
+        const double dt_last = truth.stamps_s[pr.target] - truth.stamps_s[pairs[n - 1].target];
+        const double dt = truth.stamps_s[pr.source] - truth.stamps_s[pr.target];
         guess = est::constant_velocity_guess(last, dt_last, dt);
       }
+      const auto& clouds = pre.clouds[pr.sequence];
       const MethodResult res = method.align(clouds[pr.source], clouds[pr.target], guess);
       last = res.transform;
       increments.push_back(res.transform);
       const metrics::PoseError e = metrics::pose_error(res.transform, gt);
       t_err.push_back(e.translation_m);
       r_err.push_back(e.rotation_deg);
-      time_s.push_back(res.registration_s + pre_s[pr.source] +
-                       (sequential ? 0.0 : pre_s[pr.target]));
+      const auto& secs = pre.seconds[pr.sequence];
+      time_s.push_back(res.registration_s + secs[pr.source] + (sequential ? 0.0 : secs[pr.target]));
+      if (n == 0 && figures && overlay_wanted(method.name(), methods)) {
+        const LidarSequence& seq = seqs[pr.sequence];
+        ctx.figures.push_back(
+            {"overlay_" + method.name() + ".png",
+             method.name() + " on the first pair (" + seq.name + " scans " +
+                 std::to_string(pr.source) + " onto " + std::to_string(pr.target) +
+                 "), top-down: the target scan in grey, the source scan placed by the estimate and "
+                 "coloured by how far each point lies from where the ground truth puts it.",
+             registration_overlay_figure(seq.scans[pr.source], seq.scans[pr.target], res.transform,
+                                         gt, method.name())});
+      }
     }
     const auto ts = metrics::summarize(t_err), rs = metrics::summarize(r_err),
                cs = metrics::summarize(time_s);
@@ -178,15 +254,15 @@ void OdometryRunner::run(RunContext& ctx) const {
                         {"translation_m", summary_json(ts)},
                         {"rotation_deg", summary_json(rs)},
                         {"time_s", summary_json(cs)},
-                        {"points_mean", pts.mean},
-                        {"preprocess_s", pre_total / static_cast<double>(pts.count)}};
+                        {"points_mean", pre.points.mean},
+                        {"preprocess_s", pre.mean_s}};
     if (sequential) {
-      const Trajectory est =
-          est::integrate(seq.ground_truth.poses.front(), increments, seq.ground_truth.stamps_s);
+      const Trajectory& truth = seqs[0].ground_truth;
+      const Trajectory est = est::integrate(truth.poses.front(), increments, truth.stamps_s);
       TrajectoryEvalOptions eo;
       eo.figures = false;
       eo.rpe_step_m = 10.0;
-      j["trajectory"] = evaluate_trajectory(est, seq.ground_truth, eo).metrics;
+      j["trajectory"] = evaluate_trajectory(est, truth, eo).metrics;
     }
     out[method.name()] = j;
     const auto pm = [](const metrics::Summary& x) {
@@ -197,11 +273,20 @@ void OdometryRunner::run(RunContext& ctx) const {
     box.push_back({method.name(), t_err});
     spdlog::info("{}: {} pairs, translation {:.4f} m, rotation {:.4f} deg, {:.4f} s a pair",
                  method.name(), pairs.size(), ts.mean, rs.mean, cs.mean);
+    bool used_later = false;
+    for (std::size_t later = m + 1; later < methods.size(); ++later) {
+      used_later = used_later || methods[later].preprocessing() == method.preprocessing();
+    }
+    if (!used_later) processed.erase(method.preprocessing());
   }
-  ctx.metrics["sequence"] = {{"source", seq.name}, {"scans", seq.scans.size()}};
+  std::string source = seqs[0].name;
+  for (std::size_t s = 1; s < seqs.size(); ++s) source += ", " + seqs[s].name;
+  std::size_t scans = 0;
+  for (const auto& seq : seqs) scans += seq.scans.size();
+  ctx.metrics["sequence"] = {{"source", source}, {"scans", scans}, {"sequences", seqs.size()}};
   ctx.tables.push_back(errors);
   ctx.tables.push_back(sizes);
-  if (ctx.scenario.find_path("outputs.figures")->as_bool() && !box.empty()) {
+  if (figures && !box.empty()) {
     report::BoxPlotOptions bo;
     bo.title = "Translational error by method";
     bo.y_label = "translational error [m]";

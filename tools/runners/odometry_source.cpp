@@ -7,6 +7,7 @@
 #include "core/error.hpp"
 #include "core/io/kitti.hpp"
 #include "core/io/nclt.hpp"
+#include "tools/run/scenario_file.hpp"
 #include "tools/runners/lidar_setup.hpp"
 
 namespace sb::tools {
@@ -75,24 +76,51 @@ LidarSequence load_nclt(const scenario::Value& n, std::size_t first, std::size_t
   return seq;
 }
 
-LidarSequence load_sim(const scenario::Value& resolved, const RandomStream& root) {
+LidarSequence load_sim(const scenario::Value& resolved, const RandomStream& root,
+                       double held_out_fraction, const std::string& name) {
   LidarSequence seq;
-  seq.name = "sim";
+  seq.name = name;
   auto setup = make_lidar_setup(resolved, root);
+  const std::size_t first = held_out_begin(setup->sweeps, held_out_fraction);
+  seq.scans.resize(setup->sweeps);
   for (std::size_t k = 0; k < setup->sweeps; ++k) {
-    Scan scan = simulate_sweep(*setup, k, root);
-    seq.ground_truth.push_back(scan.stamp_s, setup->lidar_pose(scan.stamp_s));
-    seq.scans.push_back(std::move(scan.cloud));
+    const double t = setup->sweep_start_s(k);
+    seq.ground_truth.push_back(t, setup->lidar_pose(t));
+    if (k >= first) seq.scans[k] = simulate_sweep(*setup, k, root).cloud;
   }
   return seq;
+}
+
+// Each session is a lidar scenario of its own: its seed, world, platform and lidar sections.
+std::vector<LidarSequence> load_sessions(const scenario::Value& list, double held_out_fraction) {
+  if (list.items().empty()) {
+    throw error_at(list, "a 'sessions' source needs at least one entry in 'sessions'");
+  }
+  std::vector<LidarSequence> out;
+  for (const auto& item : list.items()) {
+    const scenario::Value& file = item.at("scenario");
+    const ScenarioFile session = load_scenario(file.as_string());
+    if (!session.resolved.find("lidar") || !session.resolved.find("world")) {
+      throw error_at(file, "session '" + file.as_string() +
+                               "' is not a simulated LIDAR scenario (runner: lidar)");
+    }
+    spdlog::info("session {}: simulating", session.name);
+    out.push_back(
+        load_sim(session.resolved, RandomStream(session.seed), held_out_fraction, session.name));
+  }
+  return out;
 }
 
 }  // namespace
 
 void add_odometry_source_schema(scenario::Section& s) {
-  s.add_choice("kind", {"kitti", "nclt", "sim"}, "kitti",
+  s.add_choice("kind", {"kitti", "nclt", "sim", "sessions"}, "kitti",
                "kitti: a KITTI sequence folder; nclt: an NCLT session; sim: the scenario's world, "
-               "platform and lidar sections");
+               "platform and lidar sections; sessions: several simulated sessions, each a lidar "
+               "scenario file");
+  scenario::Section& sessions =
+      s.add_list("sessions", "kind sessions: the sessions; the pairs are shared out evenly");
+  sessions.add_required_path("scenario", "a lidar scenario file (its seed, world, route, sensor)");
   s.add_int("first", 0, "first scan used").range(0, 1e9);
   s.add_int("count", 0, "scans used; 0 = all").range(0, 1e9);
   scenario::Section& k = s.add_section("kitti", "a KITTI odometry sequence");
@@ -105,20 +133,37 @@ void add_odometry_source_schema(scenario::Section& s) {
   n.add_path("ground_truth", "", "ground-truth CSV (utime, x, y, z, roll, pitch, heading)");
 }
 
-LidarSequence load_lidar_sequence(const scenario::Value& resolved, const RandomStream& root) {
+std::size_t held_out_begin(std::size_t scans, double held_out_fraction) {
+  if (scans < 2) return 0;
+  return std::min(scans - 2,
+                  static_cast<std::size_t>(static_cast<double>(scans) * (1.0 - held_out_fraction)));
+}
+
+std::vector<LidarSequence> load_lidar_sequences(const scenario::Value& resolved,
+                                                const RandomStream& root,
+                                                double held_out_fraction) {
   const scenario::Value& s = resolved.find_path("odometry")->at("source");
   const std::string kind = s.at("kind").as_string();
   const auto first = static_cast<std::size_t>(s.at("first").as_int());
   const auto count = static_cast<std::size_t>(s.at("count").as_int());
-  LidarSequence seq = kind == "kitti"  ? load_kitti(s.at("kitti"), first, count)
-                      : kind == "nclt" ? load_nclt(s.at("nclt"), first, count)
-                                       : load_sim(resolved, root);
-  if (seq.scans.size() < 2) {
-    throw error_at(s, "the source gives " + std::to_string(seq.scans.size()) +
-                          " scan(s); odometry needs at least 2");
+  std::vector<LidarSequence> out;
+  if (kind == "kitti") {
+    out.push_back(load_kitti(s.at("kitti"), first, count));
+  } else if (kind == "nclt") {
+    out.push_back(load_nclt(s.at("nclt"), first, count));
+  } else if (kind == "sim") {
+    out.push_back(load_sim(resolved, root, held_out_fraction, "sim"));
+  } else {
+    out = load_sessions(s.at("sessions"), held_out_fraction);
   }
-  spdlog::info("{} sequence: {} scans", seq.name, seq.scans.size());
-  return seq;
+  for (const LidarSequence& seq : out) {
+    if (seq.scans.size() < 2) {
+      throw error_at(s, seq.name + " gives " + std::to_string(seq.scans.size()) +
+                            " scan(s); odometry needs at least 2");
+    }
+    spdlog::info("{} sequence: {} scans", seq.name, seq.scans.size());
+  }
+  return out;
 }
 
 }  // namespace sb::tools

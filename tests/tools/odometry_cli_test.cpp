@@ -1,0 +1,219 @@
+// The odometry runner through the CLI: several simulated sessions as one source, the raw-cloud
+// seed protocol, its figures, the DAE device and training-fraction options.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "core/io/atomic_file.hpp"
+#include "core/report/canvas.hpp"
+#include "estimators/learn/runtime.hpp"
+#include "tests/support/test_paths.hpp"
+
+namespace sb {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string exe() { return "'" + test::statebench_exe().string() + "'"; }
+std::string q(const fs::path& p) { return "'" + p.string() + "'"; }
+
+report::PngBytes png_bytes(const fs::path& p) {
+  const std::string s = io::read_file(p);
+  return report::PngBytes(s.begin(), s.end());
+}
+
+void write(const fs::path& p, const std::string& text) { std::ofstream(p) << text; }
+
+fs::path only_subfolder(const fs::path& dir) {
+  std::vector<fs::path> found;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    if (e.is_directory()) found.push_back(e.path());
+  }
+  EXPECT_EQ(found.size(), 1u) << dir;
+  return found.empty() ? dir : found.front();
+}
+
+// World, route and sensor of scenarios/ci/odometry_sim_campus.yaml: 12 HDL-32E sweeps.
+std::string sim_sections(int seed) {
+  return "seed: " + std::to_string(seed) + R"(
+world:
+  kind: campus
+  seed: 5
+  size_m: 120
+  campus:
+    tree_count: 30
+platform:
+  kind: waypoints
+  waypoints:
+    - {x_m: 36, y_m: -20, speed_mps: 3}
+    - {x_m: 36, y_m: 20, speed_mps: 3}
+lidar:
+  sensor: hdl32e
+  mount_xyz_m: [0, 0, 1.5]
+  sweeps: 12
+  start_s: 1.0
+  options:
+    rolling_shutter: false
+    training_noise: true
+)";
+}
+
+std::string dae_weights() {
+  return (test::source_dir() / "models" / "weights" / "dae_small.pt").string();
+}
+
+std::string odometry_tail(const std::string& source, int count, const std::string& methods,
+                          double source_voxel_m = 0.0) {
+  return "odometry:\n  source:\n" + source +
+         "  protocol: pairs\n  pairs:\n    count: " + std::to_string(count) +
+         "\n    held_out_fraction: 0.5\n    max_gap_frames: 2\n  registration:\n"
+         "    source_voxel_m: " +
+         std::to_string(source_voxel_m) + "\n  methods: [" + methods +
+         "]\n  dae:\n    weights: " + dae_weights() + "\n";
+}
+
+nlohmann::json run_metrics(const fs::path& scenario, const fs::path& out) {
+  const auto r = test::run_command(exe() + " run " + q(scenario) + " --out " + q(out));
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  const fs::path dir = only_subfolder(only_subfolder(out));
+  return nlohmann::json::parse(io::read_file(dir / "metrics.json"));
+}
+
+TEST(ToolsOdometry, OneSessionEqualsTheSimSourceAndTwoShareThePairs) {
+  const fs::path dir = test::scratch_dir("odometry-sessions");
+  write(dir / "a.yaml", "name: a\nrunner: lidar\n" + sim_sections(21));
+  write(dir / "b.yaml", "name: b\nrunner: lidar\n" + sim_sections(22));
+  // The same sweeps as a `sim` source: the session keeps its own seed, the pairs the odometry
+  // scenario's.
+  write(dir / "sim.yaml", "name: sim\nrunner: odometry\n" + sim_sections(21) +
+                              odometry_tail("    kind: sim\n", 4, "plane-icp, dae+plane-icp"));
+  write(dir / "one.yaml",
+        "name: one\nrunner: odometry\nseed: 21\n" +
+            odometry_tail("    kind: sessions\n    sessions:\n      - {scenario: a.yaml}\n", 4,
+                          "plane-icp, dae+plane-icp"));
+  write(dir / "two.yaml", "name: two\nrunner: odometry\nseed: 21\n" +
+                              odometry_tail("    kind: sessions\n    sessions:\n      - {scenario: "
+                                            "a.yaml}\n      - {scenario: b.yaml}\n",
+                                            5, "plane-icp", 0.5));
+  const nlohmann::json sim = run_metrics(dir / "sim.yaml", dir / "out-sim");
+  const nlohmann::json one = run_metrics(dir / "one.yaml", dir / "out-one");
+  const nlohmann::json two = run_metrics(dir / "two.yaml", dir / "out-two");
+
+  ASSERT_TRUE(sim.contains("methods")) << sim.dump();
+  ASSERT_TRUE(one.contains("methods")) << one.dump();
+  for (const char* m : {"plane-icp", "dae+plane-icp"}) {
+    EXPECT_EQ(sim["methods"][m]["translation_m"], one["methods"][m]["translation_m"]) << m;
+    EXPECT_EQ(sim["methods"][m]["rotation_deg"], one["methods"][m]["rotation_deg"]) << m;
+    EXPECT_EQ(sim["methods"][m]["points_mean"], one["methods"][m]["points_mean"]) << m;
+  }
+  EXPECT_EQ(one["sequence"]["source"], "a");
+  EXPECT_EQ(two["sequence"]["sequences"], 2);
+  EXPECT_EQ(two["sequence"]["source"], "a, b");
+  EXPECT_EQ(two["methods"]["plane-icp"]["pairs"], 5);
+  // The preset's 0.5 m source voxels, 15 % noise points: within the CI scenario's 5 cm.
+  EXPECT_LT(two["methods"]["plane-icp"]["translation_m"]["mean"].get<double>(), 0.05);
+  EXPECT_LT(two["methods"]["plane-icp"]["rotation_deg"]["mean"].get<double>(), 0.3);
+  // The DAE shrinks the cloud to one point a kept pixel.
+  EXPECT_LT(one["methods"]["dae+plane-icp"]["points_mean"].get<double>(),
+            0.5 * one["methods"]["plane-icp"]["points_mean"].get<double>());
+}
+
+TEST(ToolsOdometry, FiguresShowTheDaeMaskAndTheRegisteredPair) {
+  const fs::path dir = test::scratch_dir("odometry-figures");
+  write(dir / "s.yaml", "name: s\nrunner: odometry\n" + sim_sections(21) +
+                            odometry_tail("    kind: sim\n", 2, "plane-icp, dae+plane-icp"));
+  const auto r =
+      test::run_command(exe() + " run " + q(dir / "s.yaml") + " --out " + q(dir / "out"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const fs::path run = only_subfolder(only_subfolder(dir / "out"));
+  const auto dae = report::decode_png(png_bytes(run / "dae_projection.png"));
+  EXPECT_EQ(dae.cols, 1500);
+  EXPECT_EQ(dae.rows, 800);
+  // dae+plane-icp is one of the seed figure's methods; plane-icp is not, and is left out.
+  EXPECT_TRUE(fs::exists(run / "overlay_dae+plane-icp.png"));
+  EXPECT_FALSE(fs::exists(run / "overlay_plane-icp.png"));
+  const auto overlay = report::decode_png(png_bytes(run / "overlay_dae+plane-icp.png"));
+  EXPECT_EQ(overlay.cols, 900);
+  // The figure draws points, not an empty frame: some pixels are neither white nor grid grey.
+  std::size_t inked = 0;
+  for (int y = 0; y < overlay.rows; ++y) {
+    for (int x = 0; x < overlay.cols; ++x) {
+      const report::Rgb c = overlay.at(y, x);
+      inked += (c.r < 200 || c.g < 200 || c.b < 200) ? 1 : 0;
+    }
+  }
+  EXPECT_GT(inked, 5000u);
+}
+
+TEST(ToolsOdometry, BadSessionsAreRefusedWithTheFile) {
+  const fs::path dir = test::scratch_dir("odometry-bad-sessions");
+  const fs::path trajectory = test::source_dir() / "scenarios" / "ci" / "kitti07_identity.yaml";
+  write(dir / "not_lidar.yaml",
+        "name: x\nrunner: odometry\n" +
+            odometry_tail("    kind: sessions\n    sessions:\n      - {scenario: " +
+                              trajectory.string() + "}\n",
+                          2, "plane-icp"));
+  auto r =
+      test::run_command(exe() + " run " + q(dir / "not_lidar.yaml") + " --out " + q(dir / "out1"));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("not_lidar.yaml:"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("is not a simulated LIDAR scenario"), std::string::npos) << r.err;
+
+  write(dir / "sequential.yaml",
+        "name: x\nrunner: odometry\nodometry:\n  protocol: sequential\n  source:\n    kind: "
+        "sessions\n    sessions:\n      - {scenario: a.yaml}\n");
+  r = test::run_command(exe() + " validate " + q(dir / "sequential.yaml"));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("the sequential protocol runs on one sequence"), std::string::npos) << r.err;
+
+  write(dir / "missing.yaml",
+        "name: x\nrunner: odometry\n" +
+            odometry_tail("    kind: sessions\n    sessions:\n      - {scenario: nowhere.yaml}\n",
+                          2, "plane-icp"));
+  r = test::run_command(exe() + " run " + q(dir / "missing.yaml") + " --out " + q(dir / "out2"));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("nowhere.yaml"), std::string::npos) << r.err;
+}
+
+TEST(ToolsOdometry, CudaIsRefusedClearlyWhereThereIsNone) {
+  if (learn::cuda_available()) GTEST_SKIP() << "a GPU is present: cuda is a valid device here";
+  const fs::path dir = test::scratch_dir("odometry-cuda");
+  write(dir / "s.yaml", "name: s\nrunner: odometry\n" + sim_sections(21) +
+                            odometry_tail("    kind: sim\n", 2, "dae+plane-icp") +
+                            "    device: cuda\n");
+  auto r = test::run_command(exe() + " run " + q(dir / "s.yaml") + " --out " + q(dir / "out"));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("s.yaml:"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("device cuda:"), std::string::npos) << r.err;
+
+  r = test::run_command(exe() + " train dae --data " + q(dir) + " --out " + q(dir / "w.pt") +
+                        " --device cuda");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("device cuda:"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "w.pt"));
+}
+
+TEST(ToolsOdometry, TrainDaeOnTheFirstFractionOfEachFolder) {
+  const fs::path dir = test::scratch_dir("odometry-first-fraction");
+  write(dir / "g.yaml", "name: g\nrunner: lidar\n" + sim_sections(21) +
+                            "    firing_stride: 8\n");  // lidar.options: a light sweep
+  auto r =
+      test::run_command(exe() + " generate " + q(dir / "g.yaml") + " --out " + q(dir / "data"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  r = test::run_command(exe() + " train dae --data " + q(dir / "data") + " --out " +
+                        q(dir / "w.pt") + " --epochs 1 --first-fraction 0.5");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  // 12 sweeps, the first 6 used: 2 (20 %, rounded up) held out for validation, 4 trained on.
+  EXPECT_NE(r.out.find("trained on 4 scans (2 held out)"), std::string::npos) << r.out;
+  const std::string header = io::read_file(dir / "w.pt").substr(0, 4096);
+  EXPECT_NE(header.find("data.first_fraction"), std::string::npos);
+
+  r = test::run_command(exe() + " train dae --data " + q(dir / "data") + " --out " +
+                        q(dir / "w2.pt") + " --first-fraction 0");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "w2.pt"));
+}
+
+}  // namespace
+}  // namespace sb
