@@ -1,5 +1,6 @@
 # Cross-domain generalisation: KITTI-like HDL-64E residential scans, the same campus-trained DAE
-# with no retraining, 500 pairs.
+# with no retraining, 500 pairs, raw clouds as in the validation experiment.
+#   statebench run scenarios/lidar/seed_cross_domain.yaml
 name: seed-cross-domain
 description: 500 random pairs of simulated HDL-64E residential scans, the campus DAE unchanged.
 runner: odometry
@@ -28,10 +29,12 @@ odometry:
     count: 500
     held_out_fraction: 1.0
     max_gap_frames: 2
+  registration:
+    source_voxel_m: 0
   methods: [point-icp, plane-icp, sor+point-icp, sor+plane-icp, dae+point-icp, dae+plane-icp,
             irls-icp, sor+irls-icp, dae+irls-icp, gicp, pcl-icp, pcl-gicp]
   dae:
-    weights: ../../models/weights/dae_small.pt
+    weights: ../../models/weights/dae_campus4.pt
 evaluate:
   gates:
     - {metric: methods.plane-icp.pairs, min: 1}

@@ -6,4 +6,4 @@ odometry:
   methods: [point-icp, plane-icp, sor+point-icp, sor+plane-icp, dae+point-icp, dae+plane-icp,
             irls-icp, sor+irls-icp, dae+irls-icp, gicp, pcl-icp, pcl-gicp]
   dae:
-    weights: ../../models/weights/dae_small.pt
+    weights: ../../models/weights/dae_campus4.pt

@@ -11,6 +11,7 @@
 #include "core/report/figure.hpp"
 #include "core/report/format.hpp"
 #include "estimators/common/dead_reckoning.hpp"
+#include "tools/cli/progress.hpp"
 #include "tools/eval/trajectory_eval.hpp"
 #include "tools/runners/lidar_setup.hpp"
 #include "tools/runners/odometry_figures.hpp"
@@ -180,6 +181,10 @@ void OdometryRunner::run(RunContext& ctx) const {
     out.seconds.resize(seqs.size());
     std::vector<double> points;
     double total = 0.0;
+    std::size_t scans_needed = 0, done_scans = 0;
+    for (const auto& n : needed)
+      scans_needed += static_cast<std::size_t>(std::count(n.begin(), n.end(), true));
+    Progress bar(method.preprocessing() + " pre-processing", scans_needed);
     for (std::size_t s = 0; s < seqs.size(); ++s) {
       out.clouds[s].resize(seqs[s].scans.size());
       out.seconds[s].assign(seqs[s].scans.size(), 0.0);
@@ -188,8 +193,10 @@ void OdometryRunner::run(RunContext& ctx) const {
         out.clouds[s][k] = method.preprocess(seqs[s].scans[k], &out.seconds[s][k]);
         points.push_back(static_cast<double>(out.clouds[s][k].size()));
         total += out.seconds[s][k];
+        bar.update(++done_scans);
       }
     }
+    bar.finish();
     out.points = metrics::summarize(points);
     out.mean_s = total / static_cast<double>(std::max<std::size_t>(1, points.size()));
     sizes.add_row({method.preprocessing(), out.points.mean, out.mean_s});
@@ -217,7 +224,9 @@ void OdometryRunner::run(RunContext& ctx) const {
     std::vector<double> t_err, r_err, time_s;
     std::vector<geom::Pose> increments;
     geom::Pose last = geom::Pose::Identity();
+    Progress bar(method.name(), pairs.size());
     for (std::size_t n = 0; n < pairs.size(); ++n) {
+      bar.update(n);
       const PairIndex& pr = pairs[n];
       const Trajectory& truth = seqs[pr.sequence].ground_truth;
       const geom::Pose gt = geom::between(truth.poses[pr.target], truth.poses[pr.source]);
@@ -248,6 +257,7 @@ void OdometryRunner::run(RunContext& ctx) const {
                                          gt, method.name())});
       }
     }
+    bar.finish();
     const auto ts = metrics::summarize(t_err), rs = metrics::summarize(r_err),
                cs = metrics::summarize(time_s);
     nlohmann::json j = {{"pairs", pairs.size()},
