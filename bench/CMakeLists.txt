@@ -26,7 +26,9 @@ target_link_libraries(statebench_pcl_bench PRIVATE statebench_estimators statebe
 
 # The ICP family on a real KITTI pair (estimators/lidar/registration, issue 4 "Targets: Speed").
 statebench_bench(statebench_registration_bench registration_bench.cpp)
-target_link_libraries(statebench_registration_bench PRIVATE statebench_estimators)
+target_link_libraries(statebench_registration_bench PRIVATE statebench_estimators statebench_tools)
+target_compile_definitions(statebench_registration_bench PRIVATE
+                           STATEBENCH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 # DAE inference, seed network against the light one, on a 600x600 projection (issue 4).
 statebench_bench(statebench_dae_bench dae_bench.cpp)

@@ -1,7 +1,9 @@
-// The ICP family on a real KITTI pair (sequence 07, scans 1 onto 0, HDL-64E, ~122k points each,
-// full clouds, presets of estimators/lidar/registration, 2 threads). Each iteration is one whole
-// register_clouds call: target k-d tree, target normals, source voxels and the Gauss-Newton loop.
-// Counters: error against ground truth (cm, deg), iterations, source points after voxels.
+// The ICP family on a real KITTI pair (sequence 07, scans 1 onto 0, HDL-64E, ~122k points each)
+// and on a simulated HDL-32E pair (campus session 1, sweeps 251 onto 250 of its held-out end:
+// ~52k returns, and ~60k with the 15 % noise points the seed experiments add), presets of
+// estimators/lidar/registration, 2 threads. Each iteration is one whole register_clouds call:
+// target k-d tree, target normals, source voxels and the Gauss-Newton loop. Counters: error
+// against ground truth (cm, deg), iterations, source points after voxels.
 //
 //   build/bench/statebench_registration_bench --benchmark_min_time=2
 #include <benchmark/benchmark.h>
@@ -12,8 +14,11 @@
 
 #include "core/io/kitti.hpp"
 #include "core/metrics/pose_error.hpp"
+#include "core/types/point_label.hpp"
 #include "estimators/lidar/registration/kdtree.hpp"
 #include "estimators/lidar/registration/registration.hpp"
+#include "tools/run/scenario_file.hpp"
+#include "tools/runners/lidar_setup.hpp"
 
 namespace {
 
@@ -46,8 +51,40 @@ const KittiPair& kitti_pair() {
   return pair;
 }
 
-void BM_Register(benchmark::State& state, const std::string& method) {
-  const KittiPair& p = kitti_pair();
+// Simulated once per process (a few seconds): the sweeps are those `statebench generate` writes.
+sb::PointCloud without_noise(const sb::PointCloud& c) {
+  sb::PointCloud out;
+  for (std::size_t i = 0; i < c.size(); ++i) {
+    if (!sb::label_is_noise(c.label[i])) {
+      out.push_back(c.xyz[i], c.intensity[i], c.time_s[i], c.ring[i], c.label[i]);
+    }
+  }
+  return out;
+}
+
+const KittiPair& hdl32e_pair(bool noise) {
+  static const KittiPair noisy = [] {
+    const sb::tools::ScenarioFile session = sb::tools::load_scenario(
+        std::filesystem::path(STATEBENCH_SOURCE_DIR) / "scenarios/lidar/campus_session_1.yaml");
+    const sb::RandomStream root(session.seed);
+    auto setup = sb::tools::make_lidar_setup(session.resolved, root);
+    KittiPair p;
+    p.target = sb::tools::simulate_sweep(*setup, 250, root).cloud;
+    p.source = sb::tools::simulate_sweep(*setup, 251, root).cloud;
+    p.truth = sb::geom::between(setup->lidar_pose(setup->sweep_start_s(250)),
+                                setup->lidar_pose(setup->sweep_start_s(251)));
+    return p;
+  }();
+  static const KittiPair clean = [] {
+    KittiPair p = noisy;
+    p.target = without_noise(noisy.target);
+    p.source = without_noise(noisy.source);
+    return p;
+  }();
+  return noise ? noisy : clean;
+}
+
+void register_pair(benchmark::State& state, const KittiPair& p, const std::string& method) {
   const sb::est::RegistrationOptions o = sb::est::registration_preset(method);
   sb::est::RegistrationResult r;
   for (auto _ : state) {
@@ -59,6 +96,18 @@ void BM_Register(benchmark::State& state, const std::string& method) {
   state.counters["err_deg"] = e.rotation_deg;
   state.counters["iterations"] = r.iterations;
   state.counters["source_pts"] = static_cast<double>(r.source_points);
+}
+
+void BM_Register(benchmark::State& state, const std::string& method) {
+  register_pair(state, kitti_pair(), method);
+}
+
+void BM_RegisterHdl32e(benchmark::State& state, const std::string& method) {
+  register_pair(state, hdl32e_pair(false), method);
+}
+
+void BM_RegisterHdl32eNoisy(benchmark::State& state, const std::string& method) {
+  register_pair(state, hdl32e_pair(true), method);
 }
 
 // The part of every call that does not depend on the method: the target k-d tree.
@@ -75,5 +124,13 @@ BENCHMARK_CAPTURE(BM_Register, irls_icp, std::string("irls-icp"))->Unit(benchmar
 BENCHMARK_CAPTURE(BM_Register, point_icp, std::string("point-icp"))->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Register, gicp, std::string("gicp"))->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_TargetTree)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_RegisterHdl32e, plane_icp, std::string("plane-icp"))
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_RegisterHdl32e, irls_icp, std::string("irls-icp"))
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_RegisterHdl32eNoisy, plane_icp, std::string("plane-icp"))
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_RegisterHdl32eNoisy, irls_icp, std::string("irls-icp"))
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
