@@ -1,5 +1,6 @@
 // DAE inference on a 600 x 600 projection with 2 torch threads (issue 4 target: <= 50 ms on
-// 2 cores): the seed's network (32/64 channels) against the light one (8/16, strided first stage).
+// 2 cores): the seed's network (32/64 channels) against the light one (8/16, strided first stage),
+// and the light one at other widths (BM_DaeWidth/4: 4/8 channels, /6: 6/12).
 // Weights are random: the time of a forward pass does not depend on them.
 //   build/bench/statebench_dae_bench --benchmark_min_time=2
 #include <benchmark/benchmark.h>
@@ -51,7 +52,14 @@ void run(benchmark::State& state, const sb::est::DaeArchitecture& arch) {
 void BM_DaeSeed600(benchmark::State& state) { run(state, sb::est::DaeArchitecture::seed()); }
 void BM_DaeLight600(benchmark::State& state) { run(state, sb::est::DaeArchitecture::light()); }
 
+void BM_DaeWidth(benchmark::State& state) {
+  sb::est::DaeArchitecture a = sb::est::DaeArchitecture::light();
+  a.width = static_cast<int>(state.range(0));
+  run(state, a);
+}
+
 BENCHMARK(BM_DaeSeed600)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_DaeLight600)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_DaeWidth)->Arg(4)->Arg(6)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace

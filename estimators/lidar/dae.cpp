@@ -248,6 +248,8 @@ PointCloud DaeFilter::filter(const PointCloud& input, DaeMode mode) const {
   }
   const std::vector<std::uint8_t> keep = mask(projection);
   if (mode == DaeMode::projection) return unproject(projection, keep);
+  if (mode == DaeMode::centroid) return pixel_centroids(cloud, projection_, keep);
+  if (mode == DaeMode::voxel) return pixel_centroids(cloud, projection_, keep, projection_.cell_m);
   const std::vector<std::size_t> idx = points_in_kept_pixels(cloud, projection_, keep);
   PointCloud out;
   out.reserve(idx.size());

@@ -1,7 +1,8 @@
 // Denoising-autoencoder pre-processing of LIDAR scans (dissertation chapter 3): the scan is
 // projected top-down (projection.hpp), a convolutional autoencoder scores every pixel, and the
 // pixels it keeps are re-projected to 3D (mode `projection`: one point a pixel, which cleans and
-// shrinks the cloud) or select the raw points that fell in them (mode `points`).
+// shrinks the cloud), replaced by the mean of their points (mode `centroid`), or select the raw
+// points that fell in them (mode `points`).
 //
 // The network (DaeArchitecture) follows the seed work: encoder conv3-w, conv3-w, maxpool-2,
 // conv3-2w, conv3-2w, maxpool-2, conv3-2w, conv3-2w; the mirrored decoder with nearest upsampling;
@@ -51,6 +52,13 @@ struct DaeArchitecture {
 enum class DaeMode {
   projection,  // one point per kept pixel at its centre and mean height (cleans and shrinks)
   points,      // the raw points whose pixel is kept (all attributes kept)
+  // One point per kept pixel at the mean x, y, z of its points: cleans and shrinks as
+  // `projection` does, without moving the points onto the pixel grid (a departure from the seed,
+  // whose inversion puts x and y on the 25 cm grid of the sensor frame).
+  centroid,
+  // The mean of each cell_m-high voxel of the kept pixels' points: the DAE's mask with a voxel
+  // grid's shrinking, so that walls keep their height and their normals (our variant).
+  voxel,
 };
 
 // How well a keep mask separates clean from noise pixels, over the pixels occupied in the input.

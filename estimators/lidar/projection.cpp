@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <utility>
 
 namespace sb::est {
 
@@ -55,6 +56,60 @@ PointCloud unproject(const TopDownProjection& proj, const std::vector<std::uint8
       const double y = p.range_m - (row + 0.5) * p.cell_m;
       const double z = proj.height[i] * p.z_range_m;
       out.push_back(Eigen::Vector3d(x, y, z).cast<float>());
+    }
+  }
+  return out;
+}
+
+PointCloud pixel_centroids(const PointCloud& cloud, const ProjectionParams& params,
+                           const std::vector<std::uint8_t>& keep, double z_bin_m) {
+  const std::size_t n = static_cast<std::size_t>(params.size()) * params.size();
+  if (keep.size() != n) throw std::invalid_argument("pixel_centroids: mask size mismatch");
+  if (!(z_bin_m >= 0)) throw std::invalid_argument("pixel_centroids: z bin must be >= 0");
+  // Slots in row-major order of the kept pixels, so the output order does not depend on the
+  // order of the points.
+  std::vector<std::int32_t> slot(n, -1);
+  std::int32_t slots = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (keep[i]) slot[i] = slots++;
+  }
+  // Counting sort of the kept points by slot.
+  std::vector<std::int32_t> point_slot(cloud.size(), -1);
+  std::vector<std::uint32_t> start(static_cast<std::size_t>(slots) + 1, 0);
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    const auto& p = cloud.xyz[i];
+    int row, col;
+    if (!projection_pixel(params, p.x(), p.y(), row, col)) continue;
+    const std::int32_t s = slot[static_cast<std::size_t>(row) * params.size() + col];
+    if (s < 0) continue;
+    point_slot[i] = s;
+    start[static_cast<std::size_t>(s) + 1] += 1;
+  }
+  for (std::size_t s = 0; s < static_cast<std::size_t>(slots); ++s) start[s + 1] += start[s];
+  std::vector<std::uint32_t> order(start.back());
+  std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    if (point_slot[i] >= 0) order[fill[static_cast<std::size_t>(point_slot[i])]++] = i;
+  }
+  PointCloud out;
+  out.reserve(static_cast<std::size_t>(slots));
+  std::vector<std::pair<std::int64_t, std::uint32_t>> bins;  // (z bin, point) of one pixel
+  for (std::size_t s = 0; s < static_cast<std::size_t>(slots); ++s) {
+    bins.clear();
+    for (std::uint32_t k = start[s]; k < start[s + 1]; ++k) {
+      const float z = cloud.xyz[order[k]].z();
+      const auto bin = z_bin_m > 0 ? static_cast<std::int64_t>(std::floor(z / z_bin_m)) : 0;
+      bins.emplace_back(bin, order[k]);
+    }
+    std::sort(bins.begin(), bins.end());  // by bin, then by point index: deterministic sums
+    for (std::size_t a = 0; a < bins.size();) {
+      std::size_t b = a;
+      Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+      for (; b < bins.size() && bins[b].first == bins[a].first; ++b) {
+        sum += cloud.xyz[bins[b].second].cast<double>();
+      }
+      out.push_back((sum / static_cast<double>(b - a)).cast<float>());
+      a = b;
     }
   }
   return out;

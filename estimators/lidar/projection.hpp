@@ -43,6 +43,14 @@ TopDownProjection project_top_down(const PointCloud& cloud, const ProjectionPara
 // One point a kept pixel (keep[i] != 0 and count > 0), at the pixel centre and its mean height.
 PointCloud unproject(const TopDownProjection& projection, const std::vector<std::uint8_t>& keep);
 
+// The points of `cloud` in kept pixels, replaced by their means: with z_bin_m = 0 one point a
+// pixel (the DAE's `centroid` mode); with z_bin_m > 0 one point for each z bin
+// [k z_bin_m, (k + 1) z_bin_m) that holds points, so that a wall keeps its height (the `voxel`
+// mode, the mean of each voxel of the kept pixels). Row-major pixel order, z ascending within a
+// pixel. Unlike unproject it does not put x, y on the pixel grid, and z is not clamped.
+PointCloud pixel_centroids(const PointCloud& cloud, const ProjectionParams& params,
+                           const std::vector<std::uint8_t>& keep, double z_bin_m = 0.0);
+
 // Indices of the raw points whose pixel is kept (the DAE's `points` mode).
 std::vector<std::size_t> points_in_kept_pixels(const PointCloud& cloud,
                                                const ProjectionParams& params,

@@ -1,5 +1,6 @@
 # Simulated HDL-32E scans on the campus registered in random pairs (the seed protocol) with
-# plane-ICP, IRLS-ICP and the small shipped DAE in front of plane-ICP.
+# plane-ICP, IRLS-ICP and the small shipped DAE in front of plane-ICP, with the seed's inversion
+# (dae) and with ours (dae-voxel).
 name: odometry-sim-campus
 description: >
   Twelve simulated HDL-32E sweeps (motion-compensated, like KITTI's) from a platform on the campus
@@ -33,7 +34,7 @@ odometry:
     count: 10
     held_out_fraction: 0.5
     max_gap_frames: 2
-  methods: [plane-icp, irls-icp, dae+plane-icp]
+  methods: [plane-icp, irls-icp, dae+plane-icp, dae-voxel+plane-icp]
   dae:
     weights: ../../models/weights/dae_small.pt
 evaluate:
@@ -42,3 +43,5 @@ evaluate:
     - {metric: methods.irls-icp.translation_m.mean, max: 0.05}
     - {metric: methods.irls-icp.rotation_deg.mean, max: 0.2}
     - {metric: methods.dae+plane-icp.translation_m.mean, max: 0.1}
+    - {metric: methods.dae-voxel+plane-icp.translation_m.mean, max: 0.035}
+    - {metric: methods.dae-voxel+plane-icp.rotation_deg.mean, max: 0.1}

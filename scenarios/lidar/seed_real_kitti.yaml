@@ -4,6 +4,7 @@ name: seed-real-kitti
 description: The five real KITTI sequence 07 scans registered in sequence by every method.
 odometry:
   methods: [point-icp, plane-icp, sor+point-icp, sor+plane-icp, dae+point-icp, dae+plane-icp,
-            irls-icp, sor+irls-icp, dae+irls-icp, gicp, pcl-icp, pcl-gicp]
+            dae-voxel+point-icp, dae-voxel+plane-icp, irls-icp, sor+irls-icp, dae+irls-icp,
+            dae-voxel+irls-icp, gicp, pcl-icp, pcl-gicp]
   dae:
     weights: ../../models/weights/dae_campus4.pt

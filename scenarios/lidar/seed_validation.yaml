@@ -1,8 +1,9 @@
 # The seed work's validation experiment: 1000 random pairs, 250 from the held-out last 20 % of
 # each of the four campus sessions the DAE was trained on (its first 80 %), every method of the
-# seed's table (PCL = statistical outlier removal, mean k 500, std multiplier 0.25), plus GICP and
-# the PCL reference methods. As in the seed, the standard methods register the raw clouds
-# (registration.source_voxel_m: 0; the presets' default is a 0.5 m voxel subsample).
+# seed's table (PCL = statistical outlier removal, mean k 500, std multiplier 0.25), plus GICP,
+# the PCL reference methods and our voxel inversion of the DAE (dae-voxel). As in the seed, the
+# standard methods register the raw clouds (registration.source_voxel_m: 0; the presets' default
+# is a 0.5 m voxel subsample).
 #   statebench run scenarios/lidar/seed_validation.yaml
 # Long (about two hours on 2 cores: PCL's outlier removal takes seconds a scan, pcl-icp and
 # pcl-gicp seconds a pair). Lower odometry.pairs.count, or drop methods, for a quick look.
@@ -28,7 +29,8 @@ odometry:
   registration:
     source_voxel_m: 0
   methods: [point-icp, plane-icp, sor+point-icp, sor+plane-icp, dae+point-icp, dae+plane-icp,
-            irls-icp, sor+irls-icp, dae+irls-icp, gicp, pcl-icp, pcl-gicp]
+            dae-voxel+point-icp, dae-voxel+plane-icp, irls-icp, sor+irls-icp, dae+irls-icp,
+            dae-voxel+irls-icp, gicp, pcl-icp, pcl-gicp]
   dae:
     weights: ../../models/weights/dae_campus4.pt
 evaluate:

@@ -113,6 +113,22 @@ TEST(EstimatorsDaeFilter, ProjectionModeShrinksAndPointsModeKeepsRawPoints) {
   EXPECT_EQ(f.filter(scan).size(), kept_pixels);
   EXPECT_EQ(f.filter(scan, DaeMode::points).size(), kept_points);
   EXPECT_GT(f.last_inference_s(), 0.0);
+  // Centroid mode: one point a kept pixel, each inside its own pixel and off the pixel centre.
+  const PointCloud centroids = f.filter(scan, DaeMode::centroid);
+  ASSERT_EQ(centroids.size(), kept_pixels);
+  std::size_t off_centre = 0;
+  for (const auto& q : centroids.xyz) {
+    int row, col;
+    ASSERT_TRUE(projection_pixel(f.projection(), q.x(), q.y(), row, col));
+    EXPECT_TRUE(keep[static_cast<std::size_t>(row) * proj.size + col]);
+    const double cx = (col + 0.5) * f.projection().cell_m - f.projection().range_m;
+    off_centre += std::abs(q.x() - cx) > 1e-3;
+  }
+  EXPECT_GT(off_centre, centroids.size() / 2);
+  // Voxel mode: more points than pixels where walls rise through several 25 cm voxels.
+  const PointCloud voxels = f.filter(scan, DaeMode::voxel);
+  EXPECT_GT(voxels.size(), kept_pixels) << kept_pixels;
+  EXPECT_LT(voxels.size(), kept_points);
 }
 
 TEST(EstimatorsDaeFilter, LightArchitectureRunsOnItsProjection) {

@@ -57,5 +57,33 @@ TEST(EstimatorsProjection, UnprojectKeepsPixelCentresAndMaskedPoints) {
   EXPECT_EQ(idx, (std::vector<std::size_t>{0, 1}));
 }
 
+TEST(EstimatorsProjection, CentroidsAreTheMeanOfTheKeptPixelsPoints) {
+  PointCloud c;
+  c.push_back(Eigen::Vector3f(-20.0f, 5.0f, 0.3f));   // row 280, dropped below
+  c.push_back(Eigen::Vector3f(10.2f, -3.4f, -0.9f));  // row 313
+  c.push_back(Eigen::Vector3f(10.1f, -3.3f, -7.5f));  // same pixel; z outside the z range
+  c.push_back(Eigen::Vector3f(0.01f, 30.2f, 1.0f));   // row 179, first in row-major order
+  const TopDownProjection proj = project_top_down(c);
+  std::vector<std::uint8_t> keep(proj.height.size(), 1);
+  int row, col;
+  ASSERT_TRUE(projection_pixel(proj.params, -20.0f, 5.0f, row, col));
+  keep[static_cast<std::size_t>(row) * 600 + col] = 0;
+  const PointCloud back = pixel_centroids(c, proj.params, keep);
+  ASSERT_EQ(back.size(), 2u);  // kept pixels without points give nothing
+  EXPECT_FLOAT_EQ(back.xyz[0].x(), 0.01f);
+  EXPECT_FLOAT_EQ(back.xyz[0].y(), 30.2f);
+  EXPECT_NEAR(back.xyz[1].x(), 10.15f, 1e-6f);  // not the pixel centre 10.125
+  EXPECT_NEAR(back.xyz[1].y(), -3.35f, 1e-6f);  // not -3.375
+  EXPECT_NEAR(back.xyz[1].z(), -4.2f, 1e-6f);   // unclamped mean
+  EXPECT_THROW(pixel_centroids(c, proj.params, std::vector<std::uint8_t>(10, 1)),
+               std::invalid_argument);
+  // With 25 cm z bins the two points of row 313 (z -0.9 and -7.5) stay apart, lower first.
+  const PointCloud voxels = pixel_centroids(c, proj.params, keep, 0.25);
+  ASSERT_EQ(voxels.size(), 3u);
+  EXPECT_FLOAT_EQ(voxels.xyz[1].z(), -7.5f);
+  EXPECT_FLOAT_EQ(voxels.xyz[2].z(), -0.9f);
+  EXPECT_FLOAT_EQ(voxels.xyz[2].x(), 10.2f);
+}
+
 }  // namespace
 }  // namespace sb::est

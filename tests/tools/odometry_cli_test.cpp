@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/io/atomic_file.hpp"
+#include "core/io/csv.hpp"
 #include "core/report/canvas.hpp"
 #include "estimators/learn/runtime.hpp"
 #include "tests/support/test_paths.hpp"
@@ -117,6 +118,49 @@ TEST(ToolsOdometry, OneSessionEqualsTheSimSourceAndTwoShareThePairs) {
   // The DAE shrinks the cloud to one point a kept pixel.
   EXPECT_LT(one["methods"]["dae+plane-icp"]["points_mean"].get<double>(),
             0.5 * one["methods"]["plane-icp"]["points_mean"].get<double>());
+}
+
+TEST(ToolsOdometry, PairsCsvHoldsEveryPairAndTheDaeInversionsDiffer) {
+  const fs::path dir = test::scratch_dir("odometry-pairs-csv");
+  const std::string methods =
+      "plane-icp, dae+plane-icp, dae-centroid+plane-icp, dae-voxel+plane-icp";
+  write(dir / "s.yaml", "name: s\nrunner: odometry\n" + sim_sections(21) +
+                            odometry_tail("    kind: sim\n", 4, methods));
+  const nlohmann::json m = run_metrics(dir / "s.yaml", dir / "out");
+  ASSERT_TRUE(m.contains("methods")) << m.dump();
+  const fs::path run = only_subfolder(only_subfolder(dir / "out"));
+  const io::CsvTable t = io::read_csv(run / "pairs.csv");
+  ASSERT_EQ(t.header.size(), 14u);
+  EXPECT_EQ(t.header[6], "translation_error_m");
+  ASSERT_EQ(t.rows.size(), 16u);  // 4 methods x 4 pairs
+  for (const char* name :
+       {"plane-icp", "dae+plane-icp", "dae-centroid+plane-icp", "dae-voxel+plane-icp"}) {
+    double sum_t = 0.0, sum_r = 0.0;
+    int rows = 0;
+    for (const auto& row : t.rows) {
+      if (row[0] != name) continue;
+      ++rows;
+      sum_t += std::stod(row[6]);
+      sum_r += std::stod(row[7]);
+      EXPECT_GT(std::stod(row[4]), 0.05) << "the true motion of a pair, metres";
+    }
+    EXPECT_EQ(rows, 4) << name;
+    EXPECT_NEAR(sum_t / 4, m["methods"][name]["translation_m"]["mean"].get<double>(), 1e-5);
+    EXPECT_NEAR(sum_r / 4, m["methods"][name]["rotation_deg"]["mean"].get<double>(), 1e-5);
+  }
+  // Same mask, so the centroid inversion keeps one point a pixel as the seed's does; the voxel
+  // one keeps the height of walls and trees: more points, and far more accurate translation
+  // than the pixel centres on these raw clouds.
+  const auto points = [&](const char* name) {
+    return m["methods"][name]["points_mean"].get<double>();
+  };
+  const auto translation = [&](const char* name) {
+    return m["methods"][name]["translation_m"]["mean"].get<double>();
+  };
+  EXPECT_EQ(points("dae-centroid+plane-icp"), points("dae+plane-icp"));
+  EXPECT_GT(points("dae-voxel+plane-icp"), 1.2 * points("dae+plane-icp"));
+  EXPECT_LT(points("dae-voxel+plane-icp"), 0.5 * points("plane-icp"));
+  EXPECT_LT(translation("dae-voxel+plane-icp"), 0.6 * translation("dae+plane-icp"));
 }
 
 TEST(ToolsOdometry, FiguresShowTheDaeMaskAndTheRegisteredPair) {

@@ -27,7 +27,9 @@ struct OdometryMethod::Impl {
   est::PclRegistrationOptions pcl;
 };
 
-std::vector<std::string> preprocessing_names() { return {"sor", "voxel", "dae", "dae-points"}; }
+std::vector<std::string> preprocessing_names() {
+  return {"sor", "voxel", "dae", "dae-points", "dae-centroid", "dae-voxel"};
+}
 
 std::vector<std::string> registration_names() {
   std::vector<std::string> names = est::registration_methods();
@@ -60,11 +62,12 @@ OdometryMethod::OdometryMethod(const std::string& name, const scenario::Value& c
     impl_->ours.max_iterations = static_cast<int>(r.at("max_iterations").as_int());
     impl_->ours.threads = static_cast<int>(r.at("threads").as_int());
     impl_->ours.source_voxel_m = r.at("source_voxel_m").as_double();
+    impl_->ours.geometry.neighbours = static_cast<int>(r.at("normal_neighbours").as_int());
   }
   impl_->sor.mean_k = static_cast<int>(config.at("sor").at("mean_k").as_int());
   impl_->sor.std_multiplier = config.at("sor").at("std_multiplier").as_double();
   impl_->voxel.leaf_m = config.at("voxel").at("leaf_m").as_double();
-  if (pre_ == "dae" || pre_ == "dae-points") {
+  if (pre_ == "dae" || pre_ == "dae-points" || pre_ == "dae-centroid" || pre_ == "dae-voxel") {
     const std::string weights = config.at("dae").at("weights").as_string();
     if (weights.empty()) throw fail("method '" + name + "' needs odometry.dae.weights");
     learn::set_threads(static_cast<int>(r.at("threads").as_int()));
@@ -98,6 +101,10 @@ PointCloud OdometryMethod::preprocess(const PointCloud& cloud, double* seconds) 
     out = impl_->dae->filter(cloud, est::DaeMode::projection);
   } else if (pre_ == "dae-points") {
     out = impl_->dae->filter(cloud, est::DaeMode::points);
+  } else if (pre_ == "dae-centroid") {
+    out = impl_->dae->filter(cloud, est::DaeMode::centroid);
+  } else if (pre_ == "dae-voxel") {
+    out = impl_->dae->filter(cloud, est::DaeMode::voxel);
   } else {
     out = cloud;
   }

@@ -1,6 +1,6 @@
-// The odometry runner's methods: a pre-processing (none, sor, voxel, dae, dae-points) joined to a
-// registration method (point-icp, plane-icp, irls-icp, gicp, pcl-icp, pcl-gicp) by '+', as in
-// "dae+plane-icp". A method without '+' has no pre-processing.
+// The odometry runner's methods: a pre-processing (none, sor, voxel, dae, dae-points, dae-centroid,
+// dae-voxel) joined to a registration method (point-icp, plane-icp, irls-icp, gicp, pcl-icp,
+// pcl-gicp) by '+', as in "dae+plane-icp". A method without '+' has no pre-processing.
 #pragma once
 
 #include <memory>
@@ -35,7 +35,8 @@ class OdometryMethod {
 
   const std::string& name() const { return name_; }
   const std::string& preprocessing() const { return pre_; }
-  // The network of a dae or dae-points pre-processing; nullptr for the others.
+  // The network of a dae, dae-points, dae-centroid or dae-voxel pre-processing; nullptr for the
+  // others.
   const est::DaeFilter* dae() const;
   // The pre-processed cloud and the seconds it took.
   PointCloud preprocess(const PointCloud& cloud, double* seconds) const;

@@ -6,6 +6,7 @@
 #include <map>
 
 #include "core/error.hpp"
+#include "core/io/csv.hpp"
 #include "core/metrics/pose_error.hpp"
 #include "core/metrics/summary.hpp"
 #include "core/report/figure.hpp"
@@ -92,6 +93,9 @@ void OdometryRunner::add_schema(scenario::Section& top) const {
               "our methods register one source point per voxel of this edge; 0 registers every "
               "point (the seed protocol: standard ICP on raw clouds)")
       .range(0.0, 100.0);
+  r.add_int("normal_neighbours", 10,
+            "neighbours of each point for its normal and covariance (plane-icp, gicp)")
+      .range(3, 64);
   scenario::Section& sor = o.add_section("sor", "statistical outlier removal (the seed's values)");
   sor.add_int("mean_k", 500, "neighbours of each point").range(1, 100000);
   sor.add_float("std_multiplier", 0.25, "", "kept within mean + this x std").range(0.0, 100.0);
@@ -206,6 +210,10 @@ void OdometryRunner::run(RunContext& ctx) const {
   const bool figures = ctx.scenario.find_path("outputs.figures")->as_bool() && !pairs.empty();
   bool dae_figure_done = false;
   std::vector<report::Sample> box;
+  std::vector<std::vector<std::string>> pair_rows;  // pairs.csv
+  const auto num = [](double v, int digits) {
+    return report::format_number(v, report::NumberFormat::kFixed, digits);
+  };
   nlohmann::json& out = ctx.metrics["methods"];
   for (std::size_t m = 0; m < methods.size(); ++m) {
     const OdometryMethod& method = methods[m];
@@ -245,6 +253,13 @@ void OdometryRunner::run(RunContext& ctx) const {
       r_err.push_back(e.rotation_deg);
       const auto& secs = pre.seconds[pr.sequence];
       time_s.push_back(res.registration_s + secs[pr.source] + (sequential ? 0.0 : secs[pr.target]));
+      const metrics::PoseError motion = metrics::pose_error(geom::Pose::Identity(), gt);
+      pair_rows.push_back({method.name(), seqs[pr.sequence].name, std::to_string(pr.source),
+                           std::to_string(pr.target), num(motion.translation_m, 4),
+                           num(motion.rotation_deg, 4), num(e.translation_m, 5),
+                           num(e.rotation_deg, 5), num(e.euler_deg.x(), 5), num(e.euler_deg.y(), 5),
+                           num(e.euler_deg.z(), 5), num(time_s.back(), 5),
+                           std::to_string(res.iterations), res.converged ? "1" : "0"});
       if (n == 0 && figures && overlay_wanted(method.name(), methods)) {
         const LidarSequence& seq = seqs[pr.sequence];
         ctx.figures.push_back(
@@ -296,6 +311,15 @@ void OdometryRunner::run(RunContext& ctx) const {
   ctx.metrics["sequence"] = {{"source", source}, {"scans", scans}, {"sequences", seqs.size()}};
   ctx.tables.push_back(errors);
   ctx.tables.push_back(sizes);
+  io::write_csv(ctx.dir / "pairs.csv",
+                {"method", "sequence", "source", "target", "motion_m", "motion_deg",
+                 "translation_error_m", "rotation_error_deg", "roll_error_deg", "pitch_error_deg",
+                 "yaw_error_deg", "time_s", "iterations", "converged"},
+                pair_rows);
+  ctx.notes.push_back(
+      "pairs.csv holds every pair of every method: the scans (source registered onto target), "
+      "the true motion between them, the errors (with the rotation error as roll, pitch and yaw), "
+      "the time with pre-processing, the iterations and whether the method converged.");
   if (figures && !box.empty()) {
     report::BoxPlotOptions bo;
     bo.title = "Translational error by method";
