@@ -161,6 +161,26 @@ TEST(ToolsOdometry, PairsCsvHoldsEveryPairAndTheDaeInversionsDiffer) {
   EXPECT_GT(points("dae-voxel+plane-icp"), 1.2 * points("dae+plane-icp"));
   EXPECT_LT(points("dae-voxel+plane-icp"), 0.5 * points("plane-icp"));
   EXPECT_LT(translation("dae-voxel+plane-icp"), 0.6 * translation("dae+plane-icp"));
+
+  // registration.normal_neighbours reaches plane-ICP's normals; out of range it is refused with
+  // its line.
+  const std::string tail = odometry_tail("    kind: sim\n", 4, "plane-icp");
+  const auto with_neighbours = [&](const std::string& k) {
+    std::string t = tail;
+    const std::string at = "    source_voxel_m: ";
+    t.insert(t.find(at), "    normal_neighbours: " + k + "\n");
+    return "name: s\nrunner: odometry\n" + sim_sections(21) + t;
+  };
+  write(dir / "k40.yaml", with_neighbours("40"));
+  const nlohmann::json k40 = run_metrics(dir / "k40.yaml", dir / "out-k40");
+  ASSERT_TRUE(k40.contains("methods")) << k40.dump();
+  EXPECT_NE(k40["methods"]["plane-icp"]["translation_m"]["mean"].get<double>(),
+            translation("plane-icp"));
+  write(dir / "k100.yaml", with_neighbours("100"));
+  const auto r = test::run_command(exe() + " validate " + q(dir / "k100.yaml"));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("k100.yaml:"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("normal_neighbours"), std::string::npos) << r.err;
 }
 
 TEST(ToolsOdometry, FiguresShowTheDaeMaskAndTheRegisteredPair) {
