@@ -1,6 +1,7 @@
 // DAE inference on a 600 x 600 projection with 2 torch threads (issue 4 target: <= 50 ms on
 // 2 cores): the seed's network (32/64 channels) against the light one (8/16, strided first stage),
-// and the light one at other widths (BM_DaeWidth/4: 4/8 channels, /6: 6/12).
+// the fast one (16/32 on 4 x 4 blocks), and the light one at other widths (BM_DaeWidth/4: 4/8
+// channels, /6: 6/12).
 // Weights are random: the time of a forward pass does not depend on them.
 //   build/bench/statebench_dae_bench --benchmark_min_time=2
 #include <benchmark/benchmark.h>
@@ -51,6 +52,7 @@ void run(benchmark::State& state, const sb::est::DaeArchitecture& arch) {
 
 void BM_DaeSeed600(benchmark::State& state) { run(state, sb::est::DaeArchitecture::seed()); }
 void BM_DaeLight600(benchmark::State& state) { run(state, sb::est::DaeArchitecture::light()); }
+void BM_DaeFast600(benchmark::State& state) { run(state, sb::est::DaeArchitecture::fast()); }
 
 void BM_DaeWidth(benchmark::State& state) {
   sb::est::DaeArchitecture a = sb::est::DaeArchitecture::light();
@@ -58,8 +60,31 @@ void BM_DaeWidth(benchmark::State& state) {
   run(state, a);
 }
 
+// The whole pre-processing of one scan as the odometry runner's dae-voxel does it: projection,
+// network, mask and voxel means of the kept pixels' points.
+void BM_DaeVoxelFilter(benchmark::State& state, const sb::est::DaeArchitecture& arch) {
+  sb::learn::set_threads(2, 1);
+  const sb::est::DaeFilter filter = sb::est::DaeFilter::untrained(arch, {});
+  const sb::PointCloud cloud = scan();
+  filter.filter(cloud, sb::est::DaeMode::voxel);  // warm-up
+  double network_s = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(filter.filter(cloud, sb::est::DaeMode::voxel));
+    network_s += filter.last_inference_s();
+  }
+  state.counters["network_ms"] = 1e3 * network_s / static_cast<double>(state.iterations());
+  state.counters["points"] = static_cast<double>(cloud.size());
+}
+
 BENCHMARK(BM_DaeSeed600)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_DaeLight600)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_DaeFast600)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_DaeWidth)->Arg(4)->Arg(6)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_DaeVoxelFilter, light, sb::est::DaeArchitecture::light())
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_DaeVoxelFilter, fast, sb::est::DaeArchitecture::fast())
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 }  // namespace

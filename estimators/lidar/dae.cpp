@@ -68,6 +68,13 @@ void dae_input_planes(const TopDownProjection& projection, float* out) {
   }
 }
 
+DaeArchitecture DaeArchitecture::named(const std::string& name) {
+  if (name == "seed") return seed();
+  if (name == "light") return light();
+  if (name == "fast") return fast();
+  throw std::invalid_argument("DAE network '" + name + "' is none of seed, light, fast");
+}
+
 void check_architecture(const DaeArchitecture& a, const ProjectionParams& p,
                         const std::string& where) {
   const int size = p.size();
@@ -77,11 +84,18 @@ void check_architecture(const DaeArchitecture& a, const ProjectionParams& p,
     problem = "width " + std::to_string(a.width) + " not in [1, 256]";
   else if (a.stem_stride != 1 && a.stem_stride != 2)
     problem = "stem stride " + std::to_string(a.stem_stride) + " is neither 1 nor 2";
+  else if (a.block < 1 || a.block > 16)
+    problem = "block " + std::to_string(a.block) + " not in [1, 16]";
+  else if (a.block > 1 && a.stem_stride != 1)
+    problem = "block " + std::to_string(a.block) + " needs stem stride 1";
+  else if (a.block > 1 && (size % a.block != 0 || size / a.block < 8))
+    problem = "projection size " + std::to_string(size) + " is not a multiple of the block " +
+              std::to_string(a.block) + " with at least 8 blocks a side";
   else if (!(a.dropout >= 0 && a.dropout < 1))
     problem = "dropout not in [0, 1)";
   else if (!(a.l2 >= 0))
     problem = "L2 factor is negative";
-  else if (size < divisor || size % divisor != 0)
+  else if (a.block == 1 && (size < divisor || size % divisor != 0))
     problem = "projection size " + std::to_string(size) + " is not a multiple of " +
               std::to_string(divisor) + " (4 x stem stride)";
   if (!problem.empty()) throw InputError(where + ": DAE " + problem);
@@ -100,6 +114,7 @@ std::map<std::string, std::string> dae_checkpoint_meta(const DaeArchitecture& a,
   m["format"] = kDaeFormat;
   m["arch.width"] = std::to_string(a.width);
   m["arch.stem_stride"] = std::to_string(a.stem_stride);
+  m["arch.block"] = std::to_string(a.block);
   m["arch.dropout"] = dae_number(a.dropout);
   m["arch.l2"] = dae_number(a.l2);
   m["projection.range_m"] = dae_number(p.range_m);
@@ -137,6 +152,9 @@ DaeFilter DaeFilter::load(const std::string& path) {
   f.architecture_.stem_stride = static_cast<int>(ck.number("arch.stem_stride"));
   f.architecture_.dropout = ck.number("arch.dropout");
   f.architecture_.l2 = ck.number("arch.l2");
+  // Files written before the block option have none: their networks are unfolded (block 1).
+  f.architecture_.block =
+      ck.meta.count("arch.block") ? static_cast<int>(ck.number("arch.block")) : 1;
   f.projection_.range_m = ck.number("projection.range_m");
   f.projection_.cell_m = ck.number("projection.cell_m");
   f.projection_.z_range_m = ck.number("projection.z_range_m");

@@ -41,12 +41,23 @@ struct DaeArchitecture {
   int stem_stride = 1;
   double dropout = 0.1;  // dropout probability after every convolution, training only (seed: 10 %)
   double l2 = 0.01;      // Keras-style L2 factor on convolution kernels: loss += l2 * sum(w^2)
+  // 1: the network sees the projection pixel by pixel. b > 1 (with stem_stride 1): the input is
+  // folded into b x b blocks (pixel_unshuffle: 2 b^2 channels at size / b), the encoder-decoder
+  // runs on the blocks, and a last 3x3 convolution over its output beside the folded input gives
+  // b^2 logits a block, unfolded by pixel_shuffle. At b = 4 every stage moves 16x fewer pixels.
+  // The projection size must be a multiple of b, with size / b >= 8.
+  int block = 1;
 
   // The seed's network (32/64 channels) and the light one (8/16 channels, strided first stage).
   static DaeArchitecture seed() { return {}; }
   // The light one keeps 10 % dropout but L2 0.001: at 0.01 a 4-channel version stayed near a
   // constant output in our sweeps (tests/estimators/dae_train_test.cpp setting).
   static DaeArchitecture light() { return {8, 2, 0.1, 0.001}; }
+  // The fast one: 16/32 channels on 4 x 4 blocks (150 x 150 for the default projection), about
+  // 2x faster than the light one on 2 CPU cores (bench/dae_bench.cpp). Our design, not the seed's.
+  static DaeArchitecture fast() { return {16, 1, 0.1, 0.001, 4}; }
+  // "seed", "light" or "fast" (the names of the CLI's --network); throws std::invalid_argument.
+  static DaeArchitecture named(const std::string& name);
 };
 
 enum class DaeMode {

@@ -32,7 +32,7 @@ torch::nn::Conv2d conv3(int in, int out, int stride = 1) {
 struct DaeModule : torch::nn::Module {
   explicit DaeModule(const DaeArchitecture& a) : arch(a) {
     const int w = a.width, w2 = 2 * a.width;
-    const int in_channels = 2;
+    const int in_channels = 2 * a.block * a.block;
     const int spec[12][3] = {{in_channels, w, a.stem_stride},
                              {w, w, 1},
                              {w, w2, 1},
@@ -47,7 +47,9 @@ struct DaeModule : torch::nn::Module {
                              {w, w, 1}};
     convs = register_module("convs", torch::nn::ModuleList());
     for (const auto& s : spec) convs->push_back(conv3(s[0], s[1], s[2]));
-    if (a.stem_stride == 1) {
+    if (a.block > 1) {
+      head = register_module("head", conv3(w + in_channels, a.block * a.block));
+    } else if (a.stem_stride == 1) {
       head = register_module("head", torch::nn::Conv2d(torch::nn::Conv2dOptions(w, 1, 1)));
     } else {
       head = register_module("head", conv3(w + in_channels, 1));
@@ -62,7 +64,10 @@ struct DaeModule : torch::nn::Module {
   }
 
   // Logits, one channel, same size as the input.
-  torch::Tensor forward(const torch::Tensor& input) {
+  torch::Tensor forward(const torch::Tensor& image) {
+    const torch::Tensor input = arch.block > 1 ? torch::pixel_unshuffle(image, arch.block)
+                                                     .contiguous(torch::MemoryFormat::ChannelsLast)
+                                               : image;
     torch::Tensor x = layer(input, 0);
     x = layer(x, 1);
     const std::vector<int64_t> s1 = x.sizes().vec();
@@ -76,6 +81,9 @@ struct DaeModule : torch::nn::Module {
     x = layer(layer(x, 8), 9);
     x = torch::upsample_nearest2d(x, {s1[2], s1[3]});
     x = layer(layer(x, 10), 11);
+    if (arch.block > 1) {
+      return torch::pixel_shuffle(head->forward(torch::cat({x, input}, 1)), arch.block);
+    }
     if (arch.stem_stride != 1) {
       x = torch::upsample_nearest2d(x, {input.size(2), input.size(3)});
       x = torch::cat({x, input}, 1);

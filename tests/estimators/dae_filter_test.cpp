@@ -142,13 +142,51 @@ TEST(EstimatorsDaeFilter, LightArchitectureRunsOnItsProjection) {
   EXPECT_THROW(DaeFilter::untrained(DaeArchitecture{4, 2, 0.1, 0.01}, odd, 1), InputError);
 }
 
+TEST(EstimatorsDaeFilter, BlockArchitectureChecksItsProjectionAndItsName) {
+  const DaeTrainOptions o = tiny_options();  // 64 x 64
+  const DaeFilter f = DaeFilter::untrained(DaeArchitecture::fast(), o.projection, 1);
+  const TopDownProjection proj = project_top_down(test::synthetic_scan(5), o.projection);
+  const std::vector<float> p = f.probability(proj);
+  ASSERT_EQ(p.size(), proj.height.size());
+  std::size_t nonzero_on_empty = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) nonzero_on_empty += proj.count[i] == 0 && p[i] != 0;
+  EXPECT_EQ(nonzero_on_empty, 0u);
+  // 64 is a multiple of 4 but not of 3; 64 / 16 = 4 blocks a side is too few.
+  DaeArchitecture three = DaeArchitecture::fast();
+  three.block = 3;
+  EXPECT_NE(input_error_of([&] {
+              DaeFilter::untrained(three, o.projection, 1);
+            }).find("not a multiple of the block 3"),
+            std::string::npos);
+  DaeArchitecture sixteen = DaeArchitecture::fast();
+  sixteen.block = 16;
+  EXPECT_THROW(DaeFilter::untrained(sixteen, o.projection, 1), InputError);
+  DaeArchitecture strided = DaeArchitecture::fast();
+  strided.stem_stride = 2;
+  EXPECT_NE(input_error_of([&] {
+              DaeFilter::untrained(strided, o.projection, 1);
+            }).find("needs stem stride 1"),
+            std::string::npos);
+  EXPECT_EQ(DaeArchitecture::named("fast").block, 4);
+  EXPECT_EQ(DaeArchitecture::named("light").stem_stride, 2);
+  EXPECT_EQ(DaeArchitecture::named("seed").width, 32);
+  EXPECT_THROW(DaeArchitecture::named("huge"), std::invalid_argument);
+}
+
 TEST(EstimatorsDaeFilter, ShippedDefaultModelLoadsForTheDefaultProjection) {
   const std::string path = (sb::test::source_dir() / "models/weights/dae_small.pt").string();
   const DaeFilter f = DaeFilter::load(path, ProjectionParams{});
   EXPECT_EQ(f.architecture().width, 8);
   EXPECT_EQ(f.architecture().stem_stride, 2);
+  EXPECT_EQ(f.architecture().block, 1);  // a file written before the block option
   EXPECT_EQ(f.projection().size(), 600);
   EXPECT_EQ(f.data_manifest_hash().size(), 16u);
+  // The fast network of the seed experiments, on the four campus sessions' data.
+  const DaeFilter fast = DaeFilter::load(
+      (sb::test::source_dir() / "models/weights/dae_campus4_fast.pt").string(), ProjectionParams{});
+  EXPECT_EQ(fast.architecture().block, 4);
+  EXPECT_EQ(fast.architecture().width, 16);
+  EXPECT_EQ(fast.data_manifest_hash(), "be60e07441c4c753");
 }
 
 }  // namespace

@@ -138,5 +138,43 @@ TEST(EstimatorsDaeTrain, SavedWeightsAreTheBestEpochAndReloadIdentically) {
   EXPECT_EQ(a.probability(s.noisy), c.probability(s.noisy));
 }
 
+// The block network (pixel_unshuffle into 4 x 4 blocks, DaeArchitecture::fast's layout) learns
+// the same task as the light one, and its file keeps the block.
+TEST(EstimatorsDaeTrain, BlockNetworkLearnsAndItsFileKeepsTheBlock) {
+  DaeTrainOptions o = tiny_options();
+  o.architecture = DaeArchitecture::fast();
+  o.architecture.width = 4;
+  const auto scans = synthetic_scans(20, 1);
+  const std::string path = (sb::test::scratch_dir("dae_train_block") / "block.pt").string();
+  const DaeTrainResult r = train_dae_on_clouds(scans, o, path);
+  const DaeMaskQuality& q = r.validation_quality;
+  std::printf(
+      "block 4: validation loss first %.4f best %.4f; recall %.3f precision %.3f noise "
+      "removed %.3f\n",
+      r.fit.validation_loss.front(), r.fit.best_validation_loss, q.recall(), q.precision(),
+      q.noise_removed());
+  const double base_precision =
+      static_cast<double>(q.clean_pixels) / static_cast<double>(q.clean_pixels + q.noise_pixels);
+  EXPECT_LT(r.fit.best_validation_loss, 0.8 * r.fit.validation_loss.front());
+  EXPECT_GT(q.recall(), 0.9);
+  EXPECT_GT(q.noise_removed(), 0.4);
+  EXPECT_GT(q.precision(), base_precision + 0.1);
+  const DaeFilter f = DaeFilter::load(path, o.projection);
+  EXPECT_EQ(f.architecture().block, 4);
+  EXPECT_EQ(f.architecture().width, 4);
+  const Split s = noisy_and_clean(scans[18], o, 18);
+  const std::vector<float> p = f.probability(s.noisy);
+  ASSERT_EQ(p.size(), s.noisy.height.size());
+  // The network's 4 x 4 blocks are unfolded pixel by pixel: pixels of one block differ.
+  std::size_t differing = 0;
+  for (int row = 0; row + 1 < s.noisy.size; row += 4) {
+    for (int col = 0; col + 1 < s.noisy.size; col += 4) {
+      const std::size_t i = static_cast<std::size_t>(row) * s.noisy.size + col;
+      differing += s.noisy.count[i] > 0 && s.noisy.count[i + 1] > 0 && p[i] != p[i + 1];
+    }
+  }
+  EXPECT_GT(differing, 10u);
+}
+
 }  // namespace
 }  // namespace sb::est

@@ -277,6 +277,19 @@ TEST(ToolsOdometry, TrainDaeOnTheFirstFractionOfEachFolder) {
                         q(dir / "w2.pt") + " --first-fraction 0");
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_FALSE(fs::exists(dir / "w2.pt"));
+
+  // --network fast writes the block network; an unknown network is refused before any work.
+  r = test::run_command(exe() + " train dae --data " + q(dir / "data") + " --out " +
+                        q(dir / "fast.pt") + " --epochs 1 --network fast");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string fast_header = io::read_file(dir / "fast.pt").substr(0, 4096);
+  EXPECT_NE(fast_header.find("arch.block=4"), std::string::npos) << fast_header;
+  EXPECT_NE(fast_header.find("arch.width=16"), std::string::npos) << fast_header;
+  r = test::run_command(exe() + " train dae --data " + q(dir / "data") + " --out " +
+                        q(dir / "w3.pt") + " --network huge");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("--network"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "w3.pt"));
 }
 
 }  // namespace

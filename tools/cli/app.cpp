@@ -187,9 +187,15 @@ int run_cli(int argc, char** argv) {
   TrainDaeArgs td;
   train_dae->add_option("--data", td.data, "dataset folders written by generate")->required();
   train_dae->add_option("--out", td.out, "weights file to write")->required();
-  train_dae->add_option("--width", td.width, "channels of the first stage (the seed: 32)")
-      ->check(CLI::Range(2, 64))
-      ->capture_default_str();
+  train_dae
+      ->add_option("--network", td.network,
+                   "seed (32/64 channels), light (8/16, strided first convolution) or fast (16/32 "
+                   "on 4x4 blocks); default light, or seed with --width 32")
+      ->check(CLI::IsMember({"seed", "light", "fast"}));
+  train_dae
+      ->add_option("--width", td.width,
+                   "channels of the first stage (default: the network's own, 32, 8 or 16)")
+      ->check(CLI::Range(2, 64));
   train_dae->add_option("--epochs", td.epochs, "most epochs")->capture_default_str();
   train_dae->add_option("--patience", td.patience, "early stopping patience")
       ->capture_default_str();

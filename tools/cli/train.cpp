@@ -20,8 +20,12 @@ int train_dae_command(const TrainDaeArgs& a) {
   }
   est::DaeTrainOptions o;
   o.data_dirs = a.data;
-  o.architecture = a.width == 32 ? est::DaeArchitecture::seed() : est::DaeArchitecture::light();
-  o.architecture.width = a.width;
+  if (a.network.empty()) {
+    o.architecture = a.width == 32 ? est::DaeArchitecture::seed() : est::DaeArchitecture::light();
+  } else {
+    o.architecture = est::DaeArchitecture::named(a.network);  // the CLI checks the name
+  }
+  if (a.width > 0) o.architecture.width = a.width;
   o.epochs = a.epochs;
   o.patience = a.patience;
   o.learning_rate = a.learning_rate;

@@ -11,7 +11,8 @@ namespace sb::tools {
 struct TrainDaeArgs {
   std::vector<std::string> data;
   std::string out;
-  int width = 8;  // channels of the first stage (the seed's network: 32)
+  std::string network;  // seed, light or fast; empty: light (the seed's with --width 32)
+  int width = 0;        // channels of the first stage; 0: the network's own
   int epochs = 15;
   int patience = 3;
   double learning_rate = 3e-3;

@@ -106,7 +106,8 @@ PointCloud OdometryMethod::preprocess(const PointCloud& cloud, double* seconds) 
   } else if (pre_ == "dae-voxel") {
     out = impl_->dae->filter(cloud, est::DaeMode::voxel);
   } else {
-    out = cloud;
+    if (seconds) *seconds = 0.0;
+    return cloud;
   }
   if (seconds) {
     *seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

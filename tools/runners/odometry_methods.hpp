@@ -38,7 +38,8 @@ class OdometryMethod {
   // The network of a dae, dae-points, dae-centroid or dae-voxel pre-processing; nullptr for the
   // others.
   const est::DaeFilter* dae() const;
-  // The pre-processed cloud and the seconds it took.
+  // The pre-processed cloud and the seconds it took (0 for none: the runner keeps a copy of the
+  // scan, which is not part of the method).
   PointCloud preprocess(const PointCloud& cloud, double* seconds) const;
   MethodResult align(const PointCloud& source, const PointCloud& target,
                      const geom::Pose& guess) const;
