@@ -37,17 +37,25 @@ sb::PointCloud scan() {
   return c;
 }
 
-void run(benchmark::State& state, const sb::est::DaeArchitecture& arch) {
+// Times body(filter) on a 2-thread untrained network of `arch`, after one warm-up call (oneDNN
+// picks and caches its kernels on the first), with the network's own share as a counter.
+template <class Body>
+void time_filter(benchmark::State& state, const sb::est::DaeArchitecture& arch, Body body) {
   sb::learn::set_threads(2, 1);
   const sb::est::DaeFilter filter = sb::est::DaeFilter::untrained(arch, {});
-  const sb::est::TopDownProjection projection = sb::est::project_top_down(scan(), {});
-  filter.mask(projection);  // warm-up: oneDNN picks and caches its kernels on the first call
+  body(filter);
   double network_s = 0;
   for (auto _ : state) {
-    benchmark::DoNotOptimize(filter.mask(projection));
+    body(filter);
     network_s += filter.last_inference_s();
   }
   state.counters["network_ms"] = 1e3 * network_s / static_cast<double>(state.iterations());
+}
+
+void run(benchmark::State& state, const sb::est::DaeArchitecture& arch) {
+  const sb::est::TopDownProjection projection = sb::est::project_top_down(scan(), {});
+  time_filter(state, arch,
+              [&](const sb::est::DaeFilter& f) { benchmark::DoNotOptimize(f.mask(projection)); });
 }
 
 void BM_DaeSeed600(benchmark::State& state) { run(state, sb::est::DaeArchitecture::seed()); }
@@ -63,16 +71,10 @@ void BM_DaeWidth(benchmark::State& state) {
 // The whole pre-processing of one scan as the odometry runner's dae-voxel does it: projection,
 // network, mask and voxel means of the kept pixels' points.
 void BM_DaeVoxelFilter(benchmark::State& state, const sb::est::DaeArchitecture& arch) {
-  sb::learn::set_threads(2, 1);
-  const sb::est::DaeFilter filter = sb::est::DaeFilter::untrained(arch, {});
   const sb::PointCloud cloud = scan();
-  filter.filter(cloud, sb::est::DaeMode::voxel);  // warm-up
-  double network_s = 0;
-  for (auto _ : state) {
-    benchmark::DoNotOptimize(filter.filter(cloud, sb::est::DaeMode::voxel));
-    network_s += filter.last_inference_s();
-  }
-  state.counters["network_ms"] = 1e3 * network_s / static_cast<double>(state.iterations());
+  time_filter(state, arch, [&](const sb::est::DaeFilter& f) {
+    benchmark::DoNotOptimize(f.filter(cloud, sb::est::DaeMode::voxel));
+  });
   state.counters["points"] = static_cast<double>(cloud.size());
 }
 

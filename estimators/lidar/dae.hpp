@@ -37,7 +37,7 @@ struct DaeArchitecture {
   int width = 32;  // channels of the first stage; the deeper stages use 2 * width (seed: 32)
   // 1: the seed's full-resolution first stage. 2: the first convolution has stride 2 and the
   // decoder output is upsampled and joined with the input for a last 3x3 convolution (about 4x
-  // fewer operations). The projection size must be divisible by 4 * stem_stride.
+  // fewer operations). With block 1 the projection size must be divisible by 4 * stem_stride.
   int stem_stride = 1;
   double dropout = 0.1;  // dropout probability after every convolution, training only (seed: 10 %)
   double l2 = 0.01;      // Keras-style L2 factor on convolution kernels: loss += l2 * sum(w^2)
@@ -53,8 +53,8 @@ struct DaeArchitecture {
   // The light one keeps 10 % dropout but L2 0.001: at 0.01 a 4-channel version stayed near a
   // constant output in our sweeps (tests/estimators/dae_train_test.cpp setting).
   static DaeArchitecture light() { return {8, 2, 0.1, 0.001}; }
-  // The fast one: 16/32 channels on 4 x 4 blocks (150 x 150 for the default projection), about
-  // 2x faster than the light one on 2 CPU cores (bench/dae_bench.cpp). Our design, not the seed's.
+  // The fast one: 16/32 channels on 4 x 4 blocks (150 x 150 for the default projection); its
+  // pass takes 0.6-0.75 of the light one's on 2 CPU cores (bench/dae_bench.cpp). Our design.
   static DaeArchitecture fast() { return {16, 1, 0.1, 0.001, 4}; }
   // "seed", "light" or "fast" (the names of the CLI's --network); throws std::invalid_argument.
   static DaeArchitecture named(const std::string& name);
