@@ -1,7 +1,7 @@
 // DAE inference on a 600 x 600 projection with 2 torch threads (issue 4 target: <= 50 ms on
 // 2 cores): the seed's network (32/64 channels) against the light one (8/16, strided first stage),
-// the fast one (16/32 on 4 x 4 blocks), and the light one at other widths (BM_DaeWidth/4: 4/8
-// channels, /6: 6/12).
+// the fast one (16/32 on 4 x 4 blocks, also in bfloat16: BM_DaeFast600Bf16), and the light one at
+// other widths (BM_DaeWidth/4: 4/8 channels, /6: 6/12).
 // Weights are random: the time of a forward pass does not depend on them.
 //   build/bench/statebench_dae_bench --benchmark_min_time=2
 #include <benchmark/benchmark.h>
@@ -40,9 +40,11 @@ sb::PointCloud scan() {
 // Times body(filter) on a 2-thread untrained network of `arch`, after one warm-up call (oneDNN
 // picks and caches its kernels on the first), with the network's own share as a counter.
 template <class Body>
-void time_filter(benchmark::State& state, const sb::est::DaeArchitecture& arch, Body body) {
+void time_filter(benchmark::State& state, const sb::est::DaeArchitecture& arch,
+                 sb::est::DaePrecision precision, Body body) {
   sb::learn::set_threads(2, 1);
-  const sb::est::DaeFilter filter = sb::est::DaeFilter::untrained(arch, {});
+  sb::est::DaeFilter filter = sb::est::DaeFilter::untrained(arch, {});
+  filter.set_precision(precision);
   body(filter);
   double network_s = 0;
   for (auto _ : state) {
@@ -52,15 +54,19 @@ void time_filter(benchmark::State& state, const sb::est::DaeArchitecture& arch, 
   state.counters["network_ms"] = 1e3 * network_s / static_cast<double>(state.iterations());
 }
 
-void run(benchmark::State& state, const sb::est::DaeArchitecture& arch) {
+void run(benchmark::State& state, const sb::est::DaeArchitecture& arch,
+         sb::est::DaePrecision precision = sb::est::DaePrecision::float32) {
   const sb::est::TopDownProjection projection = sb::est::project_top_down(scan(), {});
-  time_filter(state, arch,
+  time_filter(state, arch, precision,
               [&](const sb::est::DaeFilter& f) { benchmark::DoNotOptimize(f.mask(projection)); });
 }
 
 void BM_DaeSeed600(benchmark::State& state) { run(state, sb::est::DaeArchitecture::seed()); }
 void BM_DaeLight600(benchmark::State& state) { run(state, sb::est::DaeArchitecture::light()); }
 void BM_DaeFast600(benchmark::State& state) { run(state, sb::est::DaeArchitecture::fast()); }
+void BM_DaeFast600Bf16(benchmark::State& state) {
+  run(state, sb::est::DaeArchitecture::fast(), sb::est::DaePrecision::bfloat16);
+}
 
 void BM_DaeWidth(benchmark::State& state) {
   sb::est::DaeArchitecture a = sb::est::DaeArchitecture::light();
@@ -70,9 +76,10 @@ void BM_DaeWidth(benchmark::State& state) {
 
 // The whole pre-processing of one scan as the odometry runner's dae-voxel does it: projection,
 // network, mask and voxel means of the kept pixels' points.
-void BM_DaeVoxelFilter(benchmark::State& state, const sb::est::DaeArchitecture& arch) {
+void BM_DaeVoxelFilter(benchmark::State& state, const sb::est::DaeArchitecture& arch,
+                       sb::est::DaePrecision precision) {
   const sb::PointCloud cloud = scan();
-  time_filter(state, arch, [&](const sb::est::DaeFilter& f) {
+  time_filter(state, arch, precision, [&](const sb::est::DaeFilter& f) {
     benchmark::DoNotOptimize(f.filter(cloud, sb::est::DaeMode::voxel));
   });
   state.counters["points"] = static_cast<double>(cloud.size());
@@ -81,11 +88,18 @@ void BM_DaeVoxelFilter(benchmark::State& state, const sb::est::DaeArchitecture& 
 BENCHMARK(BM_DaeSeed600)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_DaeLight600)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_DaeFast600)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_DaeFast600Bf16)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_DaeWidth)->Arg(4)->Arg(6)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK_CAPTURE(BM_DaeVoxelFilter, light, sb::est::DaeArchitecture::light())
+BENCHMARK_CAPTURE(BM_DaeVoxelFilter, light, sb::est::DaeArchitecture::light(),
+                  sb::est::DaePrecision::float32)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
-BENCHMARK_CAPTURE(BM_DaeVoxelFilter, fast, sb::est::DaeArchitecture::fast())
+BENCHMARK_CAPTURE(BM_DaeVoxelFilter, fast, sb::est::DaeArchitecture::fast(),
+                  sb::est::DaePrecision::float32)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_DaeVoxelFilter, fast_bf16, sb::est::DaeArchitecture::fast(),
+                  sb::est::DaePrecision::bfloat16)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 

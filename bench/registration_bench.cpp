@@ -8,13 +8,17 @@
 //   build/bench/statebench_registration_bench --benchmark_min_time=2
 #include <benchmark/benchmark.h>
 
+#include <chrono>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <string>
 
 #include "core/io/kitti.hpp"
 #include "core/metrics/pose_error.hpp"
 #include "core/types/point_label.hpp"
+#include "estimators/learn/runtime.hpp"
+#include "estimators/lidar/dae.hpp"
 #include "estimators/lidar/registration/kdtree.hpp"
 #include "estimators/lidar/registration/registration.hpp"
 #include "tools/run/scenario_file.hpp"
@@ -110,6 +114,47 @@ void BM_RegisterHdl32eNoisy(benchmark::State& state, const std::string& method) 
   register_pair(state, hdl32e_pair(true), method);
 }
 
+// One pair of the seed protocol (issue 4: DAE + IRLS-ICP >= 5x faster than IRLS-ICP), the whole
+// pair timed as the odometry runner times it: IRLS-ICP on the raw noisy clouds (no voxels, as in
+// scenarios/lidar/seed_validation.yaml), against the shipped fast DAE's dae-voxel pre-processing
+// of both scans followed by IRLS-ICP on what it keeps, in float32 and in bfloat16. Counters: the
+// pre-processing of both scans and the registration, in ms.
+void BM_SeedPair(benchmark::State& state, bool dae, sb::est::DaePrecision precision) {
+  const KittiPair& p = hdl32e_pair(true);
+  sb::learn::set_threads(2, 1);
+  std::optional<sb::est::DaeFilter> filter;
+  if (dae) {
+    filter = sb::est::DaeFilter::load(std::filesystem::path(STATEBENCH_SOURCE_DIR) /
+                                      "models/weights/dae_campus4_fast.pt");
+    filter->set_precision(precision);
+    benchmark::DoNotOptimize(filter->filter(p.target, sb::est::DaeMode::voxel));  // warm-up
+  }
+  sb::est::RegistrationOptions o = sb::est::registration_preset("irls-icp");
+  o.source_voxel_m = 0;
+  sb::est::RegistrationResult r;
+  double pre_s = 0, reg_s = 0;
+  for (auto _ : state) {
+    const auto start = std::chrono::steady_clock::now();
+    if (dae) {
+      const sb::PointCloud target = filter->filter(p.target, sb::est::DaeMode::voxel);
+      const sb::PointCloud source = filter->filter(p.source, sb::est::DaeMode::voxel);
+      pre_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      r = sb::est::register_clouds(source, target, o);
+    } else {
+      r = sb::est::register_clouds(p.source, p.target, o);
+    }
+    reg_s += r.time_s;
+    benchmark::DoNotOptimize(r.transform);
+  }
+  const double n = static_cast<double>(state.iterations());
+  const sb::metrics::PoseError e = sb::metrics::pose_error(r.transform, p.truth);
+  state.counters["pre_ms"] = 1e3 * pre_s / n;
+  state.counters["reg_ms"] = 1e3 * reg_s / n;
+  state.counters["err_cm"] = 100.0 * e.translation_m;
+  state.counters["err_deg"] = e.rotation_deg;
+  state.counters["iterations"] = r.iterations;
+}
+
 // The part of every call that does not depend on the method: the target k-d tree.
 void BM_TargetTree(benchmark::State& state) {
   const KittiPair& p = kitti_pair();
@@ -124,6 +169,15 @@ BENCHMARK_CAPTURE(BM_Register, irls_icp, std::string("irls-icp"))->Unit(benchmar
 BENCHMARK_CAPTURE(BM_Register, point_icp, std::string("point-icp"))->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Register, gicp, std::string("gicp"))->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_TargetTree)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_SeedPair, irls_icp, false, sb::est::DaePrecision::float32)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_SeedPair, dae_voxel_irls_icp, true, sb::est::DaePrecision::float32)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_SeedPair, dae_voxel_irls_icp_bf16, true, sb::est::DaePrecision::bfloat16)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 BENCHMARK_CAPTURE(BM_RegisterHdl32e, plane_icp, std::string("plane-icp"))
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_RegisterHdl32e, irls_icp, std::string("irls-icp"))

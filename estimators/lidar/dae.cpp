@@ -68,6 +68,12 @@ void dae_input_planes(const TopDownProjection& projection, float* out) {
   }
 }
 
+DaePrecision parse_dae_precision(const std::string& name) {
+  if (name == "float32") return DaePrecision::float32;
+  if (name == "bfloat16") return DaePrecision::bfloat16;
+  throw std::invalid_argument("DAE precision '" + name + "' is neither float32 nor bfloat16");
+}
+
 DaeArchitecture DaeArchitecture::named(const std::string& name) {
   if (name == "seed") return seed();
   if (name == "light") return light();
@@ -187,6 +193,11 @@ void DaeFilter::set_device(learn::Device device) {
   }
 }
 
+void DaeFilter::set_precision(DaePrecision precision) {
+  net_->set_inference_bfloat16(precision == DaePrecision::bfloat16);
+  precision_ = precision;
+}
+
 DaeFilter DaeFilter::load(const std::string& path, const ProjectionParams& expected) {
   DaeFilter f = load(path);
   if (!same(f.projection_, expected)) {
@@ -212,7 +223,7 @@ void DaeFilter::set_threshold(double threshold) {
   threshold_ = threshold;
 }
 
-std::vector<float> DaeFilter::probability(const TopDownProjection& projection) const {
+std::vector<float> DaeFilter::logits(const TopDownProjection& projection) const {
   if (!same(projection.params, projection_) || projection.size != projection_.size()) {
     throw InputError((source_.empty() ? std::string("untrained DAE") : source_) +
                      ": network made for a " + describe(projection_) + " projection, given a " +
@@ -221,21 +232,28 @@ std::vector<float> DaeFilter::probability(const TopDownProjection& projection) c
   const std::size_t pixels = projection.height.size();
   std::vector<float> input(2 * pixels);
   dae_input_planes(projection, input.data());
-  std::vector<float> p(pixels);
+  std::vector<float> l(pixels);
   const auto start = std::chrono::steady_clock::now();
-  net_->predict(input.data(), projection.size, p.data());
+  net_->logits(input.data(), projection.size, l.data());
   last_inference_s_ =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  for (std::size_t i = 0; i < pixels; ++i) {
-    if (projection.count[i] == 0) p[i] = 0.0f;
+  return l;
+}
+
+std::vector<float> DaeFilter::probability(const TopDownProjection& projection) const {
+  std::vector<float> p = logits(projection);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    p[i] = projection.count[i] == 0 ? 0.0f : 1.0f / (1.0f + std::exp(-p[i]));
   }
   return p;
 }
 
 std::vector<std::uint8_t> DaeFilter::mask(const TopDownProjection& projection) const {
-  const std::vector<float> p = probability(projection);
-  std::vector<std::uint8_t> keep(p.size());
-  for (std::size_t i = 0; i < p.size(); ++i) keep[i] = p[i] > threshold_ ? 1 : 0;
+  // p > t exactly where the logit exceeds log(t / (1 - t)): no sigmoid over the whole image.
+  const std::vector<float> l = logits(projection);
+  const float cut = static_cast<float>(std::log(threshold_ / (1.0 - threshold_)));
+  std::vector<std::uint8_t> keep(l.size());
+  for (std::size_t i = 0; i < l.size(); ++i) keep[i] = projection.count[i] > 0 && l[i] > cut;
   return keep;
 }
 
@@ -258,16 +276,15 @@ PointCloud DaeFilter::filter(const PointCloud& input, DaeMode mode) const {
   }
   const PointCloud& cloud = all_finite ? input : finite_copy;
   const TopDownProjection projection = project_top_down(cloud, projection_);
-  bool any = false;
-  for (std::uint32_t c : projection.count) any = any || c > 0;
-  if (!any) {
+  if (std::none_of(projection.point_pixel.begin(), projection.point_pixel.end(),
+                   [](std::int32_t pixel) { return pixel >= 0; })) {
     last_inference_s_ = 0.0;
     return PointCloud{};
   }
   const std::vector<std::uint8_t> keep = mask(projection);
   if (mode == DaeMode::projection) return unproject(projection, keep);
-  if (mode == DaeMode::centroid) return pixel_centroids(cloud, projection_, keep);
-  if (mode == DaeMode::voxel) return pixel_centroids(cloud, projection_, keep, projection_.cell_m);
+  if (mode == DaeMode::centroid) return pixel_centroids(cloud, projection, keep);
+  if (mode == DaeMode::voxel) return pixel_centroids(cloud, projection, keep, projection_.cell_m);
   const std::vector<std::size_t> idx = points_in_kept_pixels(cloud, projection_, keep);
   PointCloud out;
   out.reserve(idx.size());

@@ -60,6 +60,14 @@ struct DaeArchitecture {
   static DaeArchitecture named(const std::string& name);
 };
 
+// Arithmetic of the network's forward pass in filter(), mask() and probability(). bfloat16 keeps
+// float32's range with an 8-bit mantissa: on CPUs with AVX512-BF16 (or AMX) oneDNN runs its
+// convolutions about twice as fast, and the mask moves on a few pixels in ten thousand
+// (docs/odometry.md). Elsewhere oneDNN emulates it, slower than float32. Training is float32.
+enum class DaePrecision { float32, bfloat16 };
+// "float32" or "bfloat16"; throws std::invalid_argument naming both otherwise.
+DaePrecision parse_dae_precision(const std::string& name);
+
 enum class DaeMode {
   projection,  // one point per kept pixel at its centre and mean height (cleans and shrinks)
   points,      // the raw points whose pixel is kept (all attributes kept)
@@ -122,6 +130,8 @@ class DaeFilter {
   // Runs the network on `device` from now on (default cpu). Throws InputError saying why when the
   // device cannot be used here (no CUDA build of LibTorch, or no GPU).
   void set_device(learn::Device device);
+  void set_precision(DaePrecision precision);  // default float32
+  DaePrecision precision() const { return precision_; }
   double threshold() const { return threshold_; }
   void set_threshold(double threshold);  // in (0, 1); default 0.5
   const ProjectionParams& projection() const { return projection_; }
@@ -133,11 +143,14 @@ class DaeFilter {
 
  private:
   DaeFilter();
+  // The network's logits for the projection (checked as mask() says), timed.
+  std::vector<float> logits(const TopDownProjection& projection) const;
 
   std::unique_ptr<DaeNetwork> net_;
   DaeArchitecture architecture_;
   ProjectionParams projection_;
   double threshold_ = 0.5;
+  DaePrecision precision_ = DaePrecision::float32;
   std::string source_;
   std::string data_hash_;
   mutable double last_inference_s_ = 0.0;

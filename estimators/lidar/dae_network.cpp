@@ -1,6 +1,7 @@
 // LibTorch side of the DAE: the module, its loss, Adam and serialisation.
 #include "estimators/lidar/dae_network.hpp"
 
+#include <ATen/CPUGeneratorImpl.h>
 #include <torch/nn/functional/activation.h>
 #include <torch/nn/functional/dropout.h>
 #include <torch/nn/functional/loss.h>
@@ -10,6 +11,8 @@
 #include <torch/optim/adam.h>
 #include <torch/serialize/archive.h>
 
+#include <algorithm>
+#include <cmath>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -57,17 +60,18 @@ struct DaeModule : torch::nn::Module {
   }
 
   torch::Tensor layer(torch::Tensor x, std::size_t i) {
-    x = F::relu(convs[i]->as<torch::nn::Conv2d>()->forward(x));
+    x = convs[i]->as<torch::nn::Conv2d>()->forward(x);
+    // In place when nothing records the graph: one feature map less to allocate and fill.
+    x = is_training() ? F::relu(x) : x.relu_();
     if (arch.dropout > 0)
       x = F::dropout(x, F::DropoutFuncOptions().p(arch.dropout).training(is_training()));
     return x;
   }
 
-  // Logits, one channel, same size as the input.
-  torch::Tensor forward(const torch::Tensor& image) {
-    const torch::Tensor input = arch.block > 1 ? torch::pixel_unshuffle(image, arch.block)
-                                                     .contiguous(torch::MemoryFormat::ChannelsLast)
-                                               : image;
+  // The encoder-decoder and the head on `input` (for block > 1, the folded projection: 2 b^2
+  // channels at size / b). For block > 1 the result is the head's b^2 logits a block, still
+  // folded; otherwise one logit a pixel.
+  torch::Tensor forward_folded(const torch::Tensor& input) {
     torch::Tensor x = layer(input, 0);
     x = layer(x, 1);
     const std::vector<int64_t> s1 = x.sizes().vec();
@@ -81,14 +85,20 @@ struct DaeModule : torch::nn::Module {
     x = layer(layer(x, 8), 9);
     x = torch::upsample_nearest2d(x, {s1[2], s1[3]});
     x = layer(layer(x, 10), 11);
-    if (arch.block > 1) {
-      return torch::pixel_shuffle(head->forward(torch::cat({x, input}, 1)), arch.block);
-    }
+    if (arch.block > 1) return head->forward(torch::cat({x, input}, 1));
     if (arch.stem_stride != 1) {
       x = torch::upsample_nearest2d(x, {input.size(2), input.size(3)});
       x = torch::cat({x, input}, 1);
     }
     return head->forward(x);
+  }
+
+  // Logits, one channel, same size as the input.
+  torch::Tensor forward(const torch::Tensor& image) {
+    if (arch.block == 1) return forward_folded(image);
+    const torch::Tensor input =
+        torch::pixel_unshuffle(image, arch.block).contiguous(torch::MemoryFormat::ChannelsLast);
+    return torch::pixel_shuffle(forward_folded(input), arch.block);
   }
 
   // ChannelsLast (NHWC) kernels take oneDNN's fast convolution path (DESIGN.md section 3).
@@ -115,6 +125,8 @@ torch::Tensor images(const float* data, int n, int channels, int size,
 
 struct DaeNetwork::Impl {
   std::shared_ptr<DaeModule> module;
+  // A bfloat16 copy of the module for inference (set_inference_bfloat16), or null.
+  std::shared_ptr<DaeModule> half;
   std::unique_ptr<torch::optim::Adam> adam;
   torch::Device device{torch::kCPU};
 
@@ -143,17 +155,85 @@ void DaeNetwork::to_device(learn::Device device) {
   impl_->device = device == learn::Device::kCuda ? torch::Device(torch::kCUDA) : torch::kCPU;
   impl_->module->to(impl_->device);
   impl_->module->to_channels_last();
+  if (impl_->half) set_inference_bfloat16(true);
+}
+
+void DaeNetwork::logits(const float* input, int size, float* logits) const {
+  torch::NoGradGuard no_grad;
+  DaeModule& m = *impl_->module;
+  m.eval();
+  const int b = m.arch.block;
+  const std::size_t pixels = static_cast<std::size_t>(size) * size;
+  if (b == 1 || !impl_->device.is_cpu()) {
+    const torch::Tensor image = images(input, 1, 2, size, impl_->device);
+    const torch::Tensor l =
+        (impl_->half ? impl_->half->forward(image.to(torch::kBFloat16)).to(torch::kFloat)
+                     : m.forward(image))
+            .to(torch::kCPU);
+    const torch::Tensor c = l.contiguous();
+    std::copy(c.data_ptr<float>(), c.data_ptr<float>() + pixels, logits);
+    return;
+  }
+  // On the CPU the blocks are folded and unfolded here, straight into and out of the NHWC
+  // layout the convolutions use, instead of by pixel_unshuffle, pixel_shuffle and their layout
+  // copies: the same numbers (pixel_unshuffle's channel order: plane, block row, block column).
+  const int s = size / b, bb = b * b, channels = 2 * bb;
+  torch::Tensor folded = torch::empty(
+      {1, channels, s, s},
+      torch::TensorOptions().dtype(torch::kFloat).memory_format(torch::MemoryFormat::ChannelsLast));
+  float* f = folded.data_ptr<float>();
+  for (int plane = 0; plane < 2; ++plane) {
+    const float* in = input + plane * pixels;
+    for (int y = 0; y < size; ++y) {
+      float* row = f + static_cast<std::size_t>(y / b) * s * channels + plane * bb + (y % b) * b;
+      const float* src = in + static_cast<std::size_t>(y) * size;
+      for (int w = 0; w < s; ++w) {
+        for (int j = 0; j < b; ++j)
+          row[static_cast<std::size_t>(w) * channels + j] = src[w * b + j];
+      }
+    }
+  }
+  const torch::Tensor out =
+      (impl_->half ? impl_->half->forward_folded(folded.to(torch::kBFloat16)).to(torch::kFloat)
+                   : m.forward_folded(folded))
+          .contiguous(torch::MemoryFormat::ChannelsLast);
+  const float* o = out.data_ptr<float>();
+  for (int y = 0; y < size; ++y) {
+    const float* row = o + static_cast<std::size_t>(y / b) * s * bb + (y % b) * b;
+    float* dst = logits + static_cast<std::size_t>(y) * size;
+    for (int w = 0; w < s; ++w) {
+      for (int j = 0; j < b; ++j) dst[w * b + j] = row[static_cast<std::size_t>(w) * bb + j];
+    }
+  }
 }
 
 void DaeNetwork::predict(const float* input, int size, float* probability) const {
+  const std::size_t pixels = static_cast<std::size_t>(size) * size;
+  logits(input, size, probability);
+  for (std::size_t i = 0; i < pixels; ++i)
+    probability[i] = 1.0f / (1.0f + std::exp(-probability[i]));
+}
+
+void DaeNetwork::set_inference_bfloat16(bool on) {
+  impl_->half.reset();
+  if (!on) return;
+  // Building a module draws initial weights from torch's default generator; they are replaced
+  // at once, so the generator is put back where it was (training stays reproducible).
+  // (Not under the generator's mutex: the initialisers take it themselves.)
+  at::Generator generator = at::detail::getDefaultCPUGenerator();
+  const at::Tensor state = generator.get_state();
+  auto half = std::make_shared<DaeModule>(impl_->module->arch);
+  generator.set_state(state);
+  const auto from = impl_->module->parameters();
+  const auto to = half->parameters();
+  if (from.size() != to.size()) throw std::logic_error("DaeNetwork: bfloat16 copy differs");
   torch::NoGradGuard no_grad;
-  impl_->module->eval();
-  const torch::Tensor p =
-      torch::sigmoid(impl_->module->forward(images(input, 1, 2, size, impl_->device)))
-          .to(torch::kCPU)
-          .contiguous();
-  std::copy(p.data_ptr<float>(), p.data_ptr<float>() + static_cast<std::size_t>(size) * size,
-            probability);
+  for (std::size_t i = 0; i < from.size(); ++i) {
+    to[i].set_data(from[i].detach().to(impl_->device, torch::kBFloat16));
+  }
+  half->to_channels_last();
+  half->eval();
+  impl_->half = std::move(half);
 }
 
 void DaeNetwork::start_training(double learning_rate) {
@@ -207,6 +287,7 @@ void DaeNetwork::load(const std::string& bytes) {
   impl_->module->to(impl_->device);
   impl_->module->to_channels_last();
   impl_->module->eval();
+  if (impl_->half) set_inference_bfloat16(true);
 }
 
 }  // namespace sb::est

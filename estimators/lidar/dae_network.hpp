@@ -24,7 +24,13 @@ class DaeNetwork {
   // std::runtime_error when the device cannot be used (learn::require_device).
   void to_device(learn::Device device);
 
-  // Sigmoid probabilities of one image (evaluation mode, no gradients).
+  // Inference (logits, predict) in bfloat16 from now on, or in float32 again: a bfloat16 copy of
+  // the current weights, made again by load() and to_device(). Training is always float32.
+  void set_inference_bfloat16(bool on);
+
+  // Logits of one image, size * size values (evaluation mode, no gradients).
+  void logits(const float* input, int size, float* logits) const;
+  // Their sigmoid probabilities.
   void predict(const float* input, int size, float* probability) const;
 
   // Creates the Adam optimiser (L2 as weight decay on convolution kernels only).

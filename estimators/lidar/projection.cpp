@@ -27,10 +27,16 @@ TopDownProjection project_top_down(const PointCloud& cloud, const ProjectionPara
   const std::size_t pixels = static_cast<std::size_t>(out.size) * out.size;
   std::vector<double> sum(pixels, 0.0);
   out.count.assign(pixels, 0);
-  for (const auto& p : cloud.xyz) {
+  out.point_pixel.resize(cloud.size());
+  for (std::size_t k = 0; k < cloud.size(); ++k) {
+    const Eigen::Vector3f& p = cloud.xyz[k];
     int row, col;
-    if (!projection_pixel(params, p.x(), p.y(), row, col)) continue;
+    if (!projection_pixel(params, p.x(), p.y(), row, col)) {
+      out.point_pixel[k] = -1;
+      continue;
+    }
     const std::size_t i = static_cast<std::size_t>(row) * out.size + col;
+    out.point_pixel[k] = static_cast<std::int32_t>(i);
     sum[i] += std::clamp(p.z() / params.z_range_m, -1.0, 1.0);
     out.count[i] += 1;
   }
@@ -65,22 +71,31 @@ PointCloud pixel_centroids(const PointCloud& cloud, const ProjectionParams& para
                            const std::vector<std::uint8_t>& keep, double z_bin_m) {
   const std::size_t n = static_cast<std::size_t>(params.size()) * params.size();
   if (keep.size() != n) throw std::invalid_argument("pixel_centroids: mask size mismatch");
+  return pixel_centroids(cloud, project_top_down(cloud, params), keep, z_bin_m);
+}
+
+PointCloud pixel_centroids(const PointCloud& cloud, const TopDownProjection& projection,
+                           const std::vector<std::uint8_t>& keep, double z_bin_m) {
+  const std::size_t n = static_cast<std::size_t>(projection.size) * projection.size;
+  if (keep.size() != n) throw std::invalid_argument("pixel_centroids: mask size mismatch");
   if (!(z_bin_m >= 0)) throw std::invalid_argument("pixel_centroids: z bin must be >= 0");
-  // Slots in row-major order of the kept pixels, so the output order does not depend on the
-  // order of the points.
+  if (projection.point_pixel.size() != cloud.size()) {
+    throw std::invalid_argument("pixel_centroids: the projection is not the cloud's");
+  }
+  // Slots in row-major order of the kept occupied pixels, so the output order does not depend
+  // on the order of the points.
   std::vector<std::int32_t> slot(n, -1);
   std::int32_t slots = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    if (keep[i]) slot[i] = slots++;
+    if (keep[i] && projection.count[i] > 0) slot[i] = slots++;
   }
-  // Counting sort of the kept points by slot.
+  // Counting sort of the kept points by slot (stable: each slot's points in cloud order).
   std::vector<std::int32_t> point_slot(cloud.size(), -1);
   std::vector<std::uint32_t> start(static_cast<std::size_t>(slots) + 1, 0);
   for (std::size_t i = 0; i < cloud.size(); ++i) {
-    const auto& p = cloud.xyz[i];
-    int row, col;
-    if (!projection_pixel(params, p.x(), p.y(), row, col)) continue;
-    const std::int32_t s = slot[static_cast<std::size_t>(row) * params.size() + col];
+    const std::int32_t pixel = projection.point_pixel[i];
+    if (pixel < 0) continue;
+    const std::int32_t s = slot[static_cast<std::size_t>(pixel)];
     if (s < 0) continue;
     point_slot[i] = s;
     start[static_cast<std::size_t>(s) + 1] += 1;
@@ -101,7 +116,14 @@ PointCloud pixel_centroids(const PointCloud& cloud, const ProjectionParams& para
       const auto bin = z_bin_m > 0 ? static_cast<std::int64_t>(std::floor(z / z_bin_m)) : 0;
       bins.emplace_back(bin, order[k]);
     }
-    std::sort(bins.begin(), bins.end());  // by bin, then by point index: deterministic sums
+    // By bin, then by point index: deterministic sums. The points come in index order, so an
+    // insertion sort on the bin alone does it, and pixels hold few points.
+    for (std::size_t a = 1; a < bins.size(); ++a) {
+      const auto item = bins[a];
+      std::size_t b = a;
+      for (; b > 0 && bins[b - 1].first > item.first; --b) bins[b] = bins[b - 1];
+      bins[b] = item;
+    }
     for (std::size_t a = 0; a < bins.size();) {
       std::size_t b = a;
       Eigen::Vector3d sum = Eigen::Vector3d::Zero();

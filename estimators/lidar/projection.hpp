@@ -31,6 +31,9 @@ struct TopDownProjection {
   int size = 0;                      // rows = cols
   std::vector<float> height;         // size * size, row-major: mean normalised height, 0 if empty
   std::vector<std::uint32_t> count;  // points in each pixel
+  // The pixel (row * size + col) of each point of the projected cloud, -1 outside the square:
+  // what the inversions below reuse instead of projecting every point again.
+  std::vector<std::int32_t> point_pixel;
 
   float at(int row, int col) const { return height[static_cast<std::size_t>(row * size + col)]; }
 };
@@ -49,6 +52,9 @@ PointCloud unproject(const TopDownProjection& projection, const std::vector<std:
 // mode, the mean of each voxel of the kept pixels). Row-major pixel order, z ascending within a
 // pixel. Unlike unproject it does not put x, y on the pixel grid, and z is not clamped.
 PointCloud pixel_centroids(const PointCloud& cloud, const ProjectionParams& params,
+                           const std::vector<std::uint8_t>& keep, double z_bin_m = 0.0);
+// The same from the projection of `cloud` itself (its point_pixel), without projecting again.
+PointCloud pixel_centroids(const PointCloud& cloud, const TopDownProjection& projection,
                            const std::vector<std::uint8_t>& keep, double z_bin_m = 0.0);
 
 // Indices of the raw points whose pixel is kept (the DAE's `points` mode).

@@ -1,13 +1,18 @@
 // DaeFilter on its own: wrong weights files, bad clouds, modes.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <limits>
 #include <string>
 
 #include "core/error.hpp"
+#include "core/io/kitti.hpp"
+#include "core/random/stream.hpp"
+#include "estimators/learn/runtime.hpp"
 #include "estimators/lidar/dae.hpp"
+#include "estimators/lidar/dae_network.hpp"
 #include "tests/estimators/dae_synthetic.hpp"
 #include "tests/support/test_paths.hpp"
 
@@ -171,6 +176,83 @@ TEST(EstimatorsDaeFilter, BlockArchitectureChecksItsProjectionAndItsName) {
   EXPECT_EQ(DaeArchitecture::named("light").stem_stride, 2);
   EXPECT_EQ(DaeArchitecture::named("seed").width, 32);
   EXPECT_THROW(DaeArchitecture::named("huge"), std::invalid_argument);
+}
+
+// bfloat16 inference of the shipped fast network against float32 on a real scan: the masks
+// agree on nearly every occupied pixel, and switching back gives float32's mask bit for bit.
+TEST(EstimatorsDaeFilter, Bfloat16InferenceKeepsTheFloat32Mask) {
+  DaeFilter f = DaeFilter::load(
+      (sb::test::source_dir() / "models/weights/dae_campus4_fast.pt").string(), ProjectionParams{});
+  EXPECT_EQ(parse_dae_precision("bfloat16"), DaePrecision::bfloat16);
+  EXPECT_THROW(parse_dae_precision("float16"), std::invalid_argument);
+  // A real HDL-64E scan (KITTI 07, frame 0) with the seed's 15 % uniform noise points.
+  PointCloud scan =
+      io::read_kitti_scan(sb::test::real_data_dir() / "kitti_seq07" / "0000000000.bin");
+  RandomStream rng(3);
+  const std::size_t n = scan.size();
+  for (std::size_t i = 0; i < n * 15 / 100; ++i) {
+    scan.push_back(Eigen::Vector3d(rng.uniform(-75, 75), rng.uniform(-75, 75), rng.uniform(-3, 3))
+                       .cast<float>());
+  }
+  const TopDownProjection proj = project_top_down(scan, f.projection());
+  const std::vector<std::uint8_t> full = f.mask(proj);
+  f.set_precision(DaePrecision::bfloat16);
+  EXPECT_EQ(f.precision(), DaePrecision::bfloat16);
+  const std::vector<std::uint8_t> half = f.mask(proj);
+  std::size_t occupied = 0, differ = 0, kept = 0;
+  for (std::size_t i = 0; i < full.size(); ++i) {
+    if (proj.count[i] == 0) continue;
+    ++occupied;
+    kept += full[i];
+    differ += full[i] != half[i];
+  }
+  ASSERT_GT(occupied, 20000u);
+  EXPECT_GT(kept, occupied / 4);  // the mask keeps something and drops something
+  EXPECT_LT(kept, occupied);
+  EXPECT_LE(static_cast<double>(differ), 0.01 * static_cast<double>(occupied)) << differ;
+  f.set_precision(DaePrecision::float32);
+  EXPECT_EQ(f.mask(proj), full);
+}
+
+// On the CPU a block network's logits are folded and unfolded by hand (DaeNetwork::logits);
+// training goes through pixel_unshuffle and pixel_shuffle (DaeNetwork::loss). The masked binary
+// cross-entropy of the hand-folded logits must be the loss torch computes the other way.
+TEST(EstimatorsDaeFilter, HandFoldedLogitsAreThoseOfTheTrainingPath) {
+  learn::seed_torch(4);
+  const DaeNetwork net(DaeArchitecture::fast());
+  const int size = 64;
+  const std::size_t pixels = static_cast<std::size_t>(size) * size;
+  RandomStream rng(9);
+  std::vector<float> input(2 * pixels), target(pixels), weight(pixels);
+  for (std::size_t i = 0; i < pixels; ++i) {
+    const bool occupied = rng.uniform(0, 1) < 0.4;
+    input[i] = occupied ? static_cast<float>(rng.uniform(-1, 1)) : 0.0f;
+    input[pixels + i] = occupied ? 1.0f : 0.0f;
+    target[i] = rng.uniform(0, 1) < 0.5 ? 1.0f : 0.0f;
+    weight[i] = occupied ? 1.0f : 0.0f;
+  }
+  std::vector<float> logits(pixels);
+  net.logits(input.data(), size, logits.data());
+  double sum = 0, wsum = 0;
+  for (std::size_t i = 0; i < pixels; ++i) {
+    const double x = logits[i];
+    const double bce = std::max(x, 0.0) - x * target[i] + std::log1p(std::exp(-std::abs(x)));
+    sum += weight[i] * bce;
+    wsum += weight[i];
+  }
+  const double torch_loss = net.loss(input.data(), target.data(), weight.data(), 1, size);
+  EXPECT_NEAR(sum / wsum, torch_loss, 1e-5 * torch_loss);
+  // Not a constant output: the comparison would hold for any permutation of a constant.
+  const auto [lo, hi] = std::minmax_element(logits.begin(), logits.end());
+  EXPECT_GT(*hi - *lo, 1e-3f);
+  // A permuted unfold would give another loss: swap two blocks' logits and compare again.
+  std::swap_ranges(logits.begin(), logits.begin() + 4, logits.begin() + 4 * size);
+  double swapped = 0;
+  for (std::size_t i = 0; i < pixels; ++i) {
+    const double x = logits[i];
+    swapped += weight[i] * (std::max(x, 0.0) - x * target[i] + std::log1p(std::exp(-std::abs(x))));
+  }
+  EXPECT_NE(swapped / wsum, sum / wsum);
 }
 
 TEST(EstimatorsDaeFilter, ShippedDefaultModelLoadsForTheDefaultProjection) {

@@ -4,6 +4,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <stdexcept>
 
@@ -44,6 +45,52 @@ TEST(EstimatorsRegistrationParts, KdTreeMatchesBruteForce) {
   EXPECT_EQ(small.knn(Eigen::Vector3f::Ones(), 8, k_idx, k_d2), 3u);
   const KdTree empty(std::vector<Eigen::Vector3f>{});
   EXPECT_FALSE(empty.nearest(Eigen::Vector3f::Zero(), k_idx[0], k_d2[0]));
+}
+
+// The bounded search of the ICP loop: the same nearest point as brute force when it lies within
+// the bound (inclusive), none beyond it, whatever candidate it starts from.
+TEST(EstimatorsRegistrationParts, BoundedNearestIsTheNearestWithinTheBound) {
+  RandomStream rng(11);
+  std::vector<Eigen::Vector3f> pts;
+  for (int i = 0; i < 3000; ++i)
+    pts.emplace_back(rng.uniform(-10, 10), rng.uniform(-10, 10), rng.uniform(-1, 1));
+  const KdTree tree(pts);
+  int within = 0, beyond = 0;
+  for (int q = 0; q < 400; ++q) {
+    const Eigen::Vector3f query(rng.uniform(-12, 12), rng.uniform(-12, 12), rng.uniform(-3, 3));
+    std::uint32_t best = 0;
+    float best_d2 = std::numeric_limits<float>::infinity();
+    for (std::uint32_t i = 0; i < pts.size(); ++i) {
+      const float d2 = (pts[i] - query).squaredNorm();
+      if (d2 < best_d2) best = i, best_d2 = d2;
+    }
+    const float bound = 0.25f;
+    // No candidate, the true nearest, and a far point (a stale match) as candidates.
+    for (std::uint32_t candidate : {std::uint32_t(-1), best, std::uint32_t(q % 3000)}) {
+      std::uint32_t idx = candidate;
+      float d2 = -1;
+      const bool found = tree.nearest_within(query, bound, idx, d2);
+      ASSERT_EQ(found, best_d2 <= bound) << "query " << q;
+      if (!found) {
+        EXPECT_EQ(idx, candidate);  // untouched
+        continue;
+      }
+      EXPECT_FLOAT_EQ(d2, best_d2);
+      EXPECT_FLOAT_EQ((pts[idx] - query).squaredNorm(), best_d2);
+    }
+    (best_d2 <= bound ? within : beyond) += 1;
+  }
+  EXPECT_GT(within, 40);  // both branches are exercised
+  EXPECT_GT(beyond, 40);
+  // The bound is inclusive: a point exactly at it is found.
+  const KdTree two(std::vector<Eigen::Vector3f>{{0, 0, 0}, {3, 0, 0}});
+  std::uint32_t idx = std::uint32_t(-1);
+  float d2 = 0;
+  EXPECT_TRUE(two.nearest_within(Eigen::Vector3f(1, 0, 0), 1.0f, idx, d2));
+  EXPECT_EQ(idx, 0u);
+  EXPECT_FALSE(two.nearest_within(Eigen::Vector3f(1.5f, 0, 0), 1.0f, idx, d2));
+  const KdTree empty(std::vector<Eigen::Vector3f>{});
+  EXPECT_FALSE(empty.nearest_within(Eigen::Vector3f::Zero(), 1.0f, idx, d2));
 }
 
 TEST(EstimatorsRegistrationParts, KdTreeSurvivesMove) {

@@ -76,6 +76,8 @@ OdometryMethod::OdometryMethod(const std::string& name, const scenario::Value& c
     const scenario::Value& device = config.at("dae").at("device");
     try {
       impl_->dae->set_device(learn::parse_device(device.as_string()));
+      impl_->dae->set_precision(
+          est::parse_dae_precision(config.at("dae").at("precision").as_string()));
     } catch (const InputError& e) {
       throw InputError::at_line(device.origin().file, device.origin().line, device.origin().column,
                                 e.what());

@@ -106,6 +106,9 @@ void OdometryRunner::add_schema(scenario::Section& top) const {
   dae.add_float("threshold", 0.5, "", "keep pixels whose output exceeds this").range(0.0, 1.0);
   dae.add_choice("device", {"cpu", "cuda"}, "cpu",
                  "where the network runs; cuda needs a CUDA build of LibTorch and a GPU");
+  dae.add_choice("precision", {"float32", "bfloat16"}, "float32",
+                 "arithmetic of the forward pass; bfloat16 is about twice as fast on CPUs with "
+                 "AVX512-BF16 and emulated (slower) elsewhere");
 }
 
 void OdometryRunner::check(const scenario::Value& resolved) const {

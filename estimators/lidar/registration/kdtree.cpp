@@ -1,5 +1,7 @@
 #include "estimators/lidar/registration/kdtree.hpp"
 
+#include <cmath>
+#include <limits>
 #include <nanoflann.hpp>
 
 namespace sb::est {
@@ -18,6 +20,24 @@ struct PointsAdaptor {
 
 using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, PointsAdaptor>,
                                                  PointsAdaptor, 3, std::uint32_t>;
+
+// nanoflann result set for one nearest point under a bound: the bound prunes every branch that
+// cannot hold a closer point, and only strictly closer points replace the best one.
+struct BoundedNearest {
+  float best_sq;
+  std::uint32_t best;
+  bool found;
+  float worstDist() const { return best_sq; }
+  bool full() const { return found; }
+  bool addPoint(float dist, std::uint32_t index) {
+    if (dist < best_sq) {
+      best_sq = dist;
+      best = index;
+      found = true;
+    }
+    return true;
+  }
+};
 
 }  // namespace
 
@@ -52,6 +72,22 @@ KdTree& KdTree::operator=(KdTree&& other) noexcept {
 
 bool KdTree::nearest(const Eigen::Vector3f& query, std::uint32_t& index, float& sq_distance) const {
   return knn(query, 1, &index, &sq_distance) == 1;
+}
+
+bool KdTree::nearest_within(const Eigen::Vector3f& query, float bound_sq, std::uint32_t& index,
+                            float& sq_distance) const {
+  if (points_.empty()) return false;
+  // Only strictly closer points are taken: the next float up makes the bound inclusive.
+  BoundedNearest result{std::nextafter(bound_sq, std::numeric_limits<float>::infinity()), 0, false};
+  if (index < points_.size()) {
+    const float d = (points_[index] - query).squaredNorm();
+    if (d <= bound_sq) result = {d, index, true};
+  }
+  index_->tree.findNeighbors(result, query.data(), nanoflann::SearchParams());
+  if (!result.found) return false;
+  index = result.best;
+  sq_distance = result.best_sq;
+  return true;
 }
 
 std::size_t KdTree::knn(const Eigen::Vector3f& query, std::size_t k, std::uint32_t* indices,

@@ -34,6 +34,13 @@ class KdTree {
   // Nearest point to query: false only for an empty tree. sq_distance in m^2.
   bool nearest(const Eigen::Vector3f& query, std::uint32_t& index, float& sq_distance) const;
 
+  // The nearest point at most sqrt(bound_sq) away, or false when there is none. A candidate
+  // (index < size() on entry, for example the previous iteration's match) at or under the bound
+  // tightens it before the search, which then visits far fewer leaves; the answer is the same
+  // nearest point, ties going to the candidate. index and sq_distance are written only on true.
+  bool nearest_within(const Eigen::Vector3f& query, float bound_sq, std::uint32_t& index,
+                      float& sq_distance) const;
+
   // The min(k, size()) nearest points, closest first, written to indices and sq_distances (both
   // must hold k entries). Returns how many were found. Allocates nothing.
   std::size_t knn(const Eigen::Vector3f& query, std::size_t k, std::uint32_t* indices,

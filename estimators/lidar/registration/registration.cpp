@@ -137,16 +137,20 @@ void run_loop(Factor factor, Problem& pb, const RegistrationOptions& o, geom::Po
               RegistrationResult& result) {
   const std::size_t n = pb.source.size();
   const double max_d2 = o.max_correspondence_distance_m * o.max_correspondence_distance_m;
+  // Exactly the matches of the d2 <= max_d2 test in float: the largest float not above max_d2.
+  float max_d2f = static_cast<float>(max_d2);
+  if (static_cast<double>(max_d2f) > max_d2) max_d2f = std::nextafter(max_d2f, 0.0f);
+  std::fill(pb.match.begin(), pb.match.end(), kNoMatch);
   for (int it = 0; it < o.max_iterations; ++it) {
     // 1. Correspondences: nearest target point of each moved source point.
     parallel_chunks(n, [&](std::size_t, std::size_t begin, std::size_t end) {
       for (std::size_t i = begin; i < end; ++i) {
         const Eigen::Vector3d p = T * pb.source[i].cast<double>();
         pb.moved[i] = p;
-        std::uint32_t j = kNoMatch;
+        // The previous match bounds the search: the same nearest point, found faster.
+        std::uint32_t j = pb.match[i];
         float d2 = 0.0f;
-        pb.target->nearest(p.cast<float>(), j, d2);
-        pb.match[i] = d2 <= max_d2 ? j : kNoMatch;
+        pb.match[i] = pb.target->nearest_within(p.cast<float>(), max_d2f, j, d2) ? j : kNoMatch;
       }
     });
     std::size_t matches = 0;
