@@ -223,12 +223,16 @@ void DaeFilter::set_threshold(double threshold) {
   threshold_ = threshold;
 }
 
-std::vector<float> DaeFilter::logits(const TopDownProjection& projection) const {
+void DaeFilter::check_projection(const TopDownProjection& projection) const {
   if (!same(projection.params, projection_) || projection.size != projection_.size()) {
     throw InputError((source_.empty() ? std::string("untrained DAE") : source_) +
                      ": network made for a " + describe(projection_) + " projection, given a " +
                      describe(projection.params) + " one");
   }
+}
+
+std::vector<float> DaeFilter::logits(const TopDownProjection& projection) const {
+  check_projection(projection);
   const std::size_t pixels = projection.height.size();
   std::vector<float> input(2 * pixels);
   dae_input_planes(projection, input.data());
@@ -249,11 +253,34 @@ std::vector<float> DaeFilter::probability(const TopDownProjection& projection) c
 }
 
 std::vector<std::uint8_t> DaeFilter::mask(const TopDownProjection& projection) const {
-  // p > t exactly where the logit exceeds log(t / (1 - t)): no sigmoid over the whole image.
-  const std::vector<float> l = logits(projection);
+  check_projection(projection);
+  // The network sees the occupied pixels with a finite height (as dae_input_planes).
+  std::vector<std::int32_t> pixels;
+  std::vector<float> heights;
+  const std::size_t n = projection.height.size();
+  const auto take = [&](std::size_t i) {
+    if (projection.count[i] == 0 || !std::isfinite(projection.height[i])) return;
+    pixels.push_back(static_cast<std::int32_t>(i));
+    heights.push_back(projection.height[i]);
+  };
+  if (!projection.occupied.empty()) {
+    pixels.reserve(projection.occupied.size());
+    heights.reserve(projection.occupied.size());
+    for (std::int32_t i : projection.occupied) take(static_cast<std::size_t>(i));
+  } else {
+    for (std::size_t i = 0; i < n; ++i) take(i);
+  }
+  std::vector<float> l(pixels.size());
+  const auto start = std::chrono::steady_clock::now();
+  net_->sparse_logits(pixels.data(), heights.data(), pixels.size(), projection.size, l.data());
+  last_inference_s_ =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  // p > t exactly where the logit exceeds log(t / (1 - t)): no sigmoid.
   const float cut = static_cast<float>(std::log(threshold_ / (1.0 - threshold_)));
-  std::vector<std::uint8_t> keep(l.size());
-  for (std::size_t i = 0; i < l.size(); ++i) keep[i] = projection.count[i] > 0 && l[i] > cut;
+  std::vector<std::uint8_t> keep(n, 0);
+  for (std::size_t k = 0; k < pixels.size(); ++k) {
+    keep[static_cast<std::size_t>(pixels[k])] = l[k] > cut ? 1 : 0;
+  }
   return keep;
 }
 

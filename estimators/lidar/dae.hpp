@@ -143,6 +143,8 @@ class DaeFilter {
 
  private:
   DaeFilter();
+  // Throws the InputError mask() describes for a projection the network was not made for.
+  void check_projection(const TopDownProjection& projection) const;
   // The network's logits for the projection (checked as mask() says), timed.
   std::vector<float> logits(const TopDownProjection& projection) const;
 

@@ -207,6 +207,57 @@ void DaeNetwork::logits(const float* input, int size, float* logits) const {
   }
 }
 
+void DaeNetwork::sparse_logits(const std::int32_t* pixels, const float* heights, std::size_t n,
+                               int size, float* logits) const {
+  const int b = impl_->module->arch.block;
+  const std::size_t image = static_cast<std::size_t>(size) * size;
+  if (b == 1 || !impl_->device.is_cpu()) {
+    std::vector<float> input(2 * image, 0.0f), dense(image);
+    for (std::size_t k = 0; k < n; ++k) {
+      input[static_cast<std::size_t>(pixels[k])] = heights[k];
+      input[image + static_cast<std::size_t>(pixels[k])] = 1.0f;
+    }
+    this->logits(input.data(), size, dense.data());
+    for (std::size_t k = 0; k < n; ++k) logits[k] = dense[static_cast<std::size_t>(pixels[k])];
+    return;
+  }
+  torch::NoGradGuard no_grad;
+  DaeModule& m = *impl_->module;
+  m.eval();
+  // Pixel (y, x) is block (y / b, x / b), channel plane * b^2 + (y % b) * b + x % b of the
+  // NHWC input (as in logits()); the zeros are the empty pixels of both planes.
+  const int s = size / b, bb = b * b, channels = 2 * bb;
+  // (torch::zeros would ignore the memory format: empty, then zero.)
+  torch::Tensor folded = torch::empty({1, channels, s, s},
+                                      torch::TensorOptions().dtype(torch::kFloat).memory_format(
+                                          torch::MemoryFormat::ChannelsLast));
+  folded.zero_();
+  float* f = folded.data_ptr<float>();
+  const auto block_of = [&](std::int32_t pixel, std::size_t& block, int& within) {
+    const int y = pixel / size, x = pixel % size;
+    block = static_cast<std::size_t>(y / b) * s + x / b;
+    within = (y % b) * b + x % b;
+  };
+  for (std::size_t k = 0; k < n; ++k) {
+    std::size_t block;
+    int within;
+    block_of(pixels[k], block, within);
+    f[block * channels + within] = heights[k];
+    f[block * channels + bb + within] = 1.0f;
+  }
+  const torch::Tensor out =
+      (impl_->half ? impl_->half->forward_folded(folded.to(torch::kBFloat16)).to(torch::kFloat)
+                   : m.forward_folded(folded))
+          .contiguous(torch::MemoryFormat::ChannelsLast);
+  const float* o = out.data_ptr<float>();
+  for (std::size_t k = 0; k < n; ++k) {
+    std::size_t block;
+    int within;
+    block_of(pixels[k], block, within);
+    logits[k] = o[block * bb + within];
+  }
+}
+
 void DaeNetwork::predict(const float* input, int size, float* probability) const {
   const std::size_t pixels = static_cast<std::size_t>(size) * size;
   logits(input, size, probability);

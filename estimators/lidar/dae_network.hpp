@@ -4,6 +4,8 @@
 // n * s * s.
 #pragma once
 
+#include <cstddef>
+#include <cstdint>
 #include <memory>
 #include <string>
 
@@ -30,6 +32,12 @@ class DaeNetwork {
 
   // Logits of one image, size * size values (evaluation mode, no gradients).
   void logits(const float* input, int size, float* logits) const;
+  // The logits of the listed pixels only (indices row * size + col, n of them), of the image
+  // whose height plane holds heights[k] at pixels[k] and whose occupancy plane is 1 there, both
+  // 0 everywhere else: a projection given by its occupied pixels. The same numbers as logits()
+  // of that image, without building or reading the dense planes.
+  void sparse_logits(const std::int32_t* pixels, const float* heights, std::size_t n, int size,
+                     float* logits) const;
   // Their sigmoid probabilities.
   void predict(const float* input, int size, float* probability) const;
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <stdexcept>
 #include <utility>
 
@@ -42,7 +43,9 @@ TopDownProjection project_top_down(const PointCloud& cloud, const ProjectionPara
   }
   out.height.assign(pixels, 0.0f);
   for (std::size_t i = 0; i < pixels; ++i) {
-    if (out.count[i] > 0) out.height[i] = static_cast<float>(sum[i] / out.count[i]);
+    if (out.count[i] == 0) continue;
+    out.height[i] = static_cast<float>(sum[i] / out.count[i]);
+    out.occupied.push_back(static_cast<std::int32_t>(i));
   }
   return out;
 }
@@ -83,20 +86,24 @@ PointCloud pixel_centroids(const PointCloud& cloud, const TopDownProjection& pro
     throw std::invalid_argument("pixel_centroids: the projection is not the cloud's");
   }
   // Slots in row-major order of the kept occupied pixels, so the output order does not depend
-  // on the order of the points.
-  std::vector<std::int32_t> slot(n, -1);
+  // on the order of the points. Only kept occupied pixels' slots are ever read.
+  std::vector<std::int32_t> occupied = projection.occupied;
+  if (occupied.empty()) {  // a projection built by hand
+    for (std::size_t i = 0; i < n; ++i)
+      if (projection.count[i] > 0) occupied.push_back(static_cast<std::int32_t>(i));
+  }
+  std::unique_ptr<std::int32_t[]> slot(new std::int32_t[n]);
   std::int32_t slots = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (keep[i] && projection.count[i] > 0) slot[i] = slots++;
+  for (std::int32_t i : occupied) {
+    if (keep[static_cast<std::size_t>(i)]) slot[static_cast<std::size_t>(i)] = slots++;
   }
   // Counting sort of the kept points by slot (stable: each slot's points in cloud order).
   std::vector<std::int32_t> point_slot(cloud.size(), -1);
   std::vector<std::uint32_t> start(static_cast<std::size_t>(slots) + 1, 0);
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     const std::int32_t pixel = projection.point_pixel[i];
-    if (pixel < 0) continue;
+    if (pixel < 0 || !keep[static_cast<std::size_t>(pixel)]) continue;
     const std::int32_t s = slot[static_cast<std::size_t>(pixel)];
-    if (s < 0) continue;
     point_slot[i] = s;
     start[static_cast<std::size_t>(s) + 1] += 1;
   }

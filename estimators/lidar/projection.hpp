@@ -34,6 +34,8 @@ struct TopDownProjection {
   // The pixel (row * size + col) of each point of the projected cloud, -1 outside the square:
   // what the inversions below reuse instead of projecting every point again.
   std::vector<std::int32_t> point_pixel;
+  // The pixels with count > 0, in row-major order (filled by project_top_down).
+  std::vector<std::int32_t> occupied;
 
   float at(int row, int col) const { return height[static_cast<std::size_t>(row * size + col)]; }
 };

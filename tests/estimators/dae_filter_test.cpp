@@ -196,6 +196,11 @@ TEST(EstimatorsDaeFilter, Bfloat16InferenceKeepsTheFloat32Mask) {
   }
   const TopDownProjection proj = project_top_down(scan, f.projection());
   const std::vector<std::uint8_t> full = f.mask(proj);
+  // mask() runs the network on the occupied pixels only; probability() on the dense planes.
+  const std::vector<float> p = f.probability(proj);
+  std::size_t dense_differ = 0;
+  for (std::size_t i = 0; i < full.size(); ++i) dense_differ += full[i] != (p[i] > f.threshold());
+  EXPECT_EQ(dense_differ, 0u);
   f.set_precision(DaePrecision::bfloat16);
   EXPECT_EQ(f.precision(), DaePrecision::bfloat16);
   const std::vector<std::uint8_t> half = f.mask(proj);
