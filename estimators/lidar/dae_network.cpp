@@ -130,6 +130,14 @@ struct DaeNetwork::Impl {
   std::unique_ptr<torch::optim::Adam> adam;
   torch::Device device{torch::kCPU};
 
+  // Evaluation-mode forward pass of the full module (folded: of an already folded input, up to
+  // the head) in the inference precision; float32 logits.
+  torch::Tensor infer(const torch::Tensor& x, bool folded) {
+    if (!half) return folded ? module->forward_folded(x) : module->forward(x);
+    const torch::Tensor in = x.to(torch::kBFloat16);
+    return (folded ? half->forward_folded(in) : half->forward(in)).to(torch::kFloat);
+  }
+
   torch::Tensor masked_bce(const float* input, const float* target, const float* weight, int n,
                            int size) {
     const torch::Tensor logits = module->forward(images(input, n, 2, size, device));
@@ -166,10 +174,7 @@ void DaeNetwork::logits(const float* input, int size, float* logits) const {
   const std::size_t pixels = static_cast<std::size_t>(size) * size;
   if (b == 1 || !impl_->device.is_cpu()) {
     const torch::Tensor image = images(input, 1, 2, size, impl_->device);
-    const torch::Tensor l =
-        (impl_->half ? impl_->half->forward(image.to(torch::kBFloat16)).to(torch::kFloat)
-                     : m.forward(image))
-            .to(torch::kCPU);
+    const torch::Tensor l = impl_->infer(image, false).to(torch::kCPU);
     const torch::Tensor c = l.contiguous();
     std::copy(c.data_ptr<float>(), c.data_ptr<float>() + pixels, logits);
     return;
@@ -194,9 +199,7 @@ void DaeNetwork::logits(const float* input, int size, float* logits) const {
     }
   }
   const torch::Tensor out =
-      (impl_->half ? impl_->half->forward_folded(folded.to(torch::kBFloat16)).to(torch::kFloat)
-                   : m.forward_folded(folded))
-          .contiguous(torch::MemoryFormat::ChannelsLast);
+      impl_->infer(folded, true).contiguous(torch::MemoryFormat::ChannelsLast);
   const float* o = out.data_ptr<float>();
   for (int y = 0; y < size; ++y) {
     const float* row = o + static_cast<std::size_t>(y / b) * s * bb + (y % b) * b;
@@ -228,9 +231,9 @@ void DaeNetwork::sparse_logits(const std::int32_t* pixels, const float* heights,
   // NHWC input (as in logits()); the zeros are the empty pixels of both planes.
   const int s = size / b, bb = b * b, channels = 2 * bb;
   // (torch::zeros would ignore the memory format: empty, then zero.)
-  torch::Tensor folded = torch::empty({1, channels, s, s},
-                                      torch::TensorOptions().dtype(torch::kFloat).memory_format(
-                                          torch::MemoryFormat::ChannelsLast));
+  torch::Tensor folded = torch::empty(
+      {1, channels, s, s},
+      torch::TensorOptions().dtype(torch::kFloat).memory_format(torch::MemoryFormat::ChannelsLast));
   folded.zero_();
   float* f = folded.data_ptr<float>();
   const auto block_of = [&](std::int32_t pixel, std::size_t& block, int& within) {
@@ -246,9 +249,7 @@ void DaeNetwork::sparse_logits(const std::int32_t* pixels, const float* heights,
     f[block * channels + bb + within] = 1.0f;
   }
   const torch::Tensor out =
-      (impl_->half ? impl_->half->forward_folded(folded.to(torch::kBFloat16)).to(torch::kFloat)
-                   : m.forward_folded(folded))
-          .contiguous(torch::MemoryFormat::ChannelsLast);
+      impl_->infer(folded, true).contiguous(torch::MemoryFormat::ChannelsLast);
   const float* o = out.data_ptr<float>();
   for (std::size_t k = 0; k < n; ++k) {
     std::size_t block;
