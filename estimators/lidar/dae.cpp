@@ -275,7 +275,7 @@ std::vector<std::uint8_t> DaeFilter::mask(const TopDownProjection& projection) c
   net_->sparse_logits(pixels.data(), heights.data(), pixels.size(), projection.size, l.data());
   last_inference_s_ =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  // p > t exactly where the logit exceeds log(t / (1 - t)): no sigmoid.
+  // p > t is the logit exceeding log(t / (1 - t)) (up to float rounding): no sigmoid.
   const float cut = static_cast<float>(std::log(threshold_ / (1.0 - threshold_)));
   std::vector<std::uint8_t> keep(n, 0);
   for (std::size_t k = 0; k < pixels.size(); ++k) {

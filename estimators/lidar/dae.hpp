@@ -138,7 +138,8 @@ class DaeFilter {
   const DaeArchitecture& architecture() const { return architecture_; }
   const std::string& source() const { return source_; }  // weights file ("" when untrained)
   const std::string& data_manifest_hash() const { return data_hash_; }
-  // Wall time of the last network forward pass in mask()/probability()/filter(), seconds.
+  // Wall time of the last network forward pass in mask()/probability()/filter(), with the
+  // folding into its input and out of its output, seconds.
   double last_inference_s() const { return last_inference_s_; }
 
  private:
