@@ -107,8 +107,8 @@ void OdometryRunner::add_schema(scenario::Section& top) const {
   dae.add_choice("device", {"cpu", "cuda"}, "cpu",
                  "where the network runs; cuda needs a CUDA build of LibTorch and a GPU");
   dae.add_choice("precision", {"float32", "bfloat16"}, "float32",
-                 "arithmetic of the forward pass; bfloat16 is about twice as fast on CPUs with "
-                 "AVX512-BF16 and emulated (slower) elsewhere");
+                 "arithmetic of the forward pass; bfloat16 takes about two thirds of the time on "
+                 "CPUs with AVX512-BF16, and more than float32 elsewhere");
 }
 
 void OdometryRunner::check(const scenario::Value& resolved) const {
