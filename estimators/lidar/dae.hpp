@@ -61,10 +61,10 @@ struct DaeArchitecture {
 };
 
 // Arithmetic of the network's forward pass in filter(), mask() and probability(). bfloat16 keeps
-// float32's range with an 8-bit mantissa: on CPUs with AVX512-BF16 (or AMX) oneDNN's
-// convolutions take about two thirds of the float32 time, and the mask moves on a few pixels in ten
-// thousand (docs/odometry.md). Elsewhere it still runs, on emulated or generic kernels slower than
-// float32. Training is float32.
+// float32's range with an 8-bit mantissa. On CPUs with AVX512-BF16 (or AMX) oneDNN's
+// convolutions take about two thirds of the float32 time, and the mask changes on about one
+// occupied pixel in ten thousand (docs/odometry.md). Elsewhere it still runs, on emulated or
+// generic kernels slower than float32. Training is float32.
 enum class DaePrecision { float32, bfloat16 };
 // "float32" or "bfloat16"; throws std::invalid_argument naming both otherwise.
 DaePrecision parse_dae_precision(const std::string& name);
