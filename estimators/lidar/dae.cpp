@@ -198,6 +198,13 @@ void DaeFilter::set_precision(DaePrecision precision) {
   precision_ = precision;
 }
 
+void DaeFilter::set_voxel_cells(int cells) {
+  if (cells < 1 || cells > 8) {
+    throw std::invalid_argument("DAE voxel_cells " + std::to_string(cells) + " not in [1, 8]");
+  }
+  voxel_cells_ = cells;
+}
+
 DaeFilter DaeFilter::load(const std::string& path, const ProjectionParams& expected) {
   DaeFilter f = load(path);
   if (!same(f.projection_, expected)) {
@@ -311,7 +318,10 @@ PointCloud DaeFilter::filter(const PointCloud& input, DaeMode mode) const {
   const std::vector<std::uint8_t> keep = mask(projection);
   if (mode == DaeMode::projection) return unproject(projection, keep);
   if (mode == DaeMode::centroid) return pixel_centroids(cloud, projection, keep);
-  if (mode == DaeMode::voxel) return pixel_centroids(cloud, projection, keep, projection_.cell_m);
+  if (mode == DaeMode::voxel) {
+    return pixel_centroids(cloud, projection, keep, voxel_cells_ * projection_.cell_m,
+                           voxel_cells_);
+  }
   const std::vector<std::size_t> idx = points_in_kept_pixels(cloud, projection_, keep);
   PointCloud out;
   out.reserve(idx.size());

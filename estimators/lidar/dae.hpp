@@ -76,8 +76,9 @@ enum class DaeMode {
   // `projection` does, without moving the points onto the pixel grid (a departure from the seed,
   // whose inversion puts x and y on the 25 cm grid of the sensor frame).
   centroid,
-  // The mean of each cell_m-high voxel of the kept pixels' points: the DAE's mask with a voxel
-  // grid's shrinking, so that walls keep their height and their normals (our variant).
+  // The mean of each voxel of the kept pixels' points: the DAE's mask with a voxel grid's
+  // shrinking, so that walls keep their height and their normals (our variant). The voxels are
+  // voxel_cells() x voxel_cells() pixels wide and as high (default 1: one pixel, cell_m high).
   voxel,
 };
 
@@ -132,6 +133,10 @@ class DaeFilter {
   // device cannot be used here (no CUDA build of LibTorch, or no GPU).
   void set_device(learn::Device device);
   void set_precision(DaePrecision precision);  // default float32
+  // Edge of the `voxel` mode's voxels in pixels, 1 to 8 (default 1); throws
+  // std::invalid_argument outside.
+  void set_voxel_cells(int cells);
+  int voxel_cells() const { return voxel_cells_; }
   DaePrecision precision() const { return precision_; }
   double threshold() const { return threshold_; }
   void set_threshold(double threshold);  // in (0, 1); default 0.5
@@ -155,6 +160,7 @@ class DaeFilter {
   ProjectionParams projection_;
   double threshold_ = 0.5;
   DaePrecision precision_ = DaePrecision::float32;
+  int voxel_cells_ = 1;
   std::string source_;
   std::string data_hash_;
   mutable double last_inference_s_ = 0.0;

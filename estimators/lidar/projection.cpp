@@ -78,24 +78,43 @@ PointCloud pixel_centroids(const PointCloud& cloud, const ProjectionParams& para
 }
 
 PointCloud pixel_centroids(const PointCloud& cloud, const TopDownProjection& projection,
-                           const std::vector<std::uint8_t>& keep, double z_bin_m) {
+                           const std::vector<std::uint8_t>& keep, double z_bin_m, int cells) {
   const std::size_t n = static_cast<std::size_t>(projection.size) * projection.size;
   if (keep.size() != n) throw std::invalid_argument("pixel_centroids: mask size mismatch");
   if (!(z_bin_m >= 0)) throw std::invalid_argument("pixel_centroids: z bin must be >= 0");
+  if (cells < 1) throw std::invalid_argument("pixel_centroids: cells must be >= 1");
   if (projection.point_pixel.size() != cloud.size()) {
     throw std::invalid_argument("pixel_centroids: the projection is not the cloud's");
   }
-  // Slots in row-major order of the kept occupied pixels, so the output order does not depend
-  // on the order of the points. Only kept occupied pixels' slots are ever read.
+  // Slots in row-major order of the kept occupied pixels (of the squares holding one, for
+  // cells > 1), so the output order does not depend on the order of the points. Only those
+  // slots are ever read.
   std::vector<std::int32_t> occupied = projection.occupied;
   if (occupied.empty()) {  // a projection built by hand
     for (std::size_t i = 0; i < n; ++i)
       if (projection.count[i] > 0) occupied.push_back(static_cast<std::int32_t>(i));
   }
-  std::unique_ptr<std::int32_t[]> slot(new std::int32_t[n]);
+  const int size = projection.size;
+  const int coarse_size = (size + cells - 1) / cells;
+  const auto coarse = [&](std::int32_t pixel) {
+    return static_cast<std::size_t>(pixel / size / cells) * coarse_size + (pixel % size) / cells;
+  };
+  const std::size_t slot_count =
+      cells == 1 ? n : static_cast<std::size_t>(coarse_size) * coarse_size;
+  std::unique_ptr<std::int32_t[]> slot(new std::int32_t[slot_count]);
   std::int32_t slots = 0;
-  for (std::int32_t i : occupied) {
-    if (keep[static_cast<std::size_t>(i)]) slot[static_cast<std::size_t>(i)] = slots++;
+  if (cells == 1) {
+    for (std::int32_t i : occupied) {
+      if (keep[static_cast<std::size_t>(i)]) slot[static_cast<std::size_t>(i)] = slots++;
+    }
+  } else {
+    std::vector<std::uint8_t> used(slot_count, 0);
+    for (std::int32_t i : occupied) {
+      if (keep[static_cast<std::size_t>(i)]) used[coarse(i)] = 1;
+    }
+    for (std::size_t c = 0; c < slot_count; ++c) {
+      if (used[c]) slot[c] = slots++;
+    }
   }
   // Counting sort of the kept points by slot (stable: each slot's points in cloud order).
   std::vector<std::int32_t> point_slot(cloud.size(), -1);
@@ -103,7 +122,7 @@ PointCloud pixel_centroids(const PointCloud& cloud, const TopDownProjection& pro
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     const std::int32_t pixel = projection.point_pixel[i];
     if (pixel < 0 || !keep[static_cast<std::size_t>(pixel)]) continue;
-    const std::int32_t s = slot[static_cast<std::size_t>(pixel)];
+    const std::int32_t s = slot[cells == 1 ? static_cast<std::size_t>(pixel) : coarse(pixel)];
     point_slot[i] = s;
     start[static_cast<std::size_t>(s) + 1] += 1;
   }
@@ -123,13 +142,17 @@ PointCloud pixel_centroids(const PointCloud& cloud, const TopDownProjection& pro
       const auto bin = z_bin_m > 0 ? static_cast<std::int64_t>(std::floor(z / z_bin_m)) : 0;
       bins.emplace_back(bin, order[k]);
     }
-    // By bin, then by point index: deterministic sums. The points come in index order, so an
-    // insertion sort on the bin alone does it, and pixels hold few points.
-    for (std::size_t a = 1; a < bins.size(); ++a) {
-      const auto item = bins[a];
-      std::size_t b = a;
-      for (; b > 0 && bins[b - 1].first > item.first; --b) bins[b] = bins[b - 1];
-      bins[b] = item;
+    // By bin, then by point index: deterministic sums. The points come in index order, so for
+    // the few points of a pixel an insertion sort on the bin alone does it.
+    if (bins.size() > 16) {
+      std::sort(bins.begin(), bins.end());
+    } else {
+      for (std::size_t a = 1; a < bins.size(); ++a) {
+        const auto item = bins[a];
+        std::size_t b = a;
+        for (; b > 0 && bins[b - 1].first > item.first; --b) bins[b] = bins[b - 1];
+        bins[b] = item;
+      }
     }
     for (std::size_t a = 0; a < bins.size();) {
       std::size_t b = a;

@@ -55,9 +55,13 @@ PointCloud unproject(const TopDownProjection& projection, const std::vector<std:
 // pixel. Unlike unproject it does not put x, y on the pixel grid, and z is not clamped.
 PointCloud pixel_centroids(const PointCloud& cloud, const ProjectionParams& params,
                            const std::vector<std::uint8_t>& keep, double z_bin_m = 0.0);
-// The same from the projection of `cloud` itself (its point_pixel), without projecting again.
+// The same from the projection of `cloud` itself (its point_pixel), without projecting again,
+// and with the points of each square of cells x cells pixels (from row 0, column 0) taken
+// together: cells = 2 gives the means of 0.5 m voxels with the defaults and z_bin_m = 0.5.
+// Squares in row-major order. Throws std::invalid_argument for cells < 1.
 PointCloud pixel_centroids(const PointCloud& cloud, const TopDownProjection& projection,
-                           const std::vector<std::uint8_t>& keep, double z_bin_m = 0.0);
+                           const std::vector<std::uint8_t>& keep, double z_bin_m = 0.0,
+                           int cells = 1);
 
 // Indices of the raw points whose pixel is kept (the DAE's `points` mode).
 std::vector<std::size_t> points_in_kept_pixels(const PointCloud& cloud,

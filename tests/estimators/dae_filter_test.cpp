@@ -134,6 +134,17 @@ TEST(EstimatorsDaeFilter, ProjectionModeShrinksAndPointsModeKeepsRawPoints) {
   const PointCloud voxels = f.filter(scan, DaeMode::voxel);
   EXPECT_GT(voxels.size(), kept_pixels) << kept_pixels;
   EXPECT_LT(voxels.size(), kept_points);
+  // 2 x 2-pixel voxels: the same means as pixel_centroids with squares, fewer points.
+  DaeFilter coarse = tiny_filter();
+  EXPECT_EQ(coarse.voxel_cells(), 1);
+  coarse.set_voxel_cells(2);
+  const PointCloud big = coarse.filter(scan, DaeMode::voxel);
+  EXPECT_LT(big.size(), voxels.size());
+  const PointCloud expected = pixel_centroids(scan, proj, keep, 2 * f.projection().cell_m, 2);
+  ASSERT_EQ(big.size(), expected.size());
+  for (std::size_t i = 0; i < big.size(); ++i) EXPECT_EQ(big.xyz[i], expected.xyz[i]);
+  EXPECT_THROW(coarse.set_voxel_cells(0), std::invalid_argument);
+  EXPECT_THROW(coarse.set_voxel_cells(9), std::invalid_argument);
 }
 
 TEST(EstimatorsDaeFilter, LightArchitectureRunsOnItsProjection) {

@@ -2,6 +2,14 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <tuple>
+#include <utility>
+
+#include "core/random/stream.hpp"
+
 namespace sb::est {
 namespace {
 
@@ -83,6 +91,50 @@ TEST(EstimatorsProjection, CentroidsAreTheMeanOfTheKeptPixelsPoints) {
   EXPECT_FLOAT_EQ(voxels.xyz[1].z(), -7.5f);
   EXPECT_FLOAT_EQ(voxels.xyz[2].z(), -0.9f);
   EXPECT_FLOAT_EQ(voxels.xyz[2].x(), 10.2f);
+}
+
+// Squares of 2 x 2 pixels (0.5 m voxels with 0.5 m z bins): the means of brute-force voxel groups
+// of the kept pixels' points, squares in row-major order, and more than the 16 points a pixel the
+// insertion sort handles.
+TEST(EstimatorsProjection, SquareVoxelsAreTheMeansOfTheirPoints) {
+  RandomStream rng(5);
+  PointCloud c;
+  for (int i = 0; i < 4000; ++i) {
+    c.push_back(Eigen::Vector3d(rng.uniform(-3, 3), rng.uniform(-3, 3), rng.uniform(-2, 2))
+                    .cast<float>());
+  }
+  const TopDownProjection proj = project_top_down(c);
+  std::vector<std::uint8_t> keep(proj.height.size(), 0);
+  for (std::size_t i = 0; i < keep.size(); ++i) keep[i] = i % 3 != 0;  // drop a third
+  const PointCloud voxels = pixel_centroids(c, proj, keep, 0.5, 2);
+  // Brute force: (square row, square column, z bin) -> sum, count.
+  std::map<std::tuple<int, int, long>, std::pair<Eigen::Vector3d, int>> groups;
+  for (const auto& p : c.xyz) {
+    int row, col;
+    ASSERT_TRUE(projection_pixel(proj.params, p.x(), p.y(), row, col));
+    if (!keep[static_cast<std::size_t>(row) * 600 + col]) continue;
+    const std::tuple<int, int, long> key{row / 2, col / 2,
+                                         static_cast<long>(std::floor(p.z() / 0.5))};
+    auto& g = groups.try_emplace(key, Eigen::Vector3d::Zero(), 0).first->second;
+    g.first += p.cast<double>();
+    g.second += 1;
+  }
+  ASSERT_EQ(voxels.size(), groups.size());
+  std::size_t k = 0;
+  std::map<std::pair<int, int>, int> per_square;
+  for (const auto& [key, g] : groups) {  // std::map order: square row, column, then z bin
+    const Eigen::Vector3f mean = (g.first / g.second).cast<float>();
+    EXPECT_LT((voxels.xyz[k] - mean).norm(), 1e-5f) << k;
+    per_square[{std::get<0>(key), std::get<1>(key)}] += g.second;
+    ++k;
+  }
+  int largest = 0;
+  for (const auto& [square, n] : per_square) largest = std::max(largest, n);
+  EXPECT_GT(largest, 16);
+  // cells 1 is the pixel mode; cells 0 is refused.
+  EXPECT_EQ(pixel_centroids(c, proj, keep, 0.25, 1).size(),
+            pixel_centroids(c, proj.params, keep, 0.25).size());
+  EXPECT_THROW(pixel_centroids(c, proj, keep, 0.5, 0), std::invalid_argument);
 }
 
 }  // namespace

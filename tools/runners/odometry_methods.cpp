@@ -76,6 +76,7 @@ OdometryMethod::OdometryMethod(const std::string& name, const scenario::Value& c
     const scenario::Value& device = config.at("dae").at("device");
     try {
       impl_->dae->set_device(learn::parse_device(device.as_string()));
+      impl_->dae->set_voxel_cells(static_cast<int>(config.at("dae").at("voxel_cells").as_int()));
       impl_->dae->set_precision(
           est::parse_dae_precision(config.at("dae").at("precision").as_string()));
     } catch (const InputError& e) {

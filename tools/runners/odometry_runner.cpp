@@ -106,6 +106,10 @@ void OdometryRunner::add_schema(scenario::Section& top) const {
   dae.add_float("threshold", 0.5, "", "keep pixels whose output exceeds this").range(0.0, 1.0);
   dae.add_choice("device", {"cpu", "cuda"}, "cpu",
                  "where the network runs; cuda needs a CUDA build of LibTorch and a GPU");
+  dae.add_int("voxel_cells", 1,
+              "edge of the dae-voxel voxels in pixels (1: one pixel, cell_m high; 2: 0.5 m "
+              "with the default projection)")
+      .range(1, 8);
   dae.add_choice("precision", {"float32", "bfloat16"}, "float32",
                  "arithmetic of the forward pass; bfloat16 takes about two thirds of the time on "
                  "CPUs with AVX512-BF16, and more than float32 elsewhere");
