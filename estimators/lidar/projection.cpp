@@ -89,11 +89,13 @@ PointCloud pixel_centroids(const PointCloud& cloud, const TopDownProjection& pro
   // Slots in row-major order of the kept occupied pixels (of the squares holding one, for
   // cells > 1), so the output order does not depend on the order of the points. Only those
   // slots are ever read.
-  std::vector<std::int32_t> occupied = projection.occupied;
-  if (occupied.empty()) {  // a projection built by hand
+  std::vector<std::int32_t> listed;  // for a projection built by hand, without the list
+  if (projection.occupied.empty()) {
     for (std::size_t i = 0; i < n; ++i)
-      if (projection.count[i] > 0) occupied.push_back(static_cast<std::int32_t>(i));
+      if (projection.count[i] > 0) listed.push_back(static_cast<std::int32_t>(i));
   }
+  const std::vector<std::int32_t>& occupied =
+      projection.occupied.empty() ? listed : projection.occupied;
   const int size = projection.size;
   const int coarse_size = (size + cells - 1) / cells;
   const auto coarse = [&](std::int32_t pixel) {

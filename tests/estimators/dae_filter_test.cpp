@@ -249,26 +249,24 @@ TEST(EstimatorsDaeFilter, HandFoldedLogitsAreThoseOfTheTrainingPath) {
   }
   std::vector<float> logits(pixels);
   net.logits(input.data(), size, logits.data());
-  double sum = 0, wsum = 0;
-  for (std::size_t i = 0; i < pixels; ++i) {
-    const double x = logits[i];
-    const double bce = std::max(x, 0.0) - x * target[i] + std::log1p(std::exp(-std::abs(x)));
-    sum += weight[i] * bce;
-    wsum += weight[i];
-  }
+  const auto masked_bce = [&](const std::vector<float>& l) {
+    double sum = 0, wsum = 0;
+    for (std::size_t i = 0; i < pixels; ++i) {
+      const double x = l[i];
+      sum += weight[i] * (std::max(x, 0.0) - x * target[i] + std::log1p(std::exp(-std::abs(x))));
+      wsum += weight[i];
+    }
+    return sum / wsum;
+  };
+  const double ours = masked_bce(logits);
   const double torch_loss = net.loss(input.data(), target.data(), weight.data(), 1, size);
-  EXPECT_NEAR(sum / wsum, torch_loss, 1e-5 * torch_loss);
+  EXPECT_NEAR(ours, torch_loss, 1e-5 * torch_loss);
   // Not a constant output: the comparison would hold for any permutation of a constant.
   const auto [lo, hi] = std::minmax_element(logits.begin(), logits.end());
   EXPECT_GT(*hi - *lo, 1e-3f);
   // A permuted unfold would give another loss: swap two blocks' logits and compare again.
   std::swap_ranges(logits.begin(), logits.begin() + 4, logits.begin() + 4 * size);
-  double swapped = 0;
-  for (std::size_t i = 0; i < pixels; ++i) {
-    const double x = logits[i];
-    swapped += weight[i] * (std::max(x, 0.0) - x * target[i] + std::log1p(std::exp(-std::abs(x))));
-  }
-  EXPECT_NE(swapped / wsum, sum / wsum);
+  EXPECT_GT(std::abs(masked_bce(logits) - ours), 1e-5 * torch_loss);
 }
 
 TEST(EstimatorsDaeFilter, ShippedDefaultModelLoadsForTheDefaultProjection) {
