@@ -16,11 +16,17 @@
 namespace sb::est {
 namespace {
 
+// n points uniform in [-half, half]^2 x [-1, 1] m.
+std::vector<Eigen::Vector3f> random_slab(RandomStream& rng, int n, double half) {
+  std::vector<Eigen::Vector3f> pts;
+  for (int i = 0; i < n; ++i)
+    pts.emplace_back(rng.uniform(-half, half), rng.uniform(-half, half), rng.uniform(-1, 1));
+  return pts;
+}
+
 TEST(EstimatorsRegistrationParts, KdTreeMatchesBruteForce) {
   RandomStream rng(7);
-  std::vector<Eigen::Vector3f> pts;
-  for (int i = 0; i < 2000; ++i)
-    pts.emplace_back(rng.uniform(-5, 5), rng.uniform(-5, 5), rng.uniform(-1, 1));
+  const std::vector<Eigen::Vector3f> pts = random_slab(rng, 2000, 5);
   const KdTree tree(pts);
   ASSERT_EQ(tree.size(), pts.size());
   for (int q = 0; q < 50; ++q) {
@@ -51,9 +57,7 @@ TEST(EstimatorsRegistrationParts, KdTreeMatchesBruteForce) {
 // the bound (inclusive), none beyond it, whatever candidate it starts from.
 TEST(EstimatorsRegistrationParts, BoundedNearestIsTheNearestWithinTheBound) {
   RandomStream rng(11);
-  std::vector<Eigen::Vector3f> pts;
-  for (int i = 0; i < 3000; ++i)
-    pts.emplace_back(rng.uniform(-10, 10), rng.uniform(-10, 10), rng.uniform(-1, 1));
+  const std::vector<Eigen::Vector3f> pts = random_slab(rng, 3000, 10);
   const KdTree tree(pts);
   int within = 0, beyond = 0;
   for (int q = 0; q < 400; ++q) {
