@@ -34,6 +34,8 @@ find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs ml)
 find_package(MPI COMPONENTS C)
 find_package(PCL 1.13 REQUIRED COMPONENTS common kdtree search filters registration)
 find_package(Torch REQUIRED)
+# oneDNN, the library under LibTorch's CPU convolutions, runs the DAE's inference directly.
+find_package(dnnl REQUIRED)
 find_package(nanoflann REQUIRED)
 find_package(embree 3 REQUIRED)
 find_package(Bullet REQUIRED)
@@ -84,7 +86,7 @@ statebench_warnings(statebench_sim)
 statebench_sources(ESTIMATOR_SOURCES estimators)
 add_library(statebench_estimators STATIC ${ESTIMATOR_SOURCES})
 target_link_libraries(statebench_estimators PUBLIC statebench_core
-                      PRIVATE nanoflann::nanoflann TBB::tbb ${PCL_LIBRARIES} torch Ceres::ceres
+                      PRIVATE nanoflann::nanoflann TBB::tbb ${PCL_LIBRARIES} torch DNNL::dnnl Ceres::ceres
                               opencv_core opencv_imgproc opencv_ml)
 # PCL and LibTorch headers stay inside the estimator sources that need them (compile time).
 target_include_directories(statebench_estimators SYSTEM PRIVATE ${PCL_INCLUDE_DIRS}

@@ -6,7 +6,10 @@
 //   build/bench/statebench_dae_bench --benchmark_min_time=2
 #include <benchmark/benchmark.h>
 
+#include <chrono>
 #include <cmath>
+#include <cstdint>
+#include <vector>
 
 #include "core/random/stream.hpp"
 #include "estimators/learn/runtime.hpp"
@@ -83,6 +86,29 @@ void BM_DaeVoxelFilter(benchmark::State& state, const sb::est::DaeArchitecture& 
     benchmark::DoNotOptimize(f.filter(cloud, sb::est::DaeMode::voxel));
   });
   state.counters["points"] = static_cast<double>(cloud.size());
+  // The steps apart, outside the timed loop: projection, mask (network included), voxel means.
+  sb::learn::set_threads(2, 1);
+  sb::est::DaeFilter filter = sb::est::DaeFilter::untrained(arch, {});
+  filter.set_precision(precision);
+  using clock = std::chrono::steady_clock;
+  double project_s = 0, mask_s = 0, voxel_s = 0;
+  const int repeats = 20;
+  for (int r = 0; r <= repeats; ++r) {
+    const auto t0 = clock::now();
+    const sb::est::TopDownProjection projection = sb::est::project_top_down(cloud, {});
+    const auto t1 = clock::now();
+    const std::vector<std::uint8_t> keep = filter.mask(projection);
+    const auto t2 = clock::now();
+    benchmark::DoNotOptimize(sb::est::pixel_centroids(cloud, projection, keep, 0.25, 1));
+    const auto t3 = clock::now();
+    if (r == 0) continue;  // warm-up
+    project_s += std::chrono::duration<double>(t1 - t0).count();
+    mask_s += std::chrono::duration<double>(t2 - t1).count();
+    voxel_s += std::chrono::duration<double>(t3 - t2).count();
+  }
+  state.counters["project_ms"] = 1e3 * project_s / repeats;
+  state.counters["mask_ms"] = 1e3 * mask_s / repeats;
+  state.counters["voxel_ms"] = 1e3 * voxel_s / repeats;
 }
 
 BENCHMARK(BM_DaeSeed600)->Unit(benchmark::kMillisecond)->UseRealTime();

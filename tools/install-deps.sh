@@ -9,7 +9,7 @@ packages=(
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libspdlog-dev libfmt-dev libcsv-dev
   libopencv-dev
   libembree-dev libbullet-dev libtinyobjloader-dev libssl-dev
-  libpcl-dev libtorch-dev libnanoflann-dev
+  libpcl-dev libtorch-dev libdnnl-dev libnanoflann-dev
   libmujoco-dev libqhull-dev libceres-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   clang libclang-rt-14-dev

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "estimators/learn/module_io.hpp"
+#include "estimators/lidar/dae_onednn.hpp"
 
 namespace sb::est {
 
@@ -129,6 +130,63 @@ struct DaeNetwork::Impl {
   std::shared_ptr<DaeModule> half;
   std::unique_ptr<torch::optim::Adam> adam;
   torch::Device device{torch::kCPU};
+  // The oneDNN pass of the folded module for sparse_logits on the CPU, made on first use from
+  // the current weights; dropped whenever they or the precision change. Where oneDNN cannot
+  // make it (bfloat16 on a CPU without AVX-512), LibTorch runs the pass instead.
+  std::unique_ptr<DaeOnednnPass> pass;
+  bool pass_failed = false;
+  bool onednn = true;  // use_onednn
+
+  void drop_pass() {
+    pass.reset();
+    pass_failed = false;
+  }
+
+  DaeOnednnPass* onednn_pass(int folded_size) {
+    const bool bf16 = half != nullptr;
+    if (!onednn) return nullptr;
+    if (pass && pass->size() == folded_size && pass->bfloat16() == bf16) return pass.get();
+    if (pass_failed && !pass) return nullptr;
+    pass.reset();
+    torch::NoGradGuard no_grad;
+    const auto weights = [](const torch::nn::Conv2dImpl& c) {
+      DaeConv out;
+      out.out = static_cast<int>(c.weight.size(0));
+      out.in = static_cast<int>(c.weight.size(1));
+      const torch::Tensor w = c.weight.detach().to(torch::kCPU, torch::kFloat).contiguous();
+      const torch::Tensor b = c.bias.detach().to(torch::kCPU, torch::kFloat).contiguous();
+      out.weight.assign(w.data_ptr<float>(), w.data_ptr<float>() + w.numel());
+      out.bias.assign(b.data_ptr<float>(), b.data_ptr<float>() + b.numel());
+      return out;
+    };
+    std::vector<DaeConv> convs;
+    for (const auto& c : *module->convs) convs.push_back(weights(*c->as<torch::nn::Conv2d>()));
+    try {
+      pass = std::make_unique<DaeOnednnPass>(convs, weights(*module->head), folded_size, bf16);
+    } catch (const std::runtime_error&) {
+      pass_failed = true;
+    }
+    return pass.get();
+  }
+
+  // The same pass through LibTorch, on the same lists of input entries and output places.
+  void torch_pass(int folded_size, const std::size_t* in, const float* values, std::size_t n,
+                  const std::size_t* out, std::size_t m, float* logits) {
+    torch::NoGradGuard no_grad;
+    module->eval();
+    const int channels = 2 * module->arch.block * module->arch.block;
+    // (torch::zeros would ignore the memory format: empty, then zero.)
+    torch::Tensor folded = torch::empty({1, channels, folded_size, folded_size},
+                                        torch::TensorOptions()
+                                            .dtype(torch::kFloat)
+                                            .memory_format(torch::MemoryFormat::ChannelsLast));
+    folded.zero_();
+    float* f = folded.data_ptr<float>();
+    for (std::size_t k = 0; k < n; ++k) f[in[k]] = values[k];
+    const torch::Tensor o = infer(folded, true).contiguous(torch::MemoryFormat::ChannelsLast);
+    const float* l = o.data_ptr<float>();
+    for (std::size_t k = 0; k < m; ++k) logits[k] = l[out[k]];
+  }
 
   // Evaluation-mode forward pass of the full module (folded: of an already folded input, up to
   // the head) in the inference precision; float32 logits.
@@ -161,6 +219,7 @@ void DaeNetwork::to_device(learn::Device device) {
   learn::require_device(device);
   if (impl_->adam) throw std::logic_error("DaeNetwork: to_device() before start_training()");
   impl_->device = device == learn::Device::kCuda ? torch::Device(torch::kCUDA) : torch::kCPU;
+  impl_->drop_pass();
   impl_->module->to(impl_->device);
   impl_->module->to_channels_last();
   if (impl_->half) set_inference_bfloat16(true);
@@ -224,40 +283,29 @@ void DaeNetwork::sparse_logits(const std::int32_t* pixels, const float* heights,
     for (std::size_t k = 0; k < n; ++k) logits[k] = dense[static_cast<std::size_t>(pixels[k])];
     return;
   }
-  torch::NoGradGuard no_grad;
-  DaeModule& m = *impl_->module;
-  m.eval();
   // Pixel (y, x) is block (y / b, x / b), channel plane * b^2 + (y % b) * b + x % b of the
   // NHWC input (as in logits()); the zeros are the empty pixels of both planes.
   const int s = size / b, bb = b * b, channels = 2 * bb;
-  // (torch::zeros would ignore the memory format: empty, then zero.)
-  torch::Tensor folded = torch::empty(
-      {1, channels, s, s},
-      torch::TensorOptions().dtype(torch::kFloat).memory_format(torch::MemoryFormat::ChannelsLast));
-  folded.zero_();
-  float* f = folded.data_ptr<float>();
-  const auto block_of = [&](std::int32_t pixel, std::size_t& block, int& within) {
-    const int y = pixel / size, x = pixel % size;
-    block = static_cast<std::size_t>(y / b) * s + x / b;
-    within = (y % b) * b + x % b;
-  };
+  std::vector<std::size_t> in(2 * n), out(n);
+  std::vector<float> values(2 * n);
   for (std::size_t k = 0; k < n; ++k) {
-    std::size_t block;
-    int within;
-    block_of(pixels[k], block, within);
-    f[block * channels + within] = heights[k];
-    f[block * channels + bb + within] = 1.0f;
+    const int y = pixels[k] / size, x = pixels[k] % size;
+    const std::size_t block = static_cast<std::size_t>(y / b) * s + x / b;
+    const int within = (y % b) * b + x % b;
+    in[2 * k] = block * channels + within;
+    values[2 * k] = heights[k];
+    in[2 * k + 1] = block * channels + bb + within;
+    values[2 * k + 1] = 1.0f;
+    out[k] = block * bb + within;
   }
-  const torch::Tensor out =
-      impl_->infer(folded, true).contiguous(torch::MemoryFormat::ChannelsLast);
-  const float* o = out.data_ptr<float>();
-  for (std::size_t k = 0; k < n; ++k) {
-    std::size_t block;
-    int within;
-    block_of(pixels[k], block, within);
-    logits[k] = o[block * bb + within];
+  if (DaeOnednnPass* pass = impl_->onednn_pass(s)) {
+    pass->run(in.data(), values.data(), 2 * n, out.data(), n, logits);
+  } else {
+    impl_->torch_pass(s, in.data(), values.data(), 2 * n, out.data(), n, logits);
   }
 }
+
+void DaeNetwork::use_onednn(bool on) { impl_->onednn = on; }
 
 void DaeNetwork::predict(const float* input, int size, float* probability) const {
   const std::size_t pixels = static_cast<std::size_t>(size) * size;
@@ -268,6 +316,7 @@ void DaeNetwork::predict(const float* input, int size, float* probability) const
 
 void DaeNetwork::set_inference_bfloat16(bool on) {
   impl_->half.reset();
+  impl_->drop_pass();
   if (!on) return;
   // Building a module draws initial weights from torch's default generator; they are replaced
   // at once, so the generator is put back where it was (training stays reproducible).
@@ -312,6 +361,7 @@ double DaeNetwork::train_batch(const float* input, const float* target, const fl
   torch::Tensor loss = impl_->masked_bce(input, target, weight, n, size);
   loss.backward();
   impl_->adam->step();
+  impl_->drop_pass();
   impl_->module->eval();
   return loss.item<double>();
 }
@@ -334,6 +384,7 @@ std::string DaeNetwork::save() const {
 }
 
 void DaeNetwork::load(const std::string& bytes) {
+  impl_->drop_pass();
   impl_->module->to(torch::kCPU);
   learn::load_module(*impl_->module, bytes);
   impl_->module->to(impl_->device);

@@ -38,6 +38,11 @@ class DaeNetwork {
   // of that image, without building or reading the dense planes.
   void sparse_logits(const std::int32_t* pixels, const float* heights, std::size_t n, int size,
                      float* logits) const;
+  // sparse_logits on the CPU runs a block network on oneDNN directly (dae_onednn.hpp), or, when
+  // oneDNN cannot make that pass or after use_onednn(false), through LibTorch: the same logits
+  // to rounding.
+  void use_onednn(bool on);
+
   // Their sigmoid probabilities.
   void predict(const float* input, int size, float* probability) const;
 

@@ -8,14 +8,37 @@
 
 namespace sb::est {
 
-bool projection_pixel(const ProjectionParams& p, float x, float y, int& row, int& col) {
-  const int n = p.size();
-  const double r = std::floor((p.range_m - y) / p.cell_m);
-  const double c = std::floor((x + p.range_m) / p.cell_m);
+namespace {
+
+// x / cell, as a multiplication where that is the same number: for a cell that is a power of
+// two (0.25 m), 1 / cell is exact and so is scaling by it.
+struct CellScale {
+  explicit CellScale(double cell) : cell(cell) {
+    int e = 0;
+    exact = std::frexp(cell, &e) == 0.5;
+    inverse = 1.0 / cell;
+  }
+  double operator()(double x) const { return exact ? x * inverse : x / cell; }
+  double cell, inverse;
+  bool exact;
+};
+
+// Pixel of (x, y) as projection_pixel. floor(r) lies in [0, n) exactly when r does (NaN never),
+// and for r >= 0 floor is truncation: no call to floor.
+inline bool pixel_of(const ProjectionParams& p, const CellScale& scale, int n, float x, float y,
+                     int& row, int& col) {
+  const double r = scale(p.range_m - y);
+  const double c = scale(x + p.range_m);
   if (!(r >= 0 && r < n && c >= 0 && c < n)) return false;
   row = static_cast<int>(r);
   col = static_cast<int>(c);
   return true;
+}
+
+}  // namespace
+
+bool projection_pixel(const ProjectionParams& p, float x, float y, int& row, int& col) {
+  return pixel_of(p, CellScale(p.cell_m), p.size(), x, y, row, col);
 }
 
 TopDownProjection project_top_down(const PointCloud& cloud, const ProjectionParams& params) {
@@ -26,26 +49,53 @@ TopDownProjection project_top_down(const PointCloud& cloud, const ProjectionPara
   out.params = params;
   out.size = params.size();
   const std::size_t pixels = static_cast<std::size_t>(out.size) * out.size;
-  std::vector<double> sum(pixels, 0.0);
   out.count.assign(pixels, 0);
   out.point_pixel.resize(cloud.size());
+  const CellScale scale(params.cell_m);
   for (std::size_t k = 0; k < cloud.size(); ++k) {
     const Eigen::Vector3f& p = cloud.xyz[k];
     int row, col;
-    if (!projection_pixel(params, p.x(), p.y(), row, col)) {
+    if (!pixel_of(params, scale, out.size, p.x(), p.y(), row, col)) {
       out.point_pixel[k] = -1;
       continue;
     }
     const std::size_t i = static_cast<std::size_t>(row) * out.size + col;
     out.point_pixel[k] = static_cast<std::int32_t>(i);
-    sum[i] += std::clamp(p.z() / params.z_range_m, -1.0, 1.0);
     out.count[i] += 1;
   }
+  // The heights are summed in double over the occupied pixels alone (a few percent of the
+  // image), each pixel's points in cloud order: a slot a pixel, written only where occupied,
+  // so the slot image needs no clearing.
+  // Mostly empty: skipped eight pixels at a time.
+  const std::uint32_t* count = out.count.data();
+  std::size_t i = 0;
+  for (; i + 8 <= pixels; i += 8) {
+    if ((count[i] | count[i + 1] | count[i + 2] | count[i + 3] | count[i + 4] | count[i + 5] |
+         count[i + 6] | count[i + 7]) == 0) {
+      continue;
+    }
+    for (std::size_t j = i; j < i + 8; ++j) {
+      if (count[j] != 0) out.occupied.push_back(static_cast<std::int32_t>(j));
+    }
+  }
+  for (; i < pixels; ++i) {
+    if (count[i] != 0) out.occupied.push_back(static_cast<std::int32_t>(i));
+  }
+  std::unique_ptr<std::int32_t[]> slot(new std::int32_t[pixels]);
+  for (std::size_t k = 0; k < out.occupied.size(); ++k) {
+    slot[static_cast<std::size_t>(out.occupied[k])] = static_cast<std::int32_t>(k);
+  }
+  std::vector<double> sum(out.occupied.size(), 0.0);
+  for (std::size_t k = 0; k < cloud.size(); ++k) {
+    const std::int32_t i = out.point_pixel[k];
+    if (i < 0) continue;
+    sum[static_cast<std::size_t>(slot[static_cast<std::size_t>(i)])] +=
+        std::clamp(cloud.xyz[k].z() / params.z_range_m, -1.0, 1.0);
+  }
   out.height.assign(pixels, 0.0f);
-  for (std::size_t i = 0; i < pixels; ++i) {
-    if (out.count[i] == 0) continue;
-    out.height[i] = static_cast<float>(sum[i] / out.count[i]);
-    out.occupied.push_back(static_cast<std::int32_t>(i));
+  for (std::size_t k = 0; k < out.occupied.size(); ++k) {
+    const std::size_t i = static_cast<std::size_t>(out.occupied[k]);
+    out.height[i] = static_cast<float>(sum[k] / out.count[i]);
   }
   return out;
 }
@@ -101,21 +151,26 @@ PointCloud pixel_centroids(const PointCloud& cloud, const TopDownProjection& pro
   const auto coarse = [&](std::int32_t pixel) {
     return static_cast<std::size_t>(pixel / size / cells) * coarse_size + (pixel % size) / cells;
   };
-  const std::size_t slot_count =
-      cells == 1 ? n : static_cast<std::size_t>(coarse_size) * coarse_size;
-  std::unique_ptr<std::int32_t[]> slot(new std::int32_t[slot_count]);
+  // The slot of each kept occupied pixel (its square's, for cells > 1), written there only: the
+  // points then find theirs without a division.
+  std::unique_ptr<std::int32_t[]> slot(new std::int32_t[n]);
   std::int32_t slots = 0;
   if (cells == 1) {
     for (std::int32_t i : occupied) {
       if (keep[static_cast<std::size_t>(i)]) slot[static_cast<std::size_t>(i)] = slots++;
     }
   } else {
-    std::vector<std::uint8_t> used(slot_count, 0);
+    const std::size_t squares = static_cast<std::size_t>(coarse_size) * coarse_size;
+    std::vector<std::int32_t> square_slot(squares, 0);
     for (std::int32_t i : occupied) {
-      if (keep[static_cast<std::size_t>(i)]) used[coarse(i)] = 1;
+      if (keep[static_cast<std::size_t>(i)]) square_slot[coarse(i)] = 1;
     }
-    for (std::size_t c = 0; c < slot_count; ++c) {
-      if (used[c]) slot[c] = slots++;
+    for (std::size_t c = 0; c < squares; ++c) {
+      if (square_slot[c]) square_slot[c] = slots++;
+    }
+    for (std::int32_t i : occupied) {
+      if (keep[static_cast<std::size_t>(i)])
+        slot[static_cast<std::size_t>(i)] = square_slot[coarse(i)];
     }
   }
   // Counting sort of the kept points by slot (stable: each slot's points in cloud order).
@@ -124,7 +179,7 @@ PointCloud pixel_centroids(const PointCloud& cloud, const TopDownProjection& pro
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     const std::int32_t pixel = projection.point_pixel[i];
     if (pixel < 0 || !keep[static_cast<std::size_t>(pixel)]) continue;
-    const std::int32_t s = slot[cells == 1 ? static_cast<std::size_t>(pixel) : coarse(pixel)];
+    const std::int32_t s = slot[static_cast<std::size_t>(pixel)];
     point_slot[i] = s;
     start[static_cast<std::size_t>(s) + 1] += 1;
   }
@@ -136,26 +191,46 @@ PointCloud pixel_centroids(const PointCloud& cloud, const TopDownProjection& pro
   }
   PointCloud out;
   out.reserve(static_cast<std::size_t>(slots));
+  const CellScale bin_scale(z_bin_m > 0 ? z_bin_m : 1.0);
+  constexpr std::int64_t kDirectBins = 64;
+  std::vector<Eigen::Vector3d> bin_sum(kDirectBins);
+  std::vector<std::uint32_t> bin_count(kDirectBins);
   std::vector<std::pair<std::int64_t, std::uint32_t>> bins;  // (z bin, point) of one pixel
   for (std::size_t s = 0; s < static_cast<std::size_t>(slots); ++s) {
     bins.clear();
     for (std::uint32_t k = start[s]; k < start[s + 1]; ++k) {
-      const float z = cloud.xyz[order[k]].z();
-      const auto bin = z_bin_m > 0 ? static_cast<std::int64_t>(std::floor(z / z_bin_m)) : 0;
+      std::int64_t bin = 0;
+      if (z_bin_m > 0) {  // floor(z / z_bin_m), z finite: truncation, one down below zero
+        const double q = bin_scale(cloud.xyz[order[k]].z());
+        bin = static_cast<std::int64_t>(q);
+        bin -= static_cast<double>(bin) > q ? 1 : 0;
+      }
       bins.emplace_back(bin, order[k]);
     }
-    // By bin, then by point index: deterministic sums. The points come in index order, so for
-    // the few points of a pixel an insertion sort on the bin alone does it.
-    if (bins.size() > 16) {
-      std::sort(bins.begin(), bins.end());
-    } else {
-      for (std::size_t a = 1; a < bins.size(); ++a) {
-        const auto item = bins[a];
-        std::size_t b = a;
-        for (; b > 0 && bins[b - 1].first > item.first; --b) bins[b] = bins[b - 1];
-        bins[b] = item;
-      }
+    // Each bin's mean, bins ascending, each bin's points summed in index order (the order they
+    // come in): deterministic sums. Bins of a slot span a few values: counted in place.
+    std::int64_t lo = bins.empty() ? 0 : bins[0].first, hi = lo;
+    for (const auto& b : bins) {
+      lo = std::min(lo, b.first);
+      hi = std::max(hi, b.first);
     }
+    if (hi - lo < kDirectBins) {
+      const std::size_t span = static_cast<std::size_t>(hi - lo) + 1;
+      std::fill(bin_sum.begin(), bin_sum.begin() + static_cast<std::ptrdiff_t>(span),
+                Eigen::Vector3d::Zero());
+      std::fill(bin_count.begin(), bin_count.begin() + static_cast<std::ptrdiff_t>(span), 0u);
+      for (const auto& b : bins) {
+        const auto j = static_cast<std::size_t>(b.first - lo);
+        bin_sum[j] += cloud.xyz[b.second].cast<double>();
+        bin_count[j] += 1;
+      }
+      for (std::size_t j = 0; j < span; ++j) {
+        if (bin_count[j] != 0) out.push_back((bin_sum[j] / bin_count[j]).cast<float>());
+      }
+      continue;
+    }
+    std::stable_sort(bins.begin(), bins.end(),
+                     [](const auto& a, const auto& b) { return a.first < b.first; });
     for (std::size_t a = 0; a < bins.size();) {
       std::size_t b = a;
       Eigen::Vector3d sum = Eigen::Vector3d::Zero();
@@ -175,9 +250,11 @@ std::vector<std::size_t> points_in_kept_pixels(const PointCloud& cloud,
   const std::size_t n = static_cast<std::size_t>(params.size()) * params.size();
   if (keep.size() != n) throw std::invalid_argument("points_in_kept_pixels: mask size mismatch");
   std::vector<std::size_t> idx;
+  const CellScale scale(params.cell_m);
+  const int size = params.size();
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     int row, col;
-    if (projection_pixel(params, cloud.xyz[i].x(), cloud.xyz[i].y(), row, col) &&
+    if (pixel_of(params, scale, size, cloud.xyz[i].x(), cloud.xyz[i].y(), row, col) &&
         keep[static_cast<std::size_t>(row) * params.size() + col]) {
       idx.push_back(i);
     }

@@ -269,6 +269,83 @@ TEST(EstimatorsDaeFilter, HandFoldedLogitsAreThoseOfTheTrainingPath) {
   EXPECT_GT(std::abs(masked_bce(logits) - ours), 1e-5 * torch_loss);
 }
 
+// On the CPU sparse_logits runs a block network on oneDNN directly (DaeOnednnPass) and logits()
+// through LibTorch: the same logits, in float32 to rounding (measured 6e-8 of their spread; a
+// plain halving in the uneven upsampling gives 7e-5) and in bfloat16 to a few bfloat16 steps
+// (measured: identical), on an image whose folded side (38 -> 19 -> 9) takes the uneven pooling
+// and upsampling.
+// The pass keeps its buffers between calls, so a call must not see the previous one's input,
+// and a training step must reach it.
+TEST(EstimatorsDaeFilter, OnednnPassGivesLibTorchsLogits) {
+  learn::seed_torch(6);
+  DaeNetwork net(DaeArchitecture::fast());
+  const int size = 152;
+  const std::size_t pixels = static_cast<std::size_t>(size) * size;
+  const auto image = [&](std::uint64_t seed, std::vector<std::int32_t>& occupied,
+                         std::vector<float>& heights) {
+    RandomStream rng(seed);
+    std::vector<float> input(2 * pixels, 0.0f);
+    occupied.clear();
+    heights.clear();
+    for (std::size_t i = 0; i < pixels; ++i) {
+      if (rng.uniform(0, 1) >= 0.3) continue;
+      occupied.push_back(static_cast<std::int32_t>(i));
+      heights.push_back(static_cast<float>(rng.uniform(-1, 1)));
+      input[i] = heights.back();
+      input[pixels + i] = 1.0f;
+    }
+    return input;
+  };
+  std::vector<std::int32_t> occ_a, occ_b;
+  std::vector<float> h_a, h_b;
+  const std::vector<float> in_a = image(1, occ_a, h_a), in_b = image(2, occ_b, h_b);
+  // Largest difference between the sparse and the dense logits at the occupied pixels, and the
+  // spread of the dense ones.
+  const auto compare = [&](const std::vector<float>& in, const std::vector<std::int32_t>& occ,
+                           const std::vector<float>& h, double& spread) {
+    std::vector<float> dense(pixels), sparse(occ.size());
+    net.logits(in.data(), size, dense.data());
+    net.sparse_logits(occ.data(), h.data(), occ.size(), size, sparse.data());
+    double worst = 0, lo = 1e30, hi = -1e30;
+    for (std::size_t k = 0; k < occ.size(); ++k) {
+      const double d = dense[static_cast<std::size_t>(occ[k])];
+      worst = std::max(worst, std::abs(d - sparse[k]));
+      lo = std::min(lo, d);
+      hi = std::max(hi, d);
+    }
+    spread = hi - lo;
+    return worst;
+  };
+  double spread = 0, worst = compare(in_a, occ_a, h_a, spread);
+  EXPECT_LT(worst, 1e-5 * spread);
+  EXPECT_GT(spread, 1e-3);
+  std::vector<float> first(occ_a.size()), again(occ_a.size());
+  net.sparse_logits(occ_a.data(), h_a.data(), occ_a.size(), size, first.data());
+  worst = compare(in_b, occ_b, h_b, spread);
+  EXPECT_LT(worst, 1e-5 * spread);
+  net.sparse_logits(occ_a.data(), h_a.data(), occ_a.size(), size, again.data());
+  EXPECT_EQ(first, again);
+  net.set_inference_bfloat16(true);
+  worst = compare(in_a, occ_a, h_a, spread);
+  EXPECT_LT(worst, 0.01 * spread);
+  // LibTorch's own sparse pass (where oneDNN cannot make one) is the dense one, bit for bit.
+  net.use_onednn(false);
+  EXPECT_EQ(compare(in_a, occ_a, h_a, spread), 0.0);
+  net.set_inference_bfloat16(false);
+  EXPECT_EQ(compare(in_b, occ_b, h_b, spread), 0.0);
+  net.use_onednn(true);
+  // After an Adam step the pass must use the new weights.
+  net.start_training(1e-3);
+  std::vector<float> target(pixels), weight(pixels, 1.0f);
+  for (std::size_t i = 0; i < pixels; ++i) target[i] = in_b[pixels + i];
+  net.train_batch(in_a.data(), target.data(), weight.data(), 1, size);
+  net.sparse_logits(occ_a.data(), h_a.data(), occ_a.size(), size, again.data());
+  EXPECT_NE(first, again);
+  worst = compare(in_a, occ_a, h_a, spread);
+  EXPECT_LT(worst, 1e-5 * spread);
+  EXPECT_GT(spread, 1e-3);
+}
+
 TEST(EstimatorsDaeFilter, ShippedDefaultModelLoadsForTheDefaultProjection) {
   const std::string path = (sb::test::source_dir() / "models/weights/dae_small.pt").string();
   const DaeFilter f = DaeFilter::load(path, ProjectionParams{});
