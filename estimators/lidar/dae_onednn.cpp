@@ -160,17 +160,35 @@ struct DaeOnednnPass::Impl {
       const std::size_t to_pixel = static_cast<std::size_t>(s.to.get_desc().dims()[1]) * element;
       const std::size_t pixels = static_cast<std::size_t>(size) * size;
       for (std::size_t i = 0; i < pixels; ++i)
-        std::memcpy(to + i * to_pixel, from + i * pixel, pixel);
+        copy_pixel(to + i * to_pixel, from + i * pixel, pixel);
       return;
     }
     const std::size_t from_row = static_cast<std::size_t>(s.from.get_desc().dims()[3]) * pixel;
+    const std::size_t to_row = static_cast<std::size_t>(s.to_size) * pixel;
     for (int y = 0; y < s.to_size; ++y) {
-      const std::uint8_t* src_row = from + static_cast<std::size_t>(s.rows[y]) * from_row;
-      std::uint8_t* dst_row = to + static_cast<std::size_t>(y) * s.to_size * pixel;
-      for (int x = 0; x < s.to_size; ++x) {
-        std::memcpy(dst_row + static_cast<std::size_t>(x) * pixel,
-                    src_row + static_cast<std::size_t>(s.rows[x]) * pixel, pixel);
+      std::uint8_t* dst_row = to + static_cast<std::size_t>(y) * to_row;
+      if (y > 0 && s.rows[y] == s.rows[y - 1]) {  // the row above again
+        std::memcpy(dst_row, dst_row - to_row, to_row);
+        continue;
       }
+      const std::uint8_t* src_row = from + static_cast<std::size_t>(s.rows[y]) * from_row;
+      for (int x = 0; x < s.to_size; ++x) {
+        copy_pixel(dst_row + static_cast<std::size_t>(x) * pixel,
+                   src_row + static_cast<std::size_t>(s.rows[x]) * pixel, pixel);
+      }
+    }
+  }
+
+  // One pixel's channels: whole 8-byte words (16 or 32 channels here), else memcpy.
+  static void copy_pixel(std::uint8_t* to, const std::uint8_t* from, std::size_t bytes) {
+    if (bytes % 8 != 0) {
+      std::memcpy(to, from, bytes);
+      return;
+    }
+    for (std::size_t w = 0; w < bytes; w += 8) {
+      std::uint64_t v;
+      std::memcpy(&v, from + w, 8);
+      std::memcpy(to + w, &v, 8);
     }
   }
 };

@@ -51,43 +51,49 @@ TopDownProjection project_top_down(const PointCloud& cloud, const ProjectionPara
   const std::size_t pixels = static_cast<std::size_t>(out.size) * out.size;
   out.count.assign(pixels, 0);
   out.point_pixel.resize(cloud.size());
+  std::uint32_t* count = out.count.data();
+  std::int32_t* point_pixel = out.point_pixel.data();
   const CellScale scale(params.cell_m);
   for (std::size_t k = 0; k < cloud.size(); ++k) {
     const Eigen::Vector3f& p = cloud.xyz[k];
     int row, col;
     if (!pixel_of(params, scale, out.size, p.x(), p.y(), row, col)) {
-      out.point_pixel[k] = -1;
+      point_pixel[k] = -1;
       continue;
     }
     const std::size_t i = static_cast<std::size_t>(row) * out.size + col;
-    out.point_pixel[k] = static_cast<std::int32_t>(i);
-    out.count[i] += 1;
+    point_pixel[k] = static_cast<std::int32_t>(i);
+    count[i] += 1;
   }
-  // The heights are summed in double over the occupied pixels alone (a few percent of the
-  // image), each pixel's points in cloud order: a slot a pixel, written only where occupied,
-  // so the slot image needs no clearing.
-  // Mostly empty: skipped eight pixels at a time.
-  const std::uint32_t* count = out.count.data();
-  std::size_t i = 0;
+  // The occupied pixels in row-major order. Mostly empty: eight pixels are skipped at a time,
+  // and the others listed without a branch (into the slot image, free until the next step).
+  std::unique_ptr<std::int32_t[]> slot(new std::int32_t[pixels]);
+  std::int32_t* listed = slot.get();
+  std::size_t occupied = 0, i = 0;
   for (; i + 8 <= pixels; i += 8) {
     if ((count[i] | count[i + 1] | count[i + 2] | count[i + 3] | count[i + 4] | count[i + 5] |
          count[i + 6] | count[i + 7]) == 0) {
       continue;
     }
     for (std::size_t j = i; j < i + 8; ++j) {
-      if (count[j] != 0) out.occupied.push_back(static_cast<std::int32_t>(j));
+      listed[occupied] = static_cast<std::int32_t>(j);
+      occupied += count[j] != 0 ? 1 : 0;
     }
   }
   for (; i < pixels; ++i) {
-    if (count[i] != 0) out.occupied.push_back(static_cast<std::int32_t>(i));
+    listed[occupied] = static_cast<std::int32_t>(i);
+    occupied += count[i] != 0 ? 1 : 0;
   }
-  std::unique_ptr<std::int32_t[]> slot(new std::int32_t[pixels]);
+  out.occupied.assign(listed, listed + occupied);
+  // The heights are summed in double over the occupied pixels alone (a few percent of the
+  // image), each pixel's points in cloud order: a slot a pixel, written only where occupied,
+  // so the slot image needs no clearing.
   for (std::size_t k = 0; k < out.occupied.size(); ++k) {
     slot[static_cast<std::size_t>(out.occupied[k])] = static_cast<std::int32_t>(k);
   }
   std::vector<double> sum(out.occupied.size(), 0.0);
   for (std::size_t k = 0; k < cloud.size(); ++k) {
-    const std::int32_t i = out.point_pixel[k];
+    const std::int32_t i = point_pixel[k];
     if (i < 0) continue;
     sum[static_cast<std::size_t>(slot[static_cast<std::size_t>(i)])] +=
         std::clamp(cloud.xyz[k].z() / params.z_range_m, -1.0, 1.0);
@@ -148,9 +154,6 @@ PointCloud pixel_centroids(const PointCloud& cloud, const TopDownProjection& pro
       projection.occupied.empty() ? listed : projection.occupied;
   const int size = projection.size;
   const int coarse_size = (size + cells - 1) / cells;
-  const auto coarse = [&](std::int32_t pixel) {
-    return static_cast<std::size_t>(pixel / size / cells) * coarse_size + (pixel % size) / cells;
-  };
   // The slot of each kept occupied pixel (its square's, for cells > 1), written there only: the
   // points then find theirs without a division.
   std::unique_ptr<std::int32_t[]> slot(new std::int32_t[n]);
@@ -160,17 +163,40 @@ PointCloud pixel_centroids(const PointCloud& cloud, const TopDownProjection& pro
       if (keep[static_cast<std::size_t>(i)]) slot[static_cast<std::size_t>(i)] = slots++;
     }
   } else {
+    // Each kept pixel's square, its row found by walking the rows (the list is row-major).
+    std::vector<std::int32_t> square_of(occupied.size(), -1);
+    std::vector<int> coarse_col(static_cast<std::size_t>(size));
+    for (int c = 0; c < size; ++c) coarse_col[static_cast<std::size_t>(c)] = c / cells;
     const std::size_t squares = static_cast<std::size_t>(coarse_size) * coarse_size;
     std::vector<std::int32_t> square_slot(squares, 0);
-    for (std::int32_t i : occupied) {
-      if (keep[static_cast<std::size_t>(i)]) square_slot[coarse(i)] = 1;
+    int row = 0;
+    for (std::size_t k = 0; k < occupied.size(); ++k) {
+      const std::int32_t i = occupied[k];
+      if (i < row * size) row = i / size;  // (a list made by hand may not be sorted)
+      while (i >= (row + 1) * size) ++row;
+      if (!keep[static_cast<std::size_t>(i)]) continue;
+      const std::int32_t q =
+          (row / cells) * coarse_size + coarse_col[static_cast<std::size_t>(i - row * size)];
+      square_of[k] = q;
+      square_slot[static_cast<std::size_t>(q)] = 1;
     }
-    for (std::size_t c = 0; c < squares; ++c) {
+    // Squares numbered in row-major order; most are empty, skipped eight at a time.
+    std::size_t c = 0;
+    for (; c + 8 <= squares; c += 8) {
+      const std::int32_t* q = square_slot.data() + c;
+      if ((q[0] | q[1] | q[2] | q[3] | q[4] | q[5] | q[6] | q[7]) == 0) continue;
+      for (std::size_t d = c; d < c + 8; ++d) {
+        if (square_slot[d]) square_slot[d] = slots++;
+      }
+    }
+    for (; c < squares; ++c) {
       if (square_slot[c]) square_slot[c] = slots++;
     }
-    for (std::int32_t i : occupied) {
-      if (keep[static_cast<std::size_t>(i)])
-        slot[static_cast<std::size_t>(i)] = square_slot[coarse(i)];
+    for (std::size_t k = 0; k < occupied.size(); ++k) {
+      if (square_of[k] >= 0) {
+        slot[static_cast<std::size_t>(occupied[k])] =
+            square_slot[static_cast<std::size_t>(square_of[k])];
+      }
     }
   }
   // Counting sort of the kept points by slot (stable: each slot's points in cloud order).
