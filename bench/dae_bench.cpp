@@ -1,7 +1,8 @@
 // DAE inference on a 600 x 600 projection with 2 torch threads (issue 4 target: <= 50 ms on
 // 2 cores): the seed's network (32/64 channels) against the light one (8/16, strided first stage),
-// the fast one (16/32 on 4 x 4 blocks, also in bfloat16: BM_DaeFast600Bf16), and the light one at
-// other widths (BM_DaeWidth/4: 4/8 channels, /6: 6/12).
+// the fast one (16/32 on 4 x 4 blocks, also in bfloat16: BM_DaeFast600Bf16, and at width 8:
+// BM_DaeFastWidthBf16/8), and the light one at other widths (BM_DaeWidth/4: 4/8 channels,
+// /6: 6/12). BM_DaeVoxelFilter times the whole dae-voxel pre-processing, with its steps apart.
 // Weights are random: the time of a forward pass does not depend on them.
 //   build/bench/statebench_dae_bench --benchmark_min_time=2
 #include <benchmark/benchmark.h>
@@ -71,10 +72,24 @@ void BM_DaeFast600Bf16(benchmark::State& state) {
   run(state, sb::est::DaeArchitecture::fast(), sb::est::DaePrecision::bfloat16);
 }
 
+// The fast network at another width (BM_DaeFastWidthBf16/8: 8/16 channels, the network of
+// models/weights/dae_campus4_fast8.pt), in bfloat16.
+void BM_DaeFastWidthBf16(benchmark::State& state) {
+  sb::est::DaeArchitecture a = sb::est::DaeArchitecture::fast();
+  a.width = static_cast<int>(state.range(0));
+  run(state, a, sb::est::DaePrecision::bfloat16);
+}
+
 void BM_DaeWidth(benchmark::State& state) {
   sb::est::DaeArchitecture a = sb::est::DaeArchitecture::light();
   a.width = static_cast<int>(state.range(0));
   run(state, a);
+}
+
+sb::est::DaeArchitecture fast_width(int width) {
+  sb::est::DaeArchitecture a = sb::est::DaeArchitecture::fast();
+  a.width = width;
+  return a;
 }
 
 // The whole pre-processing of one scan as the odometry runner's dae-voxel does it: projection,
@@ -115,6 +130,7 @@ BENCHMARK(BM_DaeSeed600)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_DaeLight600)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_DaeFast600)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_DaeFast600Bf16)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_DaeFastWidthBf16)->Arg(8)->Arg(16)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_DaeWidth)->Arg(4)->Arg(6)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(BM_DaeVoxelFilter, light, sb::est::DaeArchitecture::light(),
                   sb::est::DaePrecision::float32)
@@ -126,6 +142,9 @@ BENCHMARK_CAPTURE(BM_DaeVoxelFilter, fast, sb::est::DaeArchitecture::fast(),
     ->UseRealTime();
 BENCHMARK_CAPTURE(BM_DaeVoxelFilter, fast_bf16, sb::est::DaeArchitecture::fast(),
                   sb::est::DaePrecision::bfloat16)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_DaeVoxelFilter, fast8_bf16, fast_width(8), sb::est::DaePrecision::bfloat16)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 

@@ -117,16 +117,26 @@ void BM_RegisterHdl32eNoisy(benchmark::State& state, const std::string& method) 
 // One pair of the seed protocol (issue 4: DAE + IRLS-ICP >= 5x faster than IRLS-ICP), the whole
 // pair timed as the odometry runner times it: IRLS-ICP on the raw noisy clouds (no voxels, as in
 // scenarios/lidar/seed_validation.yaml), against the shipped fast DAE's dae-voxel pre-processing
-// of both scans followed by IRLS-ICP on what it keeps, in float32 and in bfloat16. Counters: the
-// pre-processing of both scans and the registration, in ms.
-void BM_SeedPair(benchmark::State& state, bool dae, sb::est::DaePrecision precision) {
+// of both scans followed by IRLS-ICP on what it keeps, in float32 and in bfloat16; and the
+// configuration of scenarios/lidar/seed_validation_fast8.yaml (the width-8 network, bfloat16,
+// 0.5 m voxels). Counters: the pre-processing of both scans and the registration, in ms.
+struct SeedPairDae {
+  bool dae = false;
+  sb::est::DaePrecision precision = sb::est::DaePrecision::float32;
+  const char* weights = "dae_campus4_fast.pt";
+  int voxel_cells = 1;
+};
+
+void BM_SeedPair(benchmark::State& state, const SeedPairDae& d) {
   const KittiPair& p = hdl32e_pair(true);
   sb::learn::set_threads(2, 1);
   std::optional<sb::est::DaeFilter> filter;
+  const bool dae = d.dae;
   if (dae) {
     filter = sb::est::DaeFilter::load(std::filesystem::path(STATEBENCH_SOURCE_DIR) /
-                                      "models/weights/dae_campus4_fast.pt");
-    filter->set_precision(precision);
+                                      "models/weights" / d.weights);
+    filter->set_precision(d.precision);
+    filter->set_voxel_cells(d.voxel_cells);
     benchmark::DoNotOptimize(filter->filter(p.target, sb::est::DaeMode::voxel));  // warm-up
   }
   sb::est::RegistrationOptions o = sb::est::registration_preset("irls-icp");
@@ -169,13 +179,18 @@ BENCHMARK_CAPTURE(BM_Register, irls_icp, std::string("irls-icp"))->Unit(benchmar
 BENCHMARK_CAPTURE(BM_Register, point_icp, std::string("point-icp"))->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Register, gicp, std::string("gicp"))->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_TargetTree)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_SeedPair, irls_icp, false, sb::est::DaePrecision::float32)
+BENCHMARK_CAPTURE(BM_SeedPair, irls_icp, SeedPairDae{})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
-BENCHMARK_CAPTURE(BM_SeedPair, dae_voxel_irls_icp, true, sb::est::DaePrecision::float32)
+BENCHMARK_CAPTURE(BM_SeedPair, dae_voxel_irls_icp, SeedPairDae{true})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
-BENCHMARK_CAPTURE(BM_SeedPair, dae_voxel_irls_icp_bf16, true, sb::est::DaePrecision::bfloat16)
+BENCHMARK_CAPTURE(BM_SeedPair, dae_voxel_irls_icp_bf16,
+                  SeedPairDae{true, sb::est::DaePrecision::bfloat16})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_SeedPair, dae_voxel2_irls_icp_fast8_bf16,
+                  SeedPairDae{true, sb::est::DaePrecision::bfloat16, "dae_campus4_fast8.pt", 2})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 BENCHMARK_CAPTURE(BM_RegisterHdl32e, plane_icp, std::string("plane-icp"))

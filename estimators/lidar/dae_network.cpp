@@ -13,6 +13,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <mutex>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -136,6 +137,7 @@ struct DaeNetwork::Impl {
   std::unique_ptr<DaeOnednnPass> pass;
   bool pass_failed = false;
   bool onednn = true;  // use_onednn
+  std::mutex pass_mutex;
 
   void drop_pass() {
     pass.reset();
@@ -298,6 +300,8 @@ void DaeNetwork::sparse_logits(const std::int32_t* pixels, const float* heights,
     values[2 * k + 1] = 1.0f;
     out[k] = block * bb + within;
   }
+  // One pass at a time, and the pass made or dropped by one caller only.
+  std::lock_guard<std::mutex> lock(impl_->pass_mutex);
   if (DaeOnednnPass* pass = impl_->onednn_pass(s)) {
     pass->run(in.data(), values.data(), 2 * n, out.data(), n, logits);
   } else {
