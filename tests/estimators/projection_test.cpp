@@ -4,9 +4,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <map>
 #include <tuple>
 #include <utility>
+#include <vector>
 
 #include "core/random/stream.hpp"
 
@@ -28,6 +30,64 @@ TEST(EstimatorsProjection, PixelsFollowTheSeedEquations) {
   EXPECT_EQ(col, 340);  // floor(85.1 / 0.25) = 340
   EXPECT_FALSE(projection_pixel(p, 75.0f, 0.0f, row, col));
   EXPECT_FALSE(projection_pixel(p, 0.0f, 80.0f, row, col));
+}
+
+// The projection takes x / cell as x * (1 / cell) when the cell is a power of two, truncates
+// instead of calling floor, and sums heights over its list of occupied pixels: against the seed
+// equations in double, with floor, and a dense image of sums, for cells of both kinds and points
+// on and next to the pixel edges.
+TEST(EstimatorsProjection, ProjectionIsTheDenseFloorComputation) {
+  for (const double cell : {0.25, 0.3, 0.5, 0.2}) {
+    ProjectionParams p;
+    p.range_m = 30.0;
+    p.cell_m = cell;
+    const int n = p.size();
+    RandomStream rng(11);
+    PointCloud c;
+    for (int k = 0; k < 20000; ++k) {
+      double x = rng.uniform(-32, 32), y = rng.uniform(-32, 32);
+      if (k % 4 == 0) {  // on an edge, or one float step either side of it
+        x = std::round(x / cell) * cell;
+        y = std::round(y / cell) * cell;
+      }
+      float fx = static_cast<float>(x), fy = static_cast<float>(y);
+      if (k % 4 == 1) fx = std::nextafter(static_cast<float>(std::round(x / cell) * cell), 1e9f);
+      if (k % 4 == 2) fy = std::nextafter(static_cast<float>(std::round(y / cell) * cell), -1e9f);
+      c.push_back(Eigen::Vector3f(fx, fy, static_cast<float>(rng.uniform(-4, 4))));
+    }
+    const TopDownProjection proj = project_top_down(c, p);
+    std::vector<double> sum(static_cast<std::size_t>(n) * n, 0.0);
+    std::vector<std::uint32_t> count(sum.size(), 0);
+    for (std::size_t k = 0; k < c.size(); ++k) {
+      const double r = std::floor((p.range_m - c.xyz[k].y()) / cell);
+      const double q = std::floor((c.xyz[k].x() + p.range_m) / cell);
+      const bool inside = r >= 0 && r < n && q >= 0 && q < n;
+      int row = -1, col = -1;
+      ASSERT_EQ(projection_pixel(p, c.xyz[k].x(), c.xyz[k].y(), row, col), inside) << cell;
+      if (!inside) {
+        EXPECT_EQ(proj.point_pixel[k], -1);
+        continue;
+      }
+      EXPECT_EQ(row, static_cast<int>(r));
+      EXPECT_EQ(col, static_cast<int>(q));
+      const std::size_t i = static_cast<std::size_t>(r) * n + static_cast<std::size_t>(q);
+      ASSERT_EQ(proj.point_pixel[k], static_cast<std::int32_t>(i));
+      sum[i] += std::clamp(c.xyz[k].z() / p.z_range_m, -1.0, 1.0);
+      count[i] += 1;
+    }
+    EXPECT_EQ(proj.count, count);
+    std::vector<std::int32_t> occupied;
+    for (std::size_t i = 0; i < sum.size(); ++i) {
+      if (count[i] == 0) {
+        EXPECT_EQ(proj.height[i], 0.0f);
+        continue;
+      }
+      occupied.push_back(static_cast<std::int32_t>(i));
+      EXPECT_EQ(proj.height[i], static_cast<float>(sum[i] / count[i]));
+    }
+    EXPECT_EQ(proj.occupied, occupied);
+    EXPECT_GT(occupied.size(), 5000u);
+  }
 }
 
 TEST(EstimatorsProjection, MeanNormalisedHeightAndEmptyPixels) {
@@ -100,8 +160,8 @@ TEST(EstimatorsProjection, SquareVoxelsAreTheMeansOfTheirPoints) {
   RandomStream rng(5);
   PointCloud c;
   for (int i = 0; i < 4000; ++i) {
-    c.push_back(Eigen::Vector3d(rng.uniform(-3, 3), rng.uniform(-3, 3), rng.uniform(-2, 2))
-                    .cast<float>());
+    c.push_back(
+        Eigen::Vector3d(rng.uniform(-3, 3), rng.uniform(-3, 3), rng.uniform(-2, 2)).cast<float>());
   }
   const TopDownProjection proj = project_top_down(c);
   std::vector<std::uint8_t> keep(proj.height.size(), 0);
