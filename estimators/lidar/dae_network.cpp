@@ -133,7 +133,7 @@ struct DaeNetwork::Impl {
   torch::Device device{torch::kCPU};
   // The oneDNN pass of the folded module for sparse_logits on the CPU, made on first use from
   // the current weights; dropped whenever they or the precision change. Where oneDNN cannot
-  // make it (bfloat16 on a CPU without AVX-512), LibTorch runs the pass instead.
+  // make it (no kernel for the precision on this CPU, say), LibTorch runs the pass instead.
   std::unique_ptr<DaeOnednnPass> pass;
   bool pass_failed = false;
   bool onednn = true;  // use_onednn

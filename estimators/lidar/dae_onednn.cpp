@@ -289,14 +289,27 @@ void DaeOnednnPass::run(const std::size_t* offsets, const float* values, std::si
   } else {
     p.place<float>(offsets, n, [&](std::size_t k) { return values[k]; });
   }
-  for (const Impl::Step& s : p.steps) {
-    if (s.primitive) {
-      s.primitive.execute(p.stream, s.args);
+  const auto clear = [&] {  // the input back to zero, entry by entry (no primitive writes it)
+    if (p.bf16) {
+      p.place<std::uint16_t>(offsets, n, [](std::size_t) { return std::uint16_t{0}; });
     } else {
-      p.run_copy(s);
+      p.place<float>(offsets, n, [](std::size_t) { return 0.0f; });
     }
+  };
+  try {
+    for (const Impl::Step& s : p.steps) {
+      if (s.primitive) {
+        s.primitive.execute(p.stream, s.args);
+      } else {
+        p.stream.wait();  // the copies read what the primitives wrote
+        p.run_copy(s);
+      }
+    }
+    p.stream.wait();
+  } catch (const dnnl::error& e) {
+    clear();
+    throw std::runtime_error(std::string("oneDNN failed in the DAE pass: ") + e.what());
   }
-  p.stream.wait();
   if (p.bf16) {
     const auto* h = static_cast<const std::uint16_t*>(p.head_out.get_data_handle());
     for (std::size_t k = 0; k < m; ++k) out[k] = from_bfloat16(h[out_offsets[k]]);
@@ -304,12 +317,7 @@ void DaeOnednnPass::run(const std::size_t* offsets, const float* values, std::si
     const auto* h = static_cast<const float*>(p.head_out.get_data_handle());
     for (std::size_t k = 0; k < m; ++k) out[k] = h[out_offsets[k]];
   }
-  // The input back to zero, entry by entry (no primitive writes it).
-  if (p.bf16) {
-    p.place<std::uint16_t>(offsets, n, [](std::size_t) { return std::uint16_t{0}; });
-  } else {
-    p.place<float>(offsets, n, [](std::size_t) { return 0.0f; });
-  }
+  clear();
 }
 
 }  // namespace sb::est
