@@ -72,24 +72,22 @@ void BM_DaeFast600Bf16(benchmark::State& state) {
   run(state, sb::est::DaeArchitecture::fast(), sb::est::DaePrecision::bfloat16);
 }
 
+sb::est::DaeArchitecture fast_width(int width) {
+  sb::est::DaeArchitecture a = sb::est::DaeArchitecture::fast();
+  a.width = width;
+  return a;
+}
+
 // The fast network at another width (BM_DaeFastWidthBf16/8: 8/16 channels, the network of
 // models/weights/dae_campus4_fast8.pt), in bfloat16.
 void BM_DaeFastWidthBf16(benchmark::State& state) {
-  sb::est::DaeArchitecture a = sb::est::DaeArchitecture::fast();
-  a.width = static_cast<int>(state.range(0));
-  run(state, a, sb::est::DaePrecision::bfloat16);
+  run(state, fast_width(static_cast<int>(state.range(0))), sb::est::DaePrecision::bfloat16);
 }
 
 void BM_DaeWidth(benchmark::State& state) {
   sb::est::DaeArchitecture a = sb::est::DaeArchitecture::light();
   a.width = static_cast<int>(state.range(0));
   run(state, a);
-}
-
-sb::est::DaeArchitecture fast_width(int width) {
-  sb::est::DaeArchitecture a = sb::est::DaeArchitecture::fast();
-  a.width = width;
-  return a;
 }
 
 // The whole pre-processing of one scan as the odometry runner's dae-voxel does it: projection,

@@ -148,7 +148,7 @@ struct DaeNetwork::Impl {
     const bool bf16 = half != nullptr;
     if (!onednn) return nullptr;
     if (pass && pass->size() == folded_size && pass->bfloat16() == bf16) return pass.get();
-    if (pass_failed && !pass) return nullptr;
+    if (pass_failed) return nullptr;
     pass.reset();
     torch::NoGradGuard no_grad;
     const auto weights = [](const torch::nn::Conv2dImpl& c) {

@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <mutex>
 #include <oneapi/dnnl/dnnl.hpp>
 #include <stdexcept>
 #include <string>
@@ -82,7 +81,6 @@ struct DaeOnednnPass::Impl {
   };
   std::vector<Step> steps;
   std::vector<std::size_t> joined;  // the join offsets of the pass under way's input entries
-  std::mutex mutex;
 
   dnnl::memory buffer(int channels, int side) {
     return dnnl::memory(nhwc(channels, side, type), engine);
@@ -268,7 +266,6 @@ bool DaeOnednnPass::bfloat16() const { return impl_->bf16; }
 void DaeOnednnPass::run(const std::size_t* offsets, const float* values, std::size_t n,
                         const std::size_t* out_offsets, std::size_t m, float* out) {
   Impl& p = *impl_;
-  std::lock_guard<std::mutex> lock(p.mutex);
   const std::size_t c0 = static_cast<std::size_t>(p.input_channels);
   const std::size_t limit = static_cast<std::size_t>(p.size) * p.size * c0;
   const std::size_t head_limit = static_cast<std::size_t>(p.size) * p.size * p.head_channels;

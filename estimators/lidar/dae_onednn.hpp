@@ -38,7 +38,8 @@ class DaeOnednnPass {
 
   // One pass on the NHWC input that holds values[k] at offsets[k] (pixel * channels + channel)
   // and 0 everywhere else; out[k] = the head's output at out_offsets[k] (pixel * head channels
-  // + channel), as float. Not concurrent: calls on one pass are serialised.
+  // + channel), as float. Not concurrent: the pass keeps its buffers between calls, so the
+  // caller serialises them (DaeNetwork does).
   void run(const std::size_t* offsets, const float* values, std::size_t n,
            const std::size_t* out_offsets, std::size_t m, float* out);
 
