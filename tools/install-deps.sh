@@ -10,6 +10,8 @@ packages=(
   libopencv-dev
   libembree-dev libbullet-dev libtinyobjloader-dev libssl-dev
   libpcl-dev libtorch-dev libdnnl-dev libnanoflann-dev
+  # oneDNN's CMake package looks for OpenCL (its GPU runtime), which it only recommends
+  ocl-icd-opencl-dev
   libmujoco-dev libqhull-dev libceres-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   clang libclang-rt-14-dev
