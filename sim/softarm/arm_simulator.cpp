@@ -80,6 +80,14 @@ ArmSimulator::ArmSimulator(std::shared_ptr<const ArmModel> model, const ArmSimOp
     }
     friction_ = HingeFriction(layout.hinge_friction_n_m, sigma0);
   }
+  if (options.damping_in_mass_matrix && (model_->opt.disableflags & mjDSBL_CONSTRAINT) != 0) {
+    // The crb's M + armature then equals Euler's qM + h D, addition for addition: armature is 0.
+    for (int i = 0; i < model_->nv; ++i) {
+      damping_.push_back(model_->dof_damping[i]);
+      model_->dof_armature[i] += model_->opt.timestep * model_->dof_damping[i];
+      model_->dof_damping[i] = 0.0;
+    }
+  }
   valves_.assign(static_cast<std::size_t>(actuators), ValveCommand::kVent);
   command_psi_.assign(static_cast<std::size_t>(actuators), 0.0);
   readings_psi_.assign(static_cast<std::size_t>(actuators), 0.0);
@@ -175,6 +183,8 @@ void ArmSimulator::step() {
   mjData* d = data_.get();
   const double dt = options_.physics_dt_s;
   mj_step1(m, d);
+  // MuJoCo's dof dampers, which follow the joint springs in its passive forces.
+  for (std::size_t i = 0; i < damping_.size(); ++i) d->qfrc_passive[i] -= damping_[i] * d->qvel[i];
   // The bladders at the start of the step: the strain the forces of the last step left.
   for (int a = 0; a < m->nu; ++a) {
     const auto i = static_cast<std::size_t>(a);

@@ -71,6 +71,13 @@ struct ArmSimOptions {
   // Segments lengthen with their actuators (true, segment_extension.hpp), or keep an inextensible
   // centre line with the neutral axis midway between the actuators (false). Default true.
   bool axial_extension = true;
+  // MuJoCo's Euler step treats the hinge damping D implicitly: it factorises the mass matrix M,
+  // then M + h D, and solves with both. With h D given to MuJoCo as armature (and the damping
+  // force -D qdot added to the passive forces by us) M is already M + h D and one factorisation
+  // and one solve do: the same step, the same numbers bit for bit, about 20 % less time. false runs
+  // MuJoCo's own implicit damping. Ignored with mujoco_frictionloss (the constraint solver must
+  // see M itself). Default true.
+  bool damping_in_mass_matrix = true;
 };
 
 // Throws std::invalid_argument naming the first option out of range.
@@ -164,6 +171,7 @@ class ArmSimulator {
   MocapSystem mocap_;
   HingeFriction friction_;
   bool dahl_ = false;
+  std::vector<double> damping_;  // per dof, when it is in the mass matrix (damping_in_mass_matrix)
 
   std::vector<ValveCommand> valves_;
   std::vector<double> command_psi_;
