@@ -14,7 +14,9 @@
 #include <mujoco/mujoco.h>
 #include <time.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <memory>
 #include <string>
 
@@ -139,6 +141,165 @@ void BM_BareMujocoOneHinge(benchmark::State& state) {
   state.SetLabel("mj_step, 1 hinge");
 }
 BENCHMARK(BM_BareMujocoOneHinge)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The bound of any integrator of our own: a hand-written O(n) articulated-body step (Featherstone's
+// algorithm in the plane the arm bends in, spatial vectors about the world origin) of the same
+// compiled chain, semi-implicit Euler with the damping implicit as in MuJoCo's Euler, the motors'
+// forces held. Not part of the simulator: it has no pneumatics, actuator law, friction or sensors,
+// which take 2 us a step on their own. Counter max_angle_error_rad: its hinge angles against
+// mj_step's over the first 2 s from the straight arm (max_angle_rad: the largest angle then).
+class PlanarChainStep {
+ public:
+  explicit PlanarChainStep(const mjModel& m) : n_(m.nv), h_(m.opt.timestep), g_(-m.opt.gravity[2]) {
+    for (int i = 0; i < n_; ++i) {
+      const int b = i + 1;  // body i + 1 carries hinge i, the world is body 0
+      offset_.push_back(m.body_pos[3 * b]);
+      com_.push_back(m.body_ipos[3 * b]);
+      mass_.push_back(m.body_mass[b]);
+      inertia_.push_back(m.body_inertia[3 * b + 1]);  // about the hinge axis, through the COM
+      stiffness_.push_back(m.jnt_stiffness[i]);
+      spring_.push_back(m.qpos_spring[i]);
+      damping_.push_back(m.dof_damping[i]);
+    }
+    q_.assign(n_, 0.0);
+    v_.assign(n_, 0.0);
+    force_.assign(n_, 0.0);
+    s_.assign(2 * n_, 0.0);
+    inertia_a_.assign(6 * n_, 0.0);
+    bias_.assign(3 * n_, 0.0);
+    c_.assign(3 * n_, 0.0);
+    u_vec_.assign(3 * n_, 0.0);
+    inv_d_.assign(n_, 0.0);
+    u_.assign(n_, 0.0);
+  }
+  // Angles and velocities from MuJoCo's data, and its actuator forces, held from now on.
+  void set_state(const mjData& d) {
+    for (int i = 0; i < n_; ++i) {
+      q_[i] = d.qpos[i];
+      v_[i] = d.qvel[i];
+      force_[i] = d.qfrc_actuator[i];
+    }
+  }
+  const std::vector<double>& angles() const { return q_; }
+
+  void step() {
+    // Outward: hinge positions, body inertias about the origin, velocities, velocity products.
+    // A motion vector is (w, vx, vz); hinge i's axis S = (1, z_i, -x_i).
+    double px = 0.0, pz = 0.0, cos_h = 1.0, sin_h = 0.0, vw = 0.0, vx = 0.0, vz = 0.0;
+    for (int i = 0; i < n_; ++i) {
+      px += offset_[i] * cos_h;
+      pz += offset_[i] * sin_h;
+      const double cq = std::cos(q_[i]), sq = std::sin(q_[i]);
+      const double c2 = cos_h * cq - sin_h * sq;
+      sin_h = sin_h * cq + cos_h * sq;
+      cos_h = c2;
+      const double s1 = pz, s2 = -px;
+      s_[2 * i] = s1;
+      s_[2 * i + 1] = s2;
+      const double cx = px + com_[i] * cos_h, cz = pz + com_[i] * sin_h, m = mass_[i];
+      double* a = &inertia_a_[6 * i];  // (Iww, Iwx, Iwz, Ixx, Ixz, Izz)
+      a[0] = inertia_[i] + m * (cx * cx + cz * cz);
+      a[1] = -m * cz;
+      a[2] = m * cx;
+      a[3] = m;
+      a[4] = 0.0;
+      a[5] = m;
+      const double qd = v_[i];
+      vw += qd;
+      vx += qd * s1;
+      vz += qd * s2;
+      double* c = &c_[3 * i];  // v x (S qd)
+      c[0] = 0.0;
+      c[1] = (-vw * s2 + vz) * qd;
+      c[2] = (vw * s1 - vx) * qd;
+      const double fx = a[1] * vw + a[3] * vx;
+      const double fz = a[2] * vw + a[5] * vz;
+      double* p = &bias_[3 * i];  // v x* (I v)
+      p[0] = vx * fz - vz * fx;
+      p[1] = -vw * fz;
+      p[2] = vw * fx;
+    }
+    // Inward: articulated inertias and bias forces; the armature h D makes the solve implicit.
+    for (int i = n_ - 1; i >= 0; --i) {
+      const double s1 = s_[2 * i], s2 = s_[2 * i + 1];
+      const double* a = &inertia_a_[6 * i];
+      double* u = &u_vec_[3 * i];
+      u[0] = a[0] + a[1] * s1 + a[2] * s2;
+      u[1] = a[1] + a[3] * s1 + a[4] * s2;
+      u[2] = a[2] + a[4] * s1 + a[5] * s2;
+      inv_d_[i] = 1.0 / (u[0] + u[1] * s1 + u[2] * s2 + h_ * damping_[i]);
+      const double* p = &bias_[3 * i];
+      const double tau = force_[i] - stiffness_[i] * (q_[i] - spring_[i]) - damping_[i] * v_[i];
+      u_[i] = tau - (p[0] + p[1] * s1 + p[2] * s2);
+      if (i == 0) break;
+      const double k = inv_d_[i], uk = u_[i] * k;
+      const double ia[6] = {a[0] - u[0] * u[0] * k, a[1] - u[0] * u[1] * k,
+                            a[2] - u[0] * u[2] * k, a[3] - u[1] * u[1] * k,
+                            a[4] - u[1] * u[2] * k, a[5] - u[2] * u[2] * k};
+      const double* c = &c_[3 * i];
+      double* parent = &inertia_a_[6 * (i - 1)];
+      for (int j = 0; j < 6; ++j) parent[j] += ia[j];
+      double* pp = &bias_[3 * (i - 1)];
+      pp[0] += p[0] + ia[0] * c[0] + ia[1] * c[1] + ia[2] * c[2] + u[0] * uk;
+      pp[1] += p[1] + ia[1] * c[0] + ia[3] * c[1] + ia[4] * c[2] + u[1] * uk;
+      pp[2] += p[2] + ia[2] * c[0] + ia[4] * c[1] + ia[5] * c[2] + u[2] * uk;
+    }
+    // Outward: accelerations (gravity as the base accelerating up), then Euler.
+    double a0 = 0.0, a1 = 0.0, a2 = g_;
+    for (int i = 0; i < n_; ++i) {
+      const double* c = &c_[3 * i];
+      const double* u = &u_vec_[3 * i];
+      a0 += c[0];
+      a1 += c[1];
+      a2 += c[2];
+      const double qdd = (u_[i] - (u[0] * a0 + u[1] * a1 + u[2] * a2)) * inv_d_[i];
+      a0 += qdd;
+      a1 += qdd * s_[2 * i];
+      a2 += qdd * s_[2 * i + 1];
+      v_[i] += h_ * qdd;
+      q_[i] += h_ * v_[i];
+    }
+  }
+
+ private:
+  int n_;
+  double h_, g_;
+  std::vector<double> offset_, com_, mass_, inertia_, stiffness_, spring_, damping_;
+  std::vector<double> q_, v_, force_, s_, inertia_a_, bias_, c_, u_vec_, inv_d_, u_;
+};
+
+void BM_PlanarChainBound(benchmark::State& state) {
+  const ArmSpec spec = load_arm_spec(kModels, "80-65-50", "bench");
+  const ArmSimOptions o = variant(0);
+  const ArmModel arm(spec, o, nominal_instance(spec, o.links_per_segment));
+  const MjModelPtr m = copy_model(arm.model());
+  const MjDataPtr d = make_data(*m);
+  for (int a = 0; a < m->nu; ++a) d->ctrl[a] = a == 0 ? 3.0 : 0.0;
+  mj_forward(m.get(), d.get());
+  PlanarChainStep chain(*m);
+  chain.set_state(*d);
+  // Against MuJoCo over the first 2 s from straight, while the arm droops and bends.
+  double worst = 0.0;
+  double moved = 0.0;
+  for (int k = 0; k < 2000; ++k) {
+    chain.step();
+    mj_step(m.get(), d.get());
+    for (int i = 0; i < m->nv; ++i) {
+      worst = std::max(worst, std::abs(chain.angles()[static_cast<std::size_t>(i)] - d->qpos[i]));
+      moved = std::max(moved, std::abs(d->qpos[i]));
+    }
+  }
+  double simulated = 0.0;
+  for (auto _ : state) {
+    for (int i = 0; i < 1000; ++i) chain.step();
+    simulated += 1000 * m->opt.timestep;
+  }
+  state.counters["real_time_factor"] = benchmark::Counter(simulated, benchmark::Counter::kIsRate);
+  state.counters["max_angle_error_rad"] = worst;
+  state.counters["max_angle_rad"] = moved;
+  state.SetLabel("hand-written O(n) chain dynamics, nothing else");
+}
+BENCHMARK(BM_PlanarChainBound)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // N sweeps of each seed configuration on 2 threads, compiling each configuration once: one lab
 // arm per configuration, as tools/softarm simulates them (arm_setup.hpp).
