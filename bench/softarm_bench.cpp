@@ -6,7 +6,8 @@
 //
 // real_time_factor = simulated seconds per wall second (target >= 1000). BM_BareMujoco steps the
 // same compiled model with nothing of ours around it: the ceiling MuJoCo itself sets for this
-// model; BM_BareMujocoOneHinge MuJoCo's fixed cost per step (a one-hinge model).
+// model; BM_BareMujocoOneHinge MuJoCo's fixed cost per step (a one-hinge model);
+// BM_PlanarChainBound the chain's dynamics hand-written in O(n): the ceiling of any integrator.
 // BM_CalibrationSweeps generates N sweeps per configuration of the three seed configurations on 2
 // threads and extrapolates to the classification experiment's 2,250 (target <= 120 s), from the
 // wall time and, for a shared machine, from the CPU time spread over the 2 threads.
@@ -102,25 +103,43 @@ BENCHMARK(BM_ArmRealTime)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
-// mj_step alone on the default model (implicit damping, no contacts), ctrl held constant.
-void BM_BareMujoco(benchmark::State& state) {
+// The nominal 80-65-50 arm compiled with the default options, straight, its base lift motor at 3 N.
+struct BareArm {
+  MjModelPtr model;
+  MjDataPtr data;
+};
+BareArm bare_arm() {
   const ArmSpec spec = load_arm_spec(kModels, "80-65-50", "bench");
   const ArmSimOptions o = variant(0);
   const ArmModel arm(spec, o, nominal_instance(spec, o.links_per_segment));
-  const MjModelPtr m = copy_model(arm.model());
-  const MjDataPtr d = make_data(*m);
+  BareArm b{copy_model(arm.model()), nullptr};
+  b.data = make_data(*b.model);
+  for (int a = 0; a < b.model->nu; ++a) b.data->ctrl[a] = a == 0 ? 3.0 : 0.0;
+  return b;
+}
+
+// mj_step alone on the default model (no contacts), ctrl held constant: MuJoCo's implicit damping
+// (0) and the damping as armature (1).
+void BM_BareMujoco(benchmark::State& state) {
+  const BareArm arm = bare_arm();
+  mjModel* m = arm.model.get();
+  mjData* d = arm.data.get();
   const bool implicit = state.range(0) == 0;
   if (!implicit) {
-    for (int i = 0; i < m->nv; ++i) m->dof_damping[i] = 0.0;  // skips Euler's second factorisation
+    // As ArmSimulator does it (damping_in_mass_matrix): one factorisation a step. The damping
+    // force itself is left out here.
+    for (int i = 0; i < m->nv; ++i) {
+      m->dof_armature[i] += m->opt.timestep * m->dof_damping[i];
+      m->dof_damping[i] = 0.0;
+    }
   }
-  for (int a = 0; a < m->nu; ++a) d->ctrl[a] = a == 0 ? 3.0 : 0.0;
   double simulated = 0.0;
   for (auto _ : state) {
-    for (int i = 0; i < 1000; ++i) mj_step(m.get(), d.get());
+    for (int i = 0; i < 1000; ++i) mj_step(m, d);
     simulated += 1000 * m->opt.timestep;
   }
   state.counters["real_time_factor"] = benchmark::Counter(simulated, benchmark::Counter::kIsRate);
-  state.SetLabel(implicit ? "mj_step, implicit damping" : "mj_step, no damping");
+  state.SetLabel(implicit ? "mj_step, implicit damping" : "mj_step, damping as armature");
 }
 BENCHMARK(BM_BareMujoco)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
@@ -233,9 +252,8 @@ class PlanarChainStep {
       u_[i] = tau - (p[0] + p[1] * s1 + p[2] * s2);
       if (i == 0) break;
       const double k = inv_d_[i], uk = u_[i] * k;
-      const double ia[6] = {a[0] - u[0] * u[0] * k, a[1] - u[0] * u[1] * k,
-                            a[2] - u[0] * u[2] * k, a[3] - u[1] * u[1] * k,
-                            a[4] - u[1] * u[2] * k, a[5] - u[2] * u[2] * k};
+      const double ia[6] = {a[0] - u[0] * u[0] * k, a[1] - u[0] * u[1] * k, a[2] - u[0] * u[2] * k,
+                            a[3] - u[1] * u[1] * k, a[4] - u[1] * u[2] * k, a[5] - u[2] * u[2] * k};
       const double* c = &c_[3 * i];
       double* parent = &inertia_a_[6 * (i - 1)];
       for (int j = 0; j < 6; ++j) parent[j] += ia[j];
@@ -269,13 +287,10 @@ class PlanarChainStep {
 };
 
 void BM_PlanarChainBound(benchmark::State& state) {
-  const ArmSpec spec = load_arm_spec(kModels, "80-65-50", "bench");
-  const ArmSimOptions o = variant(0);
-  const ArmModel arm(spec, o, nominal_instance(spec, o.links_per_segment));
-  const MjModelPtr m = copy_model(arm.model());
-  const MjDataPtr d = make_data(*m);
-  for (int a = 0; a < m->nu; ++a) d->ctrl[a] = a == 0 ? 3.0 : 0.0;
-  mj_forward(m.get(), d.get());
+  const BareArm arm = bare_arm();
+  mjModel* m = arm.model.get();
+  mjData* d = arm.data.get();
+  mj_forward(m, d);
   PlanarChainStep chain(*m);
   chain.set_state(*d);
   // Against MuJoCo over the first 2 s from straight, while the arm droops and bends.
@@ -283,7 +298,7 @@ void BM_PlanarChainBound(benchmark::State& state) {
   double moved = 0.0;
   for (int k = 0; k < 2000; ++k) {
     chain.step();
-    mj_step(m.get(), d.get());
+    mj_step(m, d);
     for (int i = 0; i < m->nv; ++i) {
       worst = std::max(worst, std::abs(chain.angles()[static_cast<std::size_t>(i)] - d->qpos[i]));
       moved = std::max(moved, std::abs(d->qpos[i]));
