@@ -175,31 +175,35 @@ TEST(SoftarmSimulator, SameSeedSameBytesOtherSeedOtherBytes) {
 }
 
 // The damping as armature (one factorisation a step) against MuJoCo's own implicit damping (two):
-// the whole state, with friction, noise and the 10-link arm, equal bit for bit over 2 s.
+// the whole state, with friction, noise and the 10-link arm, equal bit for bit over 2 s, with
+// fixed and with spatial tendons.
 TEST(SoftarmSimulator, DampingInTheMassMatrixIsMujocosImplicitStepBitForBit) {
-  std::string state[2];
-  for (int variant = 0; variant < 2; ++variant) {
-    ArmSimOptions o;
-    o.damping_in_mass_matrix = variant == 0;
-    ArmSimulator sim(arm("80-65-35"), o, RandomStream(5));
-    std::vector<ValveCommand> v(6, ValveCommand::kVent);
-    for (int phase = 0; phase < 8; ++phase) {
-      v[0] = phase % 2 == 0 ? ValveCommand::kInflate : ValveCommand::kHold;
-      v[3] = phase < 4 ? ValveCommand::kInflate : ValveCommand::kVent;
-      v[4] = phase % 3 == 0 ? ValveCommand::kInflate : ValveCommand::kVent;
-      sim.set_valves(v);
-      sim.advance(0.25);
-      state[variant] += bytes(sim.sample());
-      for (const auto& p : sim.centre_line_m()) {
-        state[variant].append(reinterpret_cast<const char*>(p.data()), 3 * sizeof(double));
+  for (const bool spatial : {false, true}) {
+    std::string state[2];
+    for (int variant = 0; variant < 2; ++variant) {
+      ArmSimOptions o;
+      o.spatial_tendons = spatial;
+      o.damping_in_mass_matrix = variant == 0;
+      ArmSimulator sim(arm("80-65-35"), o, RandomStream(5));
+      std::vector<ValveCommand> v(6, ValveCommand::kVent);
+      for (int phase = 0; phase < 8; ++phase) {
+        v[0] = phase % 2 == 0 ? ValveCommand::kInflate : ValveCommand::kHold;
+        v[3] = phase < 4 ? ValveCommand::kInflate : ValveCommand::kVent;
+        v[4] = phase % 3 == 0 ? ValveCommand::kInflate : ValveCommand::kVent;
+        sim.set_valves(v);
+        sim.advance(0.25);
+        state[variant] += bytes(sim.sample());
+        for (const auto& p : sim.centre_line_m()) {
+          state[variant].append(reinterpret_cast<const char*>(p.data()), 3 * sizeof(double));
+        }
+        const std::vector<double> e = sim.true_strain();
+        state[variant].append(reinterpret_cast<const char*>(e.data()), e.size() * sizeof(double));
       }
-      const std::vector<double> e = sim.true_strain();
-      state[variant].append(reinterpret_cast<const char*>(e.data()), e.size() * sizeof(double));
+      EXPECT_GT(std::abs(sim.true_curvature_per_m()[0]), 1.0) << spatial;  // it moved
     }
-    EXPECT_GT(std::abs(sim.true_curvature_per_m()[0]), 1.0);  // it moved
+    ASSERT_EQ(state[0].size(), state[1].size());
+    EXPECT_EQ(std::memcmp(state[0].data(), state[1].data(), state[0].size()), 0) << spatial;
   }
-  ASSERT_EQ(state[0].size(), state[1].size());
-  EXPECT_EQ(std::memcmp(state[0].data(), state[1].data(), state[0].size()), 0);
 }
 
 TEST(SoftarmSimulator, MocapCurvatureFollowsTheTrueCurvature) {
