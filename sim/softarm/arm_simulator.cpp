@@ -81,7 +81,7 @@ ArmSimulator::ArmSimulator(std::shared_ptr<const ArmModel> model, const ArmSimOp
     friction_ = HingeFriction(layout.hinge_friction_n_m, sigma0);
   }
   if (options.damping_in_mass_matrix && (model_->opt.disableflags & mjDSBL_CONSTRAINT) != 0) {
-    // The crb's M + armature then equals Euler's qM + h D, addition for addition: armature is 0.
+    // The arm has no armature of its own, so MuJoCo's M + armature is Euler's qM + h D to the bit.
     for (int i = 0; i < model_->nv; ++i) {
       damping_.push_back(model_->dof_damping[i]);
       model_->dof_armature[i] += model_->opt.timestep * model_->dof_damping[i];

@@ -75,8 +75,8 @@ struct ArmSimOptions {
   // then M + h D, and solves with both. With h D given to MuJoCo as armature (and the damping
   // force -D qdot added to the passive forces by us) M is already M + h D and one factorisation
   // and one solve do: the same step, the same numbers bit for bit, about 20 % less time. false runs
-  // MuJoCo's own implicit damping. Ignored with mujoco_frictionloss (the constraint solver must
-  // see M itself). Default true.
+  // MuJoCo's own implicit damping. Ignored when MuJoCo's constraint solver runs (hinge_friction
+  // with mujoco_frictionloss): it must see M itself. Default true.
   bool damping_in_mass_matrix = true;
 };
 
