@@ -49,6 +49,9 @@ ArmSimOptions variant(int v) {
     case 3:
       o.mujoco_frictionloss = true;
       break;
+    case 4:
+      o.damping_in_mass_matrix = false;
+      break;
     default:
       break;
   }
@@ -63,6 +66,8 @@ const char* variant_name(int v) {
       return "spatial tendons";
     case 3:
       return "MuJoCo frictionloss";
+    case 4:
+      return "MuJoCo's implicit damping";
     default:
       return "default: fixed tendons, Dahl friction";
   }
@@ -98,6 +103,7 @@ BENCHMARK(BM_ArmRealTime)
     ->Args({1, 10})
     ->Args({2, 10})
     ->Args({3, 10})
+    ->Args({4, 10})
     ->Args({0, 5})
     ->Args({0, 3})
     ->Unit(benchmark::kMillisecond)
