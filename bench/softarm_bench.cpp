@@ -134,10 +134,7 @@ void BM_BareMujoco(benchmark::State& state) {
   if (!implicit) {
     // As ArmSimulator does it (damping_in_mass_matrix): one factorisation a step. The damping
     // force itself is left out here.
-    for (int i = 0; i < m->nv; ++i) {
-      m->dof_armature[i] += m->opt.timestep * m->dof_damping[i];
-      m->dof_damping[i] = 0.0;
-    }
+    move_damping_into_mass_matrix(*m);
   }
   double simulated = 0.0;
   for (auto _ : state) {

@@ -81,12 +81,7 @@ ArmSimulator::ArmSimulator(std::shared_ptr<const ArmModel> model, const ArmSimOp
     friction_ = HingeFriction(layout.hinge_friction_n_m, sigma0);
   }
   if (options.damping_in_mass_matrix && (model_->opt.disableflags & mjDSBL_CONSTRAINT) != 0) {
-    // The arm has no armature of its own, so MuJoCo's M + armature is Euler's qM + h D to the bit.
-    for (int i = 0; i < model_->nv; ++i) {
-      damping_.push_back(model_->dof_damping[i]);
-      model_->dof_armature[i] += model_->opt.timestep * model_->dof_damping[i];
-      model_->dof_damping[i] = 0.0;
-    }
+    damping_ = move_damping_into_mass_matrix(*model_);  // the arm has no armature of its own
   }
   valves_.assign(static_cast<std::size_t>(actuators), ValveCommand::kVent);
   command_psi_.assign(static_cast<std::size_t>(actuators), 0.0);

@@ -78,4 +78,13 @@ MjDataPtr make_data(const mjModel_& model) {
   return MjDataPtr(data);
 }
 
+std::vector<double> move_damping_into_mass_matrix(mjModel_& model) {
+  std::vector<double> damping(model.dof_damping, model.dof_damping + model.nv);
+  for (int i = 0; i < model.nv; ++i) {
+    model.dof_armature[i] += model.opt.timestep * model.dof_damping[i];
+    model.dof_damping[i] = 0.0;
+  }
+  return damping;
+}
+
 }  // namespace sb::sim

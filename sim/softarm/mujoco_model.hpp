@@ -10,6 +10,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 struct mjModel_;
 struct mjData_;
@@ -44,5 +45,13 @@ MjModelPtr copy_model(const mjModel_& model);
 
 // Fresh data for a model (mj_makeData), at the model's reference configuration.
 MjDataPtr make_data(const mjModel_& model);
+
+// Moves every dof's damping D into its armature as h D (h the model's timestep) and returns D. The
+// mass matrix MuJoCo then builds is M + h D, the matrix its Euler step factorises a second time for
+// implicit damping, so one factorisation a step does. The caller must add the damping force -D qdot
+// to qfrc_passive between mj_step1 and mj_step2 (where MuJoCo's dampers add it) for the same step;
+// with no armature of the model's own it is the same bit for bit. Only for models without
+// constraints: the constraint solver must see M itself.
+std::vector<double> move_damping_into_mass_matrix(mjModel_& model);
 
 }  // namespace sb::sim
