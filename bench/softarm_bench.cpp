@@ -189,7 +189,7 @@ class PlanarChainStep {
     s_.assign(2 * n_, 0.0);
     inertia_a_.assign(6 * n_, 0.0);
     bias_.assign(3 * n_, 0.0);
-    c_.assign(3 * n_, 0.0);
+    c_.assign(2 * n_, 0.0);
     u_vec_.assign(3 * n_, 0.0);
     inv_d_.assign(n_, 0.0);
     u_.assign(n_, 0.0);
@@ -230,10 +230,9 @@ class PlanarChainStep {
       vw += qd;
       vx += qd * s1;
       vz += qd * s2;
-      double* c = &c_[3 * i];  // v x (S qd)
-      c[0] = 0.0;
-      c[1] = (-vw * s2 + vz) * qd;
-      c[2] = (vw * s1 - vx) * qd;
+      double* c = &c_[2 * i];  // v x (S qd), whose angular part is 0 in the plane
+      c[0] = (-vw * s2 + vz) * qd;
+      c[1] = (vw * s1 - vx) * qd;
       const double fx = a[1] * vw + a[3] * vx;
       const double fz = a[2] * vw + a[5] * vz;
       double* p = &bias_[3 * i];  // v x* (I v)
@@ -257,22 +256,21 @@ class PlanarChainStep {
       const double k = inv_d_[i], uk = u_[i] * k;
       const double ia[6] = {a[0] - u[0] * u[0] * k, a[1] - u[0] * u[1] * k, a[2] - u[0] * u[2] * k,
                             a[3] - u[1] * u[1] * k, a[4] - u[1] * u[2] * k, a[5] - u[2] * u[2] * k};
-      const double* c = &c_[3 * i];
+      const double* c = &c_[2 * i];
       double* parent = &inertia_a_[6 * (i - 1)];
       for (int j = 0; j < 6; ++j) parent[j] += ia[j];
       double* pp = &bias_[3 * (i - 1)];
-      pp[0] += p[0] + ia[0] * c[0] + ia[1] * c[1] + ia[2] * c[2] + u[0] * uk;
-      pp[1] += p[1] + ia[1] * c[0] + ia[3] * c[1] + ia[4] * c[2] + u[1] * uk;
-      pp[2] += p[2] + ia[2] * c[0] + ia[4] * c[1] + ia[5] * c[2] + u[2] * uk;
+      pp[0] += p[0] + ia[1] * c[0] + ia[2] * c[1] + u[0] * uk;
+      pp[1] += p[1] + ia[3] * c[0] + ia[4] * c[1] + u[1] * uk;
+      pp[2] += p[2] + ia[4] * c[0] + ia[5] * c[1] + u[2] * uk;
     }
     // Outward: accelerations (gravity as the base accelerating up), then Euler.
     double a0 = 0.0, a1 = 0.0, a2 = g_;
     for (int i = 0; i < n_; ++i) {
-      const double* c = &c_[3 * i];
+      const double* c = &c_[2 * i];
       const double* u = &u_vec_[3 * i];
-      a0 += c[0];
-      a1 += c[1];
-      a2 += c[2];
+      a1 += c[0];
+      a2 += c[1];
       const double qdd = (u_[i] - (u[0] * a0 + u[1] * a1 + u[2] * a2)) * inv_d_[i];
       a0 += qdd;
       a1 += qdd * s_[2 * i];
