@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <utility>
 
 #include "core/error.hpp"
 
@@ -114,6 +115,71 @@ std::vector<ValveCommand> curvature_control(const std::vector<double>& goal_curv
     out[a] = c;
   }
   return out;
+}
+
+CascadedCurvatureControl::CascadedCurvatureControl(std::vector<double> goal_curvature_per_m,
+                                                   const CascadedCurvatureOptions& options)
+    : goal_curvature_per_m_(std::move(goal_curvature_per_m)), options_(options) {
+  const char* what = "cascaded curvature control";
+  if (!(options_.gain_psi_per_m_s > 0.0) || !std::isfinite(options_.gain_psi_per_m_s)) {
+    throw InputError(std::string(what) + ": gain " + num(options_.gain_psi_per_m_s) +
+                     " psi/(1/m s); expected > 0");
+  }
+  if (!(options_.pressure.deadband_psi > 0.0)) {
+    throw InputError(std::string(what) + ": deadband " + num(options_.pressure.deadband_psi) +
+                     " psi; expected > 0");
+  }
+  for (std::size_t s = 0; s < goal_curvature_per_m_.size(); ++s) {
+    if (!std::isfinite(goal_curvature_per_m_[s])) {
+      throw InputError(std::string(what) + ": goal of segment " + std::to_string(s) + " is " +
+                       num(goal_curvature_per_m_[s]) + " 1/m; expected a finite curvature");
+    }
+  }
+  if (!(options_.proportional_psi_per_m >= 0.0) ||
+      !std::isfinite(options_.proportional_psi_per_m)) {
+    throw InputError(std::string(what) + ": proportional gain " +
+                     num(options_.proportional_psi_per_m) + " psi/(1/m); expected >= 0");
+  }
+  goal_psi_.assign(2 * goal_curvature_per_m_.size(), 0.0);
+  integral_psi_.assign(goal_psi_.size(), 0.0);
+}
+
+std::vector<ValveCommand> CascadedCurvatureControl::step(const ArmSample& measured, double dt_s) {
+  const char* what = "cascaded curvature control";
+  const std::size_t segments = goal_curvature_per_m_.size();
+  check_size(measured.curvature_per_m.size(), segments, what,
+             "measured curvatures for the curvature goals");
+  check_size(measured.pressure_psi.size(), 2 * segments, what,
+             "measured pressures for two actuators a segment");
+  if (!(dt_s >= 0.0) || !std::isfinite(dt_s)) {
+    throw InputError(std::string(what) + ": time step " + num(dt_s) + " s; expected >= 0");
+  }
+  const PressureControlOptions& p = options_.pressure;
+  for (std::size_t s = 0; s < segments; ++s) {
+    const double goal = goal_curvature_per_m_[s];
+    const double k = measured.curvature_per_m[s];
+    if (!std::isfinite(k)) {
+      throw InputError(std::string(what) + ": measured curvature of segment " + std::to_string(s) +
+                       " is not finite");
+    }
+    const std::size_t a = 2 * s + (goal < 0.0 ? 1 : 0);
+    double& integral = integral_psi_[a];
+    if (!started_) {
+      integral = measured.pressure_psi[a];
+      if (!std::isfinite(integral)) {
+        throw InputError(std::string(what) + ": measured pressure of actuator " +
+                         std::to_string(a) + " is not finite");
+      }
+    }
+    const double error = (goal < 0.0 ? -1.0 : 1.0) * (goal - k);
+    integral = std::clamp(integral + options_.gain_psi_per_m_s * error * dt_s, p.min_pressure_psi,
+                          p.max_pressure_psi);
+    goal_psi_[a] = std::clamp(integral + options_.proportional_psi_per_m * error,
+                              p.min_pressure_psi, p.max_pressure_psi);
+  }
+  started_ = true;
+  // The other actuator's goal stays 0: pressure_control vents it, and this one at 0 psi too.
+  return pressure_control(goal_psi_, measured, p);
 }
 
 double clamp_goal_psi(double model_psi, const PressureControlOptions& options) {

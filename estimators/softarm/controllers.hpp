@@ -58,6 +58,45 @@ std::vector<ValveCommand> curvature_control(const std::vector<double>& goal_curv
 // InputError for a non-finite value.
 double clamp_goal_psi(double model_psi, const PressureControlOptions& options = {});
 
+// Curvature control through the pressure loop (a cascade): per segment, a PI law on the
+// curvature error sets the pressure goal of the actuator on the goal's side (as in
+// curvature_control), and pressure_control drives the actuator to it with its deadband; the other
+// actuator is vented. The integral takes out what the arm's load, friction and tube lag would
+// leave, and each valve decision is as small as the pressure loop's, whatever the curvature per
+// psi of the segment.
+struct CascadedCurvatureOptions {
+  // The pressure goal is the integral of gain_psi_per_m_s times the error (psi a second per 1/m)
+  // plus proportional_psi_per_m times the error (psi per 1/m); gain > 0, proportional >= 0. On
+  // the simulated arms the defaults settle every width to about 0.015 1/m within 4 s of 100 Hz
+  // control; half the gain, or no proportional part, does not settle in that time
+  // (docs/softarm.md, Experiment 2).
+  double gain_psi_per_m_s = 6.0;
+  double proportional_psi_per_m = 3.0;
+  // Inner loop; its safe range bounds the pressure goal (the integral stops there).
+  PressureControlOptions pressure;
+};
+
+class CascadedCurvatureControl {
+ public:
+  // Throws InputError naming the segment for a goal that is not finite, and for a gain or
+  // deadband that is not positive or a negative proportional gain.
+  CascadedCurvatureControl(std::vector<double> goal_curvature_per_m,
+                           const CascadedCurvatureOptions& options = {});
+  // Valve commands for the measurement (curvature per segment, pressure per actuator), dt_s after
+  // the previous call. The first call starts each pressure goal at the measured pressure.
+  // Throws InputError as curvature_control does for sizes or values.
+  std::vector<ValveCommand> step(const ArmSample& measured, double dt_s);
+  // The pressure goal per actuator after the last step (psi).
+  const std::vector<double>& goal_psi() const { return goal_psi_; }
+
+ private:
+  std::vector<double> goal_curvature_per_m_;
+  CascadedCurvatureOptions options_;
+  std::vector<double> goal_psi_;
+  std::vector<double> integral_psi_;
+  bool started_ = false;
+};
+
 // Per-actuator goals from signed per-segment goals given by a user: goal > 0 pressurises the lift
 // actuator 2s to goal psi, goal < 0 the actuator 2s+1 to |goal| psi; the other actuator of the
 // segment gets 0. Throws InputError naming the segment, the value and the range when |goal| is

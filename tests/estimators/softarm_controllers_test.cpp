@@ -141,6 +141,88 @@ TEST(SoftarmControllers, CurvatureControlSettlesAndNeverInflatesAtTheRating) {
       k[0] - goal_k[0], k[1] - goal_k[1], k[2] - goal_k[2], plant.pressure_psi[6]);
 }
 
+TEST(SoftarmControllers, CascadedCurvatureControlSettlesThroughTheLagAndStaysSafe) {
+  // Toy segments with a tube: the curvature follows g (P_lift - P_down) - 0.3 1/m with a 0.15 s
+  // lag, at g = 0.3 and 1.0 1/m per psi (a stiff and a soft width). The unreachable last goal
+  // needs 20.6 psi at g = 0.5: the pressure goal must stop at 12 psi and the plant stay there.
+  const std::vector<double> goal_k = {2.0, -1.5, 0.5, 10.0};
+  const std::vector<double> g = {0.3, 1.0, 1.0, 0.5};
+  ToyPlant plant{std::vector<double>(8, 0.0)};
+  plant.pressure_psi[3] = 2.0;  // segment 1 starts bent down: the loop starts from there
+  std::vector<double> k(goal_k.size(), -0.3);
+  k[1] = 1.0 * (0.0 - 2.0) - 0.3;
+  softarm::CascadedCurvatureControl control(goal_k);  // gain 6, proportional 3, 0.1 psi band
+  ArmSample measured;
+  std::vector<double> mean_error(goal_k.size(), 0.0);
+  const int ticks = 400;  // 4 s at 100 Hz, the experiments' drive
+  for (int t = 0; t < ticks; ++t) {
+    measured.pressure_psi = plant.pressure_psi;
+    measured.curvature_per_m = k;
+    plant.step(control.step(measured, 0.01));
+    for (std::size_t s = 0; s < k.size(); ++s) {
+      const double target =
+          g[s] * (plant.pressure_psi[2 * s] - plant.pressure_psi[2 * s + 1]) - 0.3;
+      k[s] += (target - k[s]) * (1.0 - std::exp(-0.01 / 0.15));
+      if (t >= ticks - 50) mean_error[s] += (k[s] - goal_k[s]) / 50.0;
+    }
+  }
+  // Over the last 0.5 s each reachable segment is within 0.03 1/m of its goal on average: about
+  // one 10 ms inflation step of the toy valve (0.1-0.2 psi) times the stiff segment's slope.
+  for (std::size_t s = 0; s < 3; ++s) EXPECT_LT(std::abs(mean_error[s]), 0.03) << s;
+  // Each loop works its goal's side; the other actuator is vented.
+  EXPECT_LT(plant.pressure_psi[1], 1e-6);
+  EXPECT_LT(plant.pressure_psi[2], 1e-6);
+  EXPECT_GT(plant.pressure_psi[3], 1.0);
+  EXPECT_EQ(control.goal_psi()[2], 0.0);
+  // The unreachable goal: the integral stops at the rating, the plant holds within one step of it.
+  EXPECT_EQ(control.goal_psi()[6], 12.0);
+  EXPECT_GE(plant.pressure_psi[6], 11.9);
+  EXPECT_LT(plant.max_seen_psi, 12.1 + 0.075);
+  std::printf("cascaded curvature control: mean errors %.4f %.4f %.4f 1/m over the last 0.5 s\n",
+              mean_error[0], mean_error[1], mean_error[2]);
+}
+
+TEST(SoftarmControllers, CascadedCurvatureControlRejectsBadGainsAndInputs) {
+  softarm::CascadedCurvatureOptions bad;
+  bad.gain_psi_per_m_s = 0.0;
+  EXPECT_NE(error_of([&] {
+              softarm::CascadedCurvatureControl({1.0}, bad);
+            }).find("gain 0 psi/(1/m s); expected > 0"),
+            std::string::npos);
+  bad = {};
+  bad.proportional_psi_per_m = -1.0;
+  EXPECT_NE(error_of([&] {
+              softarm::CascadedCurvatureControl({1.0}, bad);
+            }).find("proportional gain -1 psi/(1/m); expected >= 0"),
+            std::string::npos);
+  EXPECT_NE(error_of([] {
+              softarm::CascadedCurvatureControl({1.0, std::nan("")});
+            }).find("goal of segment 1 is nan 1/m"),
+            std::string::npos);
+  softarm::CascadedCurvatureControl control({1.0, -1.0});
+  ArmSample m;
+  m.pressure_psi = {0, 0, 0, 0};
+  m.curvature_per_m = {0.0};
+  EXPECT_NE(error_of([&] {
+              control.step(m, 0.01);
+            }).find("1 measured curvatures for the curvature goals, expected 2"),
+            std::string::npos);
+  m.curvature_per_m = {0.0, std::nan("")};
+  EXPECT_NE(error_of([&] {
+              control.step(m, 0.01);
+            }).find("measured curvature of segment 1 is not finite"),
+            std::string::npos);
+  m.curvature_per_m = {0.0, 0.0};
+  m.pressure_psi = {0, 0, 0, std::nan("")};
+  EXPECT_NE(error_of([&] {
+              control.step(m, 0.01);
+            }).find("measured pressure of actuator 3 is not finite"),
+            std::string::npos);
+  m.pressure_psi = {0, 0, 0, 0};
+  EXPECT_NE(error_of([&] { control.step(m, -0.01); }).find("time step -0.01 s; expected >= 0"),
+            std::string::npos);
+}
+
 TEST(SoftarmControllers, GoalsOutsideTheSafeRangeAreRejected) {
   ArmSample m;
   m.pressure_psi = {0, 0, 0, 0};

@@ -6,7 +6,15 @@
 #include <functional>
 #include <stdexcept>
 
+#include "core/error.hpp"
+
 namespace sb::tools {
+
+CurvatureLoop parse_curvature_loop(const std::string& name, const std::string& where) {
+  if (name == "direct") return CurvatureLoop::kDirect;
+  if (name == "cascade") return CurvatureLoop::kCascade;
+  throw InputError(where + ": curvature loop '" + name + "'; expected direct or cascade");
+}
 
 namespace {
 
@@ -62,7 +70,14 @@ ArmDriveResult drive_to_curvatures(sim::ArmSimulator& sim,
   const std::vector<double> none(static_cast<std::size_t>(sim.actuator_count()), 0.0);
   const std::size_t window = static_cast<std::size_t>(std::max(1, options.curvature_filter_ticks));
   std::deque<std::vector<double>> recent;
-  return run_loop(sim, options, none, [&](const ArmSample& s) {
+  const double period_s = 1.0 / options.control_rate_hz;
+  est::softarm::CascadedCurvatureOptions cascade_options;
+  cascade_options.gain_psi_per_m_s = options.cascade_gain_psi_per_m_s;
+  cascade_options.proportional_psi_per_m = options.cascade_proportional_psi_per_m;
+  cascade_options.pressure = options.pressure;
+  est::softarm::CascadedCurvatureControl cascade(goal_curvature_per_m, cascade_options);
+  double max_goal_psi = 0.0;
+  ArmDriveResult r = run_loop(sim, options, none, [&](const ArmSample& s) {
     recent.push_back(s.curvature_per_m);
     if (recent.size() > window) recent.pop_front();
     ArmSample filtered = s;
@@ -71,15 +86,26 @@ ArmDriveResult drive_to_curvatures(sim::ArmSimulator& sim,
       for (const auto& k : recent) sum += k[seg];
       filtered.curvature_per_m[seg] = sum / static_cast<double>(recent.size());
     }
-    std::vector<ValveCommand> v =
-        est::softarm::curvature_control(goal_curvature_per_m, filtered, options.curvature);
-    for (std::size_t seg = 0; seg < active.size(); ++seg) {
-      if (active[seg]) continue;
+    const bool cascaded = options.curvature_loop == CurvatureLoop::kCascade;
+    std::vector<ValveCommand> v = cascaded ? cascade.step(filtered, period_s)
+                                           : est::softarm::curvature_control(
+                                                 goal_curvature_per_m, filtered, options.curvature);
+    for (std::size_t seg = 0; seg < v.size() / 2; ++seg) {
+      if (seg >= active.size() || active[seg]) {
+        // The pressure goals handed to the valves: those of the driven segments.
+        if (cascaded) {
+          max_goal_psi = std::max(
+              {max_goal_psi, cascade.goal_psi()[2 * seg], cascade.goal_psi()[2 * seg + 1]});
+        }
+        continue;
+      }
       v[2 * seg] = ValveCommand::kVent;
       v[2 * seg + 1] = ValveCommand::kVent;
     }
     return v;
   });
+  r.max_commanded_psi = std::max(r.max_commanded_psi, max_goal_psi);
+  return r;
 }
 
 }  // namespace sb::tools

@@ -4,12 +4,23 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <string>
 #include <vector>
 
 #include "estimators/softarm/controllers.hpp"
 #include "sim/softarm/arm_simulator.hpp"
 
 namespace sb::tools {
+
+// How curvature control closes its loop on the mocap curvature.
+enum class CurvatureLoop {
+  kDirect,   // on/off valves on the curvature error (est::softarm::curvature_control)
+  kCascade,  // the error integrated into a pressure goal for the pressure loop
+             // (est::softarm::CascadedCurvatureControl)
+};
+
+// "direct" or "cascade"; throws InputError naming `where` for anything else.
+CurvatureLoop parse_curvature_loop(const std::string& name, const std::string& where);
 
 struct ArmDriveOptions {
   double control_rate_hz = 100.0;  // valve decisions per second (the board's loop)
@@ -22,7 +33,12 @@ struct ArmDriveOptions {
   // did): a slower pump makes each 1/control_rate_hz inflation step smaller than the hold band.
   double pump_speed = 1.0;
   est::softarm::PressureControlOptions pressure;
-  est::softarm::CurvatureControlOptions curvature;
+  CurvatureLoop curvature_loop = CurvatureLoop::kCascade;
+  est::softarm::CurvatureControlOptions curvature;  // the direct loop
+  // The cascade's outer loop; its inner loop uses `pressure`.
+  double cascade_gain_psi_per_m_s = est::softarm::CascadedCurvatureOptions{}.gain_psi_per_m_s;
+  double cascade_proportional_psi_per_m =
+      est::softarm::CascadedCurvatureOptions{}.proportional_psi_per_m;
 };
 
 // What the arm did at the end of a drive, from the simulator's ground truth.

@@ -32,7 +32,16 @@ void add_arm_lab_schema(scenario::Section& a) {
   c.add_float("duration_s", 4.0, "s", "time given to reach a goal").range(0.01, 600.0);
   c.add_float("pressure_deadband_psi", 0.1, "psi", "hold band of pressure control")
       .range(1e-4, 5.0);
-  c.add_float("curvature_deadband_per_m", 0.05, "per_m", "hold band of curvature control")
+  c.add_choice("curvature_loop", {"cascade", "direct"}, "cascade",
+               "how curvature control closes its loop: cascade (the curvature error integrated "
+               "into the pressure loop's goal) or direct (on/off valves on the curvature error)");
+  c.add_float("cascade_gain_psi_per_m_s", 6.0, "",
+              "the cascade's integral gain: psi a second per 1/m of curvature error")
+      .range(1e-3, 1000.0);
+  c.add_float("cascade_proportional_psi_per_m", 3.0, "per_m",
+              "the cascade's proportional gain: psi per 1/m of curvature error")
+      .range(0.0, 1000.0);
+  c.add_float("curvature_deadband_per_m", 0.05, "per_m", "hold band of the direct loop")
       .range(1e-4, 5.0);
   c.add_float("pump_speed", 1.0, "", "pump speed during a drive, fraction of full speed")
       .range(0.05, 1.0);
@@ -88,6 +97,13 @@ ArmLab make_arm_lab(const scenario::Value& a, const RandomStream& root) {
   lab.drive.duration_s = c.at("duration_s").as_double();
   lab.drive.pressure.deadband_psi = c.at("pressure_deadband_psi").as_double();
   lab.drive.curvature.deadband_per_m = c.at("curvature_deadband_per_m").as_double();
+  {
+    const scenario::Value& loop = c.at("curvature_loop");
+    lab.drive.curvature_loop = parse_curvature_loop(
+        loop.as_string(), loop.origin().file + ":" + std::to_string(loop.origin().line));
+  }
+  lab.drive.cascade_gain_psi_per_m_s = c.at("cascade_gain_psi_per_m_s").as_double();
+  lab.drive.cascade_proportional_psi_per_m = c.at("cascade_proportional_psi_per_m").as_double();
   lab.drive.curvature_filter_ticks = static_cast<int>(c.at("curvature_filter_ticks").as_int());
   lab.drive.pump_speed = c.at("pump_speed").as_double();
   sim::check_arm_sim_options(lab.sim);
