@@ -2,9 +2,11 @@
 // configurations, how they are simulated and controlled, and the sweeps recorded on them. Shared
 // by the soft-arm runner and its experiments.
 //
-// The lab has one built arm per configuration, as the seed's lab had: its manufacturing variation
-// is drawn once from RandomStream(softarm.arm_seed).substream("softarm/arm/<C>"), apart from the
-// scenario's seed, and every sweep and drive runs on it.
+// The lab has one built segment of each width and one set of pressure sensors, and stages every
+// configuration from them, as the seed's lab did: the manufacturing variation is drawn once from
+// RandomStream(softarm.arm_seed).substream("softarm/arm"), apart from the scenario's seed, each
+// width from its own substream (sim::draw_instance), so the 80 mm base of every configuration is
+// the same segment. Every sweep and drive runs on these arms.
 // Seeds: run number i of purpose P on the arm of configuration C takes its sensor noise from
 // root.substream("softarm/<P>/<C>/<i>"): independent of how many others are made, or in which
 // order or thread.
