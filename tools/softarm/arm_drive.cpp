@@ -71,9 +71,7 @@ ArmDriveResult drive_to_curvatures(sim::ArmSimulator& sim,
   const std::size_t window = static_cast<std::size_t>(std::max(1, options.curvature_filter_ticks));
   std::deque<std::vector<double>> recent;
   const double period_s = 1.0 / options.control_rate_hz;
-  est::softarm::CascadedCurvatureOptions cascade_options;
-  cascade_options.gain_psi_per_m_s = options.cascade_gain_psi_per_m_s;
-  cascade_options.proportional_psi_per_m = options.cascade_proportional_psi_per_m;
+  est::softarm::CascadedCurvatureOptions cascade_options = options.cascade;
   cascade_options.pressure = options.pressure;
   est::softarm::CascadedCurvatureControl cascade(goal_curvature_per_m, cascade_options);
   double max_goal_psi = 0.0;

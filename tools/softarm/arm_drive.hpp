@@ -35,10 +35,8 @@ struct ArmDriveOptions {
   est::softarm::PressureControlOptions pressure;
   CurvatureLoop curvature_loop = CurvatureLoop::kCascade;
   est::softarm::CurvatureControlOptions curvature;  // the direct loop
-  // The cascade's outer loop; its inner loop uses `pressure`.
-  double cascade_gain_psi_per_m_s = est::softarm::CascadedCurvatureOptions{}.gain_psi_per_m_s;
-  double cascade_proportional_psi_per_m =
-      est::softarm::CascadedCurvatureOptions{}.proportional_psi_per_m;
+  // The cascade's gains; its inner loop runs with `pressure` above (cascade.pressure is unused).
+  est::softarm::CascadedCurvatureOptions cascade;
 };
 
 // What the arm did at the end of a drive, from the simulator's ground truth.

@@ -102,8 +102,8 @@ ArmLab make_arm_lab(const scenario::Value& a, const RandomStream& root) {
     lab.drive.curvature_loop = parse_curvature_loop(
         loop.as_string(), loop.origin().file + ":" + std::to_string(loop.origin().line));
   }
-  lab.drive.cascade_gain_psi_per_m_s = c.at("cascade_gain_psi_per_m_s").as_double();
-  lab.drive.cascade_proportional_psi_per_m = c.at("cascade_proportional_psi_per_m").as_double();
+  lab.drive.cascade.gain_psi_per_m_s = c.at("cascade_gain_psi_per_m_s").as_double();
+  lab.drive.cascade.proportional_psi_per_m = c.at("cascade_proportional_psi_per_m").as_double();
   lab.drive.curvature_filter_ticks = static_cast<int>(c.at("curvature_filter_ticks").as_int());
   lab.drive.pump_speed = c.at("pump_speed").as_double();
   sim::check_arm_sim_options(lab.sim);
