@@ -74,6 +74,7 @@ ArmDriveResult drive_to_curvatures(sim::ArmSimulator& sim,
   est::softarm::CascadedCurvatureOptions cascade_options = options.cascade;
   cascade_options.pressure = options.pressure;
   est::softarm::CascadedCurvatureControl cascade(goal_curvature_per_m, cascade_options);
+  const bool cascaded = options.curvature_loop == CurvatureLoop::kCascade;
   double max_goal_psi = 0.0;
   ArmDriveResult r = run_loop(sim, options, none, [&](const ArmSample& s) {
     recent.push_back(s.curvature_per_m);
@@ -84,7 +85,6 @@ ArmDriveResult drive_to_curvatures(sim::ArmSimulator& sim,
       for (const auto& k : recent) sum += k[seg];
       filtered.curvature_per_m[seg] = sum / static_cast<double>(recent.size());
     }
-    const bool cascaded = options.curvature_loop == CurvatureLoop::kCascade;
     std::vector<ValveCommand> v = cascaded ? cascade.step(filtered, period_s)
                                            : est::softarm::curvature_control(
                                                  goal_curvature_per_m, filtered, options.curvature);

@@ -15,7 +15,7 @@ namespace sb::tools {
 // How curvature control closes its loop on the mocap curvature.
 enum class CurvatureLoop {
   kDirect,   // on/off valves on the curvature error (est::softarm::curvature_control)
-  kCascade,  // the error integrated into a pressure goal for the pressure loop
+  kCascade,  // a PI law on the error sets the pressure loop's goal
              // (est::softarm::CascadedCurvatureControl)
 };
 

@@ -33,8 +33,8 @@ void add_arm_lab_schema(scenario::Section& a) {
   c.add_float("pressure_deadband_psi", 0.1, "psi", "hold band of pressure control")
       .range(1e-4, 5.0);
   c.add_choice("curvature_loop", {"cascade", "direct"}, "cascade",
-               "how curvature control closes its loop: cascade (the curvature error integrated "
-               "into the pressure loop's goal) or direct (on/off valves on the curvature error)");
+               "how curvature control closes its loop: cascade (a PI law on the curvature error "
+               "sets the pressure loop's goal) or direct (on/off valves on the curvature error)");
   c.add_float("cascade_gain_psi_per_m_s", 6.0, "",
               "the cascade's integral gain: psi a second per 1/m of curvature error")
       .range(1e-3, 1000.0);
