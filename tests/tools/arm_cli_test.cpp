@@ -23,6 +23,7 @@
 #include "estimators/softarm/sweep_features.hpp"
 #include "sim/softarm/procedures.hpp"
 #include "tests/support/test_paths.hpp"
+#include "tools/cli/train_arm.hpp"
 #include "tools/generate/manifest.hpp"
 #include "tools/softarm/arm_models.hpp"
 
@@ -288,9 +289,64 @@ TEST(ArmCliFixture, TheCommittedLogsGoThroughTheEstimatorCalls) {
     count[{t.width_mm, t.load_state}]++;
   }
   EXPECT_EQ(count.size(), 3u);
+  // The steady samples are a part of the sweep: its holds between the valve's pulses.
+  tools::LoadTupleOptions held;
+  held.steady_window_s = 0.025;
+  std::map<std::pair<int, std::string>, int> steady;
+  for (const auto& t : tools::load_tuples({training}, held)) steady[{t.width_mm, t.load_state}]++;
   for (const auto& key : {std::pair<int, std::string>{80, "65-50"}, {65, "50"}, {50, "none"}}) {
     EXPECT_GT(count[key], 50) << key.first << " mm, " << key.second;
+    EXPECT_GT(steady[key], 20) << key.first << " mm, " << key.second;
+    EXPECT_LT(steady[key], count[key] / 2) << key.first << " mm, " << key.second;
   }
+}
+
+TEST(ArmLoadTuples, OnlyStepsWhereTheLiftPressureHeldBecomeTuples) {
+  // A 120 Hz log of 80-65-50 whose base lift actuator ramps from 0 to 5 psi in 0.5 s, holds
+  // (with 0.01 psi of sensor noise) for 0.2 s and vents; every other line stays at 0.
+  ArmLog log;
+  log.configuration = "80-65-50";
+  log.segment_count = 3;
+  const double dt = 1.0 / 120.0;
+  std::vector<double> psi;
+  for (int i = 0; i <= 60; ++i) psi.push_back(5.0 * i / 60.0);
+  for (int i = 0; i < 24; ++i) psi.push_back(5.0 + (i % 2 == 0 ? 0.01 : -0.01));
+  for (int i = 1; i <= 60; ++i) psi.push_back(5.0 - 5.0 * i / 60.0);
+  for (std::size_t i = 0; i < psi.size(); ++i) {
+    ArmSample x;
+    x.stamp_s = static_cast<double>(i) * dt;
+    x.configuration = log.configuration;
+    x.command_psi.assign(6, 0.0);
+    x.pressure_psi.assign(6, 0.0);
+    x.pressure_psi[0] = psi[i];
+    x.curvature_per_m = {0.4 * psi[i], 0.0, 0.0};
+    log.samples.push_back(x);
+  }
+  // Steady: the 24 hold samples and the ramp's last one, less the first three, whose window
+  // still reaches into the ramp (one ramp step is 0.083 psi, over the 0.05 psi band).
+  tools::LoadTupleOptions held;
+  held.steady_window_s = 0.025;  // three frames
+  const auto steady = tools::load_tuples({log}, held);
+  ASSERT_EQ(steady.size(), 24u - 3u + 1u);
+  for (const auto& t : steady) {
+    EXPECT_EQ(t.width_mm, 80);
+    EXPECT_EQ(t.load_state, "65-50");
+    EXPECT_NEAR(t.pressure_psi, 5.0, 0.011);
+  }
+  // The default, window 0: every sample above 0.2 psi, as the seed used whole sweeps.
+  std::size_t above = 0;
+  for (double p : psi) above += p > 0.2 ? 1 : 0;
+  EXPECT_EQ(tools::load_tuples({log}).size(), above);
+  // A band wider than three ramp steps (0.25 psi) keeps the ramps too.
+  tools::LoadTupleOptions wide = held;
+  wide.steady_band_psi = 0.3;
+  EXPECT_EQ(tools::load_tuples({log}, wide).size(), above);
+  tools::LoadTupleOptions bad;
+  bad.steady_window_s = -1.0;
+  EXPECT_THROW(tools::load_tuples({log}, bad), std::invalid_argument);
+  // `statebench train arm-load` selects as the runner does.
+  EXPECT_EQ(tools::TrainArmLoadArgs{}.steady_window_s, tools::LoadTupleOptions{}.steady_window_s);
+  EXPECT_EQ(tools::TrainArmLoadArgs{}.steady_band_psi, tools::LoadTupleOptions{}.steady_band_psi);
 }
 
 TEST(ArmCliFixture, ASimulatedSweepAndTheSameSweepReadFromDiskGiveTheSameInputs) {

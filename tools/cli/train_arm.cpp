@@ -222,7 +222,10 @@ int train_arm_load_command(const TrainArmLoadArgs& a) {
 
   // The runner's calls (build_arm_models): tuples of every lifted segment, every 5th held out,
   // targets u - P_qs(kappa, t).
-  const std::vector<LoadTuple> tuples = load_tuples(logs);
+  LoadTupleOptions select;
+  select.steady_window_s = a.steady_window_s;
+  select.steady_band_psi = a.steady_band_psi;
+  const std::vector<LoadTuple> tuples = load_tuples(logs, select);
   std::map<int, std::vector<est::LoadSample>> train, validation;
   for (std::size_t i = 0; i < tuples.size(); ++i) {
     const LoadTuple& t = tuples[i];

@@ -50,6 +50,9 @@ struct TrainArmLoadArgs {
   std::uint64_t seed = 1;  // weight initialisation, shuffling, dropout
   int threads = 2;
   bool force = false;  // replace existing arm_load_<width>mm.pt files
+  // Which samples are tuples: LoadTupleOptions (tools/softarm/arm_models.hpp), its defaults.
+  double steady_window_s = 0.0;
+  double steady_band_psi = 0.05;
 };
 
 // Reads DIR/characterisation.csv (the quasistatic model) and DIR/training, makes the (u, kappa)

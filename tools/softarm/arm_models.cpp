@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "core/error.hpp"
 
@@ -42,17 +43,33 @@ ArmMethod parse_arm_method(const std::string& name, const std::string& where) {
   throw InputError(where + ": unknown arm control method '" + name + "'; known: " + known);
 }
 
-std::vector<LoadTuple> load_tuples(const std::vector<ArmLog>& logs, double min_psi) {
+std::vector<LoadTuple> load_tuples(const std::vector<ArmLog>& logs, const LoadTupleOptions& o) {
+  if (!(o.min_psi >= 0.0) || !(o.steady_window_s >= 0.0) || !(o.steady_band_psi >= 0.0))
+    throw std::invalid_argument("load_tuples: options must be >= 0");
+  constexpr double kStampSlack_s = 1e-6;  // stamps are written with finite precision
   std::vector<LoadTuple> out;
   for (const ArmLog& log : logs) {
     const ArmConfiguration c = parse_arm_configuration(log.configuration, "arm log");
     std::vector<std::string> states;
     for (int s = 0; s < c.segment_count(); ++s) states.push_back(arm_load_state(c, s));
-    for (const ArmSample& x : log.samples) {
+    // Whether the reading of lift actuator a at sample i held still over the window before it.
+    const auto steady = [&](std::size_t i, std::size_t a) {
+      if (o.steady_window_s <= 0.0) return true;
+      const double t = log.samples[i].stamp_s, u = log.samples[i].pressure_psi[a];
+      for (std::size_t j = i; j-- > 0;) {
+        const ArmSample& x = log.samples[j];
+        if (std::fabs(x.pressure_psi[a] - u) > o.steady_band_psi) return false;
+        if (t - x.stamp_s >= o.steady_window_s - kStampSlack_s) return true;
+      }
+      return false;  // the log starts inside the window
+    };
+    for (std::size_t i = 0; i < log.samples.size(); ++i) {
+      const ArmSample& x = log.samples[i];
       for (int s = 0; s < c.segment_count(); ++s) {
-        const double u = x.pressure_psi[static_cast<std::size_t>(2 * s)];
+        const auto a = static_cast<std::size_t>(2 * s);
+        const double u = x.pressure_psi[a];
         const double k = x.curvature_per_m[static_cast<std::size_t>(s)];
-        if (!(u > min_psi) || !std::isfinite(k)) continue;
+        if (!(u > o.min_psi) || !std::isfinite(k) || !steady(i, a)) continue;
         out.push_back({c.segment_width_mm[static_cast<std::size_t>(s)],
                        states[static_cast<std::size_t>(s)], k, u});
       }

@@ -46,9 +46,25 @@ struct LoadTuple {
   double pressure_psi = 0.0;     // measured, on the segment's lift actuator
 };
 
-// Every sample of each log whose segments' lift actuator is pressurised above min_psi, one tuple
-// a segment (load states from the log's configuration).
-std::vector<LoadTuple> load_tuples(const std::vector<ArmLog>& logs, double min_psi = 0.2);
+// Which sweep samples become load-model tuples.
+struct LoadTupleOptions {
+  // The lift actuator's reading must be above this. Default 0.2 psi (a vented line reads within
+  // the sensor's offset of 0).
+  double min_psi = 0.2;
+  // With steady_window_s > 0, steady samples only: the reading must have stayed within
+  // steady_band_psi of the sample's own over the steady_window_s before it. While a valve is
+  // open the board-side reading runs ahead of the actuator (the tube lag) and the segment is
+  // still moving, so such a sample is no equilibrium of (load state, kappa, u). Default 0: every
+  // sample, as the seed trained on whole sweeps (docs/softarm.md has both measured). 0.025 s is
+  // three frames at 120 Hz.
+  double steady_window_s = 0.0;
+  double steady_band_psi = 0.05;
+};
+
+// Every sample of each log that passes `options` for a segment, one tuple a segment (load states
+// from the log's configuration). Throws std::invalid_argument for a negative option.
+std::vector<LoadTuple> load_tuples(const std::vector<ArmLog>& logs,
+                                   const LoadTupleOptions& options = {});
 
 // u - P_qs(kappa, t) of a tuple; P_qs is signed: a curvature below 0 (a drooping segment) counts
 // as the opposite actuator's pressure, negated.
@@ -62,6 +78,9 @@ struct ArmModels {
   std::map<std::pair<int, std::string>, est::softarm::PolynomialCurve> curves;  // width, state
   std::map<int, est::softarm::PolynomialSurface> surfaces;                      // by width
   std::vector<LoadTuple> tuples;  // the sweep data they were fitted on (train and validation)
+  // The same sweeps' samples above 0.2 psi, steady or not, thinned as the tuples are (the
+  // curvature ranges the experiments draw goals from).
+  std::vector<LoadTuple> swept;
 
   // The lift actuator's pressure for a segment's curvature goal by a model method (not clamped).
   // Throws InputError when the method's model for this width or load state is missing.

@@ -45,6 +45,11 @@ void add_arm_experiment_schema(scenario::Section& a) {
   l.add_int("epochs", 200, "upper bound of training epochs").range(1, 100000);
   l.add_int("patience", 20, "early stopping patience").range(1, 10000);
   l.add_float("validation_fraction", 0.2, "", "share of the tuples held out").range(0.01, 0.9);
+  l.add_float("steady_window_s", 0.0, "s",
+              "a sweep sample is a tuple only when its lift actuator's reading held within "
+              "steady_band_psi over this long before it (0: every sample, as the seed)")
+      .range(0.0, 10.0);
+  l.add_float("steady_band_psi", 0.05, "psi", "the band of steady_window_s").range(0.0, 12.0);
   l.add_int("tuples_per_load_state", 1200,
             "sweep samples kept per segment width and load state, evenly spaced (the seed: 1000 "
             "for training and 200 for validation)")

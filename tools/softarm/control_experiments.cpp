@@ -23,9 +23,10 @@ namespace {
 
 using Key = std::pair<int, std::string>;  // segment width (mm), load state
 
-// Curvatures a segment reached in the training sweeps (the lift side: from its vented droop, or
-// straight, to 12 psi), cut to the 5 % to 90 % quantiles: the top of a sweep is where the relief
-// holds the line and the arm is still moving, not a state it holds.
+// Curvatures a segment reached in the training sweeps (every sample, steady or not; the lift
+// side: from its vented droop, or straight, to 12 psi), cut to the 5 % to 90 % quantiles: the top
+// of a sweep is where the relief holds the line and the arm is still moving, not a state it
+// holds.
 std::map<Key, est::softarm::CurvatureRange> reachable_ranges(const std::vector<LoadTuple>& tuples) {
   std::map<Key, std::vector<double>> k;
   for (const auto& t : tuples) k[{t.width_mm, t.load_state}].push_back(t.curvature_per_m);
@@ -106,12 +107,19 @@ ArmModels build_arm_models(const ArmLab& lab, const scenario::Value& l, RunConte
   }
 
   // Load-model data from training sweeps of every configuration.
-  std::vector<LoadTuple> tuples;
+  std::vector<LoadTuple> tuples, swept;
   const auto n = static_cast<std::size_t>(l.at("training_sweeps").as_int());
+  LoadTupleOptions select;
+  select.steady_window_s = l.at("steady_window_s").as_double();
+  select.steady_band_psi = l.at("steady_band_psi").as_double();
+  LoadTupleOptions every_sample = select;
+  every_sample.steady_window_s = 0.0;
   for (const auto& c : lab.configurations) {
     const auto logs = simulate_training_sweeps(lab, c.name, "load-training", 0, n);
-    const auto t = load_tuples(logs);
+    const auto t = load_tuples(logs, select);
     tuples.insert(tuples.end(), t.begin(), t.end());
+    const auto all = load_tuples(logs, every_sample);
+    swept.insert(swept.end(), all.begin(), all.end());
   }
   {
     std::map<Key, std::size_t> count;
@@ -120,16 +128,19 @@ ArmModels build_arm_models(const ArmLab& lab, const scenario::Value& l, RunConte
       spdlog::info("load data: {} mm, load state {}: {} tuples", k.first, k.second, c);
   }
   // At most tuples_per_load_state per (width, load state), evenly spaced over the sweeps.
-  {
-    const auto keep = static_cast<std::size_t>(l.at("tuples_per_load_state").as_int());
+  const auto keep = static_cast<std::size_t>(l.at("tuples_per_load_state").as_int());
+  const auto thin = [keep](std::vector<LoadTuple>& v) {
     std::map<Key, std::vector<LoadTuple>> by;
-    for (auto& t : tuples) by[{t.width_mm, t.load_state}].push_back(std::move(t));
-    tuples.clear();
-    for (auto& [key, v] : by) {
-      const std::size_t n = std::min(keep, v.size());
-      for (std::size_t i = 0; i < n; ++i) tuples.push_back(v[i * v.size() / n]);
+    for (auto& t : v) by[{t.width_mm, t.load_state}].push_back(std::move(t));
+    v.clear();
+    for (auto& [key, w] : by) {
+      const std::size_t n = std::min(keep, w.size());
+      for (std::size_t i = 0; i < n; ++i) v.push_back(w[i * w.size() / n]);
     }
-  }
+  };
+  thin(tuples);
+  thin(swept);
+  models.swept = swept;
   // Held out: every k-th tuple of each (width, load state), the seed's 1000 / 200 split.
   const double frac = l.at("validation_fraction").as_double();
   const std::size_t every =
@@ -211,7 +222,7 @@ ArmModels build_arm_models(const ArmLab& lab, const scenario::Value& l, RunConte
 
 void run_load_model_experiment(const ArmLab& lab, const ArmModels& models, const scenario::Value& l,
                                RunContext& ctx) {
-  const auto ranges = reachable_ranges(models.tuples);
+  const auto ranges = reachable_ranges(models.swept);
   const auto n_goals = static_cast<std::size_t>(l.at("goals").as_int());
   std::vector<ArmMethod> methods;
   for (const auto& m : l.at("methods").items())
@@ -308,7 +319,7 @@ void run_load_model_experiment(const ArmLab& lab, const ArmModels& models, const
 void run_end_effector_experiment(const ArmLab& lab, const ArmModels& models,
                                  const est::ConfigClassifier& classifier, const scenario::Value& e,
                                  RunContext& ctx) {
-  const auto ranges = reachable_ranges(models.tuples);
+  const auto ranges = reachable_ranges(models.swept);
   const auto n_goals = static_cast<std::size_t>(e.at("goals").as_int());
   std::vector<ArmMethod> methods;
   for (const auto& m : e.at("methods").items())
