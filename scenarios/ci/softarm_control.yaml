@@ -10,6 +10,8 @@ runner: softarm
 seed: 7
 softarm:
   experiment: end-effector
+  # Whole-arm curvature control needs about 12 s to settle (4 s left overshoots of 0.4 1/m).
+  control: {duration_s: 12}
   configurations: [80-65-50, 80-65-35, 80-50-35]
   classification:
     weights: ../../models/weights/arm_classifier_lstm.pt
@@ -25,7 +27,9 @@ evaluate:
     - {metric: end_effector.calibration_correct, min: 3}
     - {metric: classification.lstm.mean_recall, min: 0.9}
     - {metric: end_effector.max_commanded_psi, max: 12.0}
-    - {metric: end_effector.80-65-50.quasistatic+load.mean, max: 12.0}
-    # The cascaded curvature loop: 6.8 cm on these goals (the direct loop's 11.5 cm fails).
+    # The shipped load networks: 5.5 cm in 80-65-50 and 5.1 cm in 80-50-35 on these goals.
+    - {metric: end_effector.80-65-50.quasistatic+load.mean, max: 8.0}
+    - {metric: end_effector.80-50-35.quasistatic+load.mean, max: 8.0}
+    # The cascaded curvature loop: 4.9 cm on these goals (the direct loop's 11.0 cm fails).
     - {metric: end_effector.80-65-35.curvature-control.mean, max: 9.0}
     - {metric: end_effector.80-65-50.quasistatic.mean, min: 15.0}

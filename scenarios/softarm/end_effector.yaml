@@ -11,6 +11,8 @@ runner: softarm
 seed: 43
 softarm:
   experiment: end-effector
+  # Whole-arm curvature control needs about 12 s to settle (4 s left overshoots of 0.4 1/m).
+  control: {duration_s: 12}
   configurations: [80-65-50, 80-65-35, 80-50-35]
   classification:
     weights: ../../models/weights/arm_classifier_lstm.pt

@@ -118,7 +118,8 @@ std::vector<ArmLog> calibration_sweeps(const std::shared_ptr<const ArmModel>& ar
 ArmLog training_sweep(ArmSimulator& sim, const TrainingSweepOptions& o, RandomStream stream) {
   if (o.cycles_per_segment < 1 || !(o.min_top_psi > o.max_bottom_psi) || o.max_bottom_psi < 0.0 ||
       !(o.min_pump_speed > 0.0 && o.min_pump_speed <= 1.0) || !(o.pulse_s > 0.0) ||
-      o.max_hold_s < 0.0 || o.record_rate_hz < 0.0) {
+      o.max_hold_s < 0.0 || o.record_rate_hz < 0.0 ||
+      !(o.others_max_psi >= 0.0 && o.others_max_psi <= 12.0)) {
     throw std::invalid_argument("training_sweep: bad options");
   }
   // Reachable targets: the relief holds the line just under 12 psi, and a vented line reads
@@ -159,9 +160,24 @@ ArmLog training_sweep(ArmSimulator& sim, const TrainingSweepOptions& o, RandomSt
       }
     }
   };
+  // Drives every other segment's lift actuator to a random pressure and holds it there.
+  const auto pose_others = [&](int swept) {
+    for (int q = 0; q < sim.segment_count(); ++q) {
+      if (q == swept) continue;
+      const auto a = static_cast<std::size_t>(2 * q);
+      const double target = std::min(top_limit, stream.uniform(0.0, o.others_max_psi));
+      goal[a] = target;
+      sim.set_command_psi(goal);
+      const bool inflate = log.samples.back().pressure_psi[a] < target;
+      drive(2 * q, inflate, inflate ? target : std::max(target, bottom_limit), 10.0);
+      valves[a] = ValveCommand::kHold;
+      sim.set_valves(valves);
+    }
+  };
   for (int s = 0; s < sim.segment_count(); ++s) {
     const int lift = 2 * s;
     for (int c = 0; c < o.cycles_per_segment; ++c) {
+      if (o.others_max_psi > 0.0) pose_others(s);
       const double top = std::min(top_limit, stream.uniform(o.min_top_psi, 12.0));
       const double bottom = stream.uniform(0.0, o.max_bottom_psi);
       sim.set_pump_speed(stream.uniform(o.min_pump_speed, 1.0));
@@ -172,10 +188,12 @@ ArmLog training_sweep(ArmSimulator& sim, const TrainingSweepOptions& o, RandomSt
       sim.set_command_psi(goal);
       drive(lift, false, std::max(bottom, bottom_limit), 10.0);
     }
-    valves[static_cast<std::size_t>(lift)] = ValveCommand::kVent;
-    goal[static_cast<std::size_t>(lift)] = 0.0;
-    sim.set_valves(valves);
-    sim.set_command_psi(goal);
+    if (o.others_max_psi <= 0.0) {  // else the next segment's cycles pose this one
+      valves[static_cast<std::size_t>(lift)] = ValveCommand::kVent;
+      goal[static_cast<std::size_t>(lift)] = 0.0;
+      sim.set_valves(valves);
+      sim.set_command_psi(goal);
+    }
   }
   sim.set_pump_speed(1.0);
   return log;

@@ -73,11 +73,18 @@ struct TrainingSweepOptions {
   double max_hold_s = 0.3;
   // Record rate, Hz; 0 = the simulator's mocap rate. Default 0.
   double record_rate_hz = 0.0;
+  // The other segments during a segment's cycles. 0: vented, each segment swept alone. > 0:
+  // before each cycle every other segment's lift actuator is driven to a pressure drawn from
+  // [0, others_max_psi] and held, so the swept segment carries the load of the other segments
+  // in many poses, as in whole-arm use; those held samples are data of the other segments too.
+  // Default 0.
+  double others_max_psi = 0.0;
 };
 
 // A training sweep for the load models: each segment in turn (base first) sweeps its lift
-// actuator through cycles of seeded random tops, bottoms, rates and hold delays while every other
-// actuator vents, so each segment meets many (pressure, curvature) pairs under its load. Records
+// actuator through cycles of seeded random tops, bottoms, rates and hold delays while the other
+// segments vent or, with others_max_psi, hold random pressures, so each segment meets many
+// (pressure, curvature) pairs under its load. Records
 // ArmSamples at the record rate; command_psi holds the cycle's current goal. Throws
 // std::invalid_argument for bad options.
 ArmLog training_sweep(ArmSimulator& sim, const TrainingSweepOptions& options, RandomStream stream);

@@ -141,5 +141,35 @@ TEST(SoftarmTrainingSweep, EverySegmentSweepsItsRangeUnderItsLoad) {
   }
 }
 
+TEST(SoftarmTrainingSweep, TheOtherSegmentsHoldRandomPressuresWhenAsked) {
+  ArmSimOptions o;
+  o.links_per_segment = 4;
+  TrainingSweepOptions t;
+  t.cycles_per_segment = 2;
+  // Samples with more than one lift actuator above 1 psi: none when the others vent.
+  const auto together = [&](const TrainingSweepOptions& options) {
+    ArmSimulator sim(arm("80-65-35"), o, RandomStream(2));
+    const ArmLog log = training_sweep(sim, options, RandomStream(3));
+    std::size_t n = 0;
+    double top = 0.0;
+    for (const auto& x : log.samples) {
+      int up = 0;
+      for (int s = 0; s < 3; ++s) up += x.pressure_psi[static_cast<std::size_t>(2 * s)] > 1.0;
+      n += up > 1 ? 1 : 0;
+      for (const double p : x.pressure_psi) top = std::max(top, p);
+    }
+    EXPECT_LE(top, 12.0);
+    return std::make_pair(n, log.samples.size());
+  };
+  const auto alone = together(t);
+  EXPECT_EQ(alone.first, 0u);
+  t.others_max_psi = 8.0;
+  const auto posed = together(t);
+  EXPECT_GT(posed.first, posed.second / 2);
+  t.others_max_psi = 13.0;  // over the actuators' rating
+  ArmSimulator sim(arm("80-65-35"), o, RandomStream(2));
+  EXPECT_THROW(training_sweep(sim, t, RandomStream(3)), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace sb::sim

@@ -3,6 +3,7 @@
 // reproducibility, and the rejected inputs of the issue.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -73,6 +74,54 @@ TEST(SoftarmRunner, SmallEndEffectorRunStaysInTheSafeRangeAndReproduces) {
   // Same scenario and seed, same numbers (the run's timing lives outside metrics.json).
   EXPECT_EQ(m[0]["end_effector"].dump(), m[1]["end_effector"].dump());
   EXPECT_EQ(m[0]["load_fit"].dump(), m[1]["load_fit"].dump());
+}
+
+TEST(SoftarmRunner, HeldPressureGoalsAreStatesCurvatureControlReaches) {
+  // Each goal is the state the arm settled in under random held pressures, so curvature control
+  // comes close to it; goals drawn per segment from the sweeps' curvature ranges need not be
+  // reachable as a whole arm (on this seed, 4-link arms: 0.16 against 0.41 1/m).
+  const auto dir = test::scratch_dir("softarm-goals");
+  const std::string base =
+      R"(runner: softarm
+seed: 5
+softarm:
+  experiment: end-effector
+  simulation: {links_per_segment: 4}
+  control: {duration_s: 12}
+  classification: {weights: )" +
+      (test::source_dir() / "models" / "weights" / "arm_classifier_lstm.pt").string() +
+      R"(, validation_sweeps: 1}
+  load_model: {training_sweeps: 1, weights_dir: )" +
+      (test::source_dir() / "models" / "weights").string() + R"(}
+  end_effector:
+    goals: 2
+    methods: [curvature-control]
+)";
+  double k[2] = {0.0, 0.0};  // the mean over the configurations
+  int i = 0;
+  for (const char* poses : {"held-pressures", "curvature-ranges"}) {
+    const auto file = dir / (std::string(poses) + ".yaml");
+    std::ofstream(file) << "name: goals\n" << base << "    goal_poses: " << poses << "\n";
+    const auto out = dir / (std::string("runs-") + poses);
+    const auto r = test::run_command(exe() + " run " + q(file) + " --out " + q(out));
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const auto m =
+        nlohmann::json::parse(io::read_file(only_subfolder(out) / "goals" / "metrics.json"));
+    for (const char* c : {"80-65-50", "80-65-35", "80-50-35"}) {
+      k[i] +=
+          m["end_effector"][c]["curvature-control"]["curvature_error_per_m"]["mean"].get<double>() /
+          3.0;
+    }
+    ++i;
+  }
+  EXPECT_LT(k[0], 0.2);
+  EXPECT_GT(k[1], 2.0 * k[0]);
+  std::ofstream(dir / "psi.yaml") << "name: psi\n"
+                                  << base << "    goal_min_psi: 9\n    goal_max_psi: 4\n";
+  const auto r = test::run_command(exe() + " validate " + q(dir / "psi.yaml"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("psi.yaml:"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("goal_min_psi must be below goal_max_psi"), std::string::npos) << r.err;
 }
 
 TEST(SoftarmRunner, BadConfigurationsAreRejectedWithTheirLine) {

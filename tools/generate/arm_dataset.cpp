@@ -137,7 +137,8 @@ int generate_arm_dataset(const ScenarioFile& sc, const GenerateOptions& o) {
       const std::string& name = u.configuration->name;
       const std::vector<ArmLog> logs =
           u.set->training
-              ? simulate_training_sweeps(lab, name, u.set->purpose, u.index, end - at)
+              ? simulate_training_sweeps(lab, name, u.set->purpose, u.index, end - at,
+                                         training_sweep_options(a.at("load_model")))
               : simulate_calibration_sweeps(lab, name, u.set->purpose, u.index, end - at);
       for (std::size_t i = 0; i < logs.size(); ++i) {
         io::write_arm_log(dir / file_of(units[wanted[at + i]]), without_markers(logs[i]));

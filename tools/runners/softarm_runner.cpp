@@ -26,6 +26,13 @@ void SoftarmRunner::check(const scenario::Value& resolved) const {
                               "the end-effector experiment needs classification.weights or a "
                               "classifier to train");
   }
+  const scenario::Value& e = a.at("end_effector");
+  if (e.at("goal_poses").as_string() == "held-pressures" &&
+      !(e.at("goal_min_psi").as_double() < e.at("goal_max_psi").as_double())) {
+    const auto& o = e.at("goal_min_psi").origin();
+    throw InputError::at_line(o.file, o.line, o.column,
+                              "end_effector.goal_min_psi must be below goal_max_psi");
+  }
 }
 
 void SoftarmRunner::run(RunContext& ctx) const {

@@ -154,13 +154,20 @@ std::vector<ArmLog> simulate_calibration_sweeps(const ArmLab& lab, const std::st
                   });
 }
 
+sim::TrainingSweepOptions training_sweep_options(const scenario::Value& load_model) {
+  sim::TrainingSweepOptions o;
+  o.others_max_psi = load_model.at("training_others_max_psi").as_double();
+  return o;
+}
+
 std::vector<ArmLog> simulate_training_sweeps(const ArmLab& lab, const std::string& configuration,
                                              const std::string& purpose, std::size_t first,
-                                             std::size_t count) {
+                                             std::size_t count,
+                                             const sim::TrainingSweepOptions& options) {
   return simulate(lab, configuration, purpose, first, count,
-                  [](sim::ArmSimulator& arm, const RandomStream& stream) {
+                  [&options](sim::ArmSimulator& arm, const RandomStream& stream) {
                     RandomStream rng = stream.substream("training_sweep");
-                    return sim::training_sweep(arm, sim::TrainingSweepOptions{}, rng);
+                    return sim::training_sweep(arm, options, rng);
                   });
 }
 

@@ -25,6 +25,7 @@
 #include "sim/softarm/arm_model.hpp"
 #include "sim/softarm/arm_simulator.hpp"
 #include "sim/softarm/arm_spec.hpp"
+#include "sim/softarm/procedures.hpp"
 #include "tools/softarm/arm_drive.hpp"
 
 namespace sb::tools {
@@ -62,6 +63,11 @@ std::vector<ArmLog> simulate_calibration_sweeps(const ArmLab& lab, const std::st
 // The same for load-model training sweeps (every segment's lift actuator swept).
 std::vector<ArmLog> simulate_training_sweeps(const ArmLab& lab, const std::string& configuration,
                                              const std::string& purpose, std::size_t first,
-                                             std::size_t count);
+                                             std::size_t count,
+                                             const sim::TrainingSweepOptions& options);
+
+// The load-model training sweeps a softarm.load_model section asks for
+// (training_others_max_psi).
+sim::TrainingSweepOptions training_sweep_options(const scenario::Value& load_model);
 
 }  // namespace sb::tools

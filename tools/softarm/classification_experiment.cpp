@@ -45,6 +45,10 @@ void add_arm_experiment_schema(scenario::Section& a) {
   l.add_int("epochs", 200, "upper bound of training epochs").range(1, 100000);
   l.add_int("patience", 20, "early stopping patience").range(1, 10000);
   l.add_float("validation_fraction", 0.2, "", "share of the tuples held out").range(0.01, 0.9);
+  l.add_float("training_others_max_psi", 11.0, "psi",
+              "during a segment's training cycles every other segment holds a random pressure "
+              "up to this (0: the others vent, each segment swept alone)")
+      .range(0.0, 12.0);
   l.add_float("steady_window_s", 0.0, "s",
               "a sweep sample is a tuple only when its lift actuator's reading held within "
               "steady_band_psi over this long before it (0: every sample, as the seed)")
@@ -56,6 +60,15 @@ void add_arm_experiment_schema(scenario::Section& a) {
       .range(10, 100000000);
   scenario::Section& e = a.add_section("end_effector", "Experiment 3: whole-arm control");
   e.add_int("goals", 25, "random reachable arm states per configuration").range(1, 10000);
+  e.add_choice("goal_poses", {"held-pressures", "curvature-ranges"}, "held-pressures",
+               "held-pressures: each goal is the state the arm settles in with every lift "
+               "actuator held at a random pressure in [goal_min_psi, goal_max_psi]; "
+               "curvature-ranges: one uniform curvature per segment within the range the "
+               "training sweeps reached (not every such combination is reachable)");
+  e.add_float("goal_min_psi", 1.0, "psi", "lowest pressure of a held-pressure goal")
+      .range(0.0, 12.0);
+  e.add_float("goal_max_psi", 11.0, "psi", "highest pressure of a held-pressure goal")
+      .range(0.0, 12.0);
   e.add_string_list("methods", {"curvature-control", "quasistatic", "quasistatic+load"},
                     arm_method_names(), "control methods compared");
   a.add_bool("save_models", true, "write the trained networks and fits into the run folder");

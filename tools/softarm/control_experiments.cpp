@@ -90,6 +90,27 @@ ArmDriveResult drive(const ArmLab& lab, const ArmModels& models, ArmMethod metho
   return drive_to_pressures(arm, goals, lab.drive);
 }
 
+// Random reachable arm states: every segment's lift actuator driven to a pressure drawn from
+// [psi.first, psi.second] and held for the drive's duration on a fresh arm; the state it settles
+// in (the simulator's ground truth) is the goal, so each goal is a state the arm holds.
+std::vector<std::vector<double>> held_pressure_goals(const ArmLab& lab, const ArmConfiguration& c,
+                                                     std::size_t n,
+                                                     const std::pair<double, double>& psi,
+                                                     RandomStream& rng) {
+  std::vector<std::vector<double>> pressures(n);
+  for (auto& p : pressures) {
+    p.assign(static_cast<std::size_t>(2 * c.segment_count()), 0.0);
+    for (int s = 0; s < c.segment_count(); ++s)
+      p[static_cast<std::size_t>(2 * s)] = rng.uniform(psi.first, psi.second);
+  }
+  std::vector<std::vector<double>> goals(n);
+  parallel(lab.threads, n, [&](std::size_t j) {
+    const auto arm = lab.simulator("end-effector-pose", c.name, j);
+    goals[j] = drive_to_pressures(*arm, pressures[j], lab.drive).curvature_per_m;
+  });
+  return goals;
+}
+
 }  // namespace
 
 ArmModels build_arm_models(const ArmLab& lab, const scenario::Value& l, RunContext& ctx) {
@@ -115,7 +136,8 @@ ArmModels build_arm_models(const ArmLab& lab, const scenario::Value& l, RunConte
   LoadTupleOptions every_sample = select;
   every_sample.steady_window_s = 0.0;
   for (const auto& c : lab.configurations) {
-    const auto logs = simulate_training_sweeps(lab, c.name, "load-training", 0, n);
+    const auto logs =
+        simulate_training_sweeps(lab, c.name, "load-training", 0, n, training_sweep_options(l));
     const auto t = load_tuples(logs, select);
     tuples.insert(tuples.end(), t.begin(), t.end());
     const auto all = load_tuples(logs, every_sample);
@@ -324,6 +346,11 @@ void run_end_effector_experiment(const ArmLab& lab, const ArmModels& models,
   std::vector<ArmMethod> methods;
   for (const auto& m : e.at("methods").items())
     methods.push_back(parse_arm_method(m.text(), m.where()));
+  const bool held_pressures = e.at("goal_poses").as_string() == "held-pressures";
+  const std::pair<double, double> goal_psi{e.at("goal_min_psi").as_double(),
+                                           e.at("goal_max_psi").as_double()};
+  if (held_pressures && !(goal_psi.first < goal_psi.second))  // SoftarmRunner::check says where
+    throw InputError("end_effector.goal_min_psi must be below goal_max_psi");
   report::Table t("End-effector error (cm) against the constant-curvature target");
   t.add_column("method", report::NumberFormat::kFixed, 0);
   for (const auto& c : lab.configurations) {
@@ -355,17 +382,24 @@ void run_end_effector_experiment(const ArmLab& lab, const ArmModels& models,
     }
     RandomStream goal_rng = ctx.rng.substream("softarm/end-effector-goals/" + c.name);
     std::vector<std::vector<double>> goals;
-    for (std::size_t j = 0; j < n_goals; ++j)
-      goals.push_back(est::softarm::random_curvatures_per_m(r, goal_rng));
+    if (held_pressures) {
+      goals = held_pressure_goals(lab, c, n_goals, goal_psi, goal_rng);
+    } else {
+      for (std::size_t j = 0; j < n_goals; ++j)
+        goals.push_back(est::softarm::random_curvatures_per_m(r, goal_rng));
+    }
     const std::vector<bool> all(static_cast<std::size_t>(c.segment_count()), true);
     for (ArmMethod m : methods) {
-      std::vector<double> err(goals.size()), cmd(goals.size());
+      std::vector<double> err(goals.size()), cmd(goals.size()), kerr(goals.size());
       std::vector<ArmDriveResult> first(1);
       parallel(lab.threads, goals.size(), [&](std::size_t j) {
         const auto arm = lab.simulator("end-effector", c.name, j);
         const ArmDriveResult res = drive(lab, models, m, believed, *arm, goals[j], all);
         const Eigen::Vector3d target = est::softarm::tip_position_m(lengths, goals[j]);
         err[j] = 100.0 * (res.tip_m - target).norm();
+        for (std::size_t s = 0; s < goals[j].size(); ++s)
+          kerr[j] += std::fabs(res.curvature_per_m[s] - goals[j][s]) /
+                     static_cast<double>(goals[j].size());
         cmd[j] = res.max_commanded_psi;
         if (j == 0) first[0] = res;
       });
@@ -373,6 +407,9 @@ void run_end_effector_experiment(const ArmLab& lab, const ArmModels& models,
       rows[m].push_back(pm(s, 2));
       rows[m].push_back(s.max);
       ctx.metrics["end_effector"][c.name][arm_method_name(m)] = summary_json(s);
+      // The mean over segments of |kappa - kappa_goal| (ground truth), 1/m.
+      ctx.metrics["end_effector"][c.name][arm_method_name(m)]["curvature_error_per_m"] =
+          summary_json(metrics::summarize(kerr));
       box.push_back({c.name + " " + short_name(m), err});
       for (double x : cmd) max_commanded = std::max(max_commanded, x);
       if (&c == &lab.configurations.front()) {
