@@ -140,7 +140,7 @@ ArmModels build_arm_models(const ArmLab& lab, const scenario::Value& l, RunConte
         simulate_training_sweeps(lab, c.name, "load-training", 0, n, training_sweep_options(l));
     const auto t = load_tuples(logs, select);
     tuples.insert(tuples.end(), t.begin(), t.end());
-    const auto all = load_tuples(logs, every_sample);
+    const auto all = select.steady_window_s > 0.0 ? load_tuples(logs, every_sample) : t;
     swept.insert(swept.end(), all.begin(), all.end());
   }
   {
