@@ -347,10 +347,9 @@ void run_end_effector_experiment(const ArmLab& lab, const ArmModels& models,
   for (const auto& m : e.at("methods").items())
     methods.push_back(parse_arm_method(m.text(), m.where()));
   const bool held_pressures = e.at("goal_poses").as_string() == "held-pressures";
+  // goal_min_psi < goal_max_psi: SoftarmRunner::check rejects the scenario otherwise.
   const std::pair<double, double> goal_psi{e.at("goal_min_psi").as_double(),
                                            e.at("goal_max_psi").as_double()};
-  if (held_pressures && !(goal_psi.first < goal_psi.second))  // SoftarmRunner::check says where
-    throw InputError("end_effector.goal_min_psi must be below goal_max_psi");
   report::Table t("End-effector error (cm) against the constant-curvature target");
   t.add_column("method", report::NumberFormat::kFixed, 0);
   for (const auto& c : lab.configurations) {
