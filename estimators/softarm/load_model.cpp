@@ -42,11 +42,36 @@ void check_setup(int width_mm, const std::vector<std::string>& states,
   }
 }
 
-int input_count(const std::vector<std::string>& states) {
-  return static_cast<int>(states.size()) + 1;  // one-hot load state, κ
+// Segments a load state names ("none": 0, "65-50": 2).
+int state_segments(const std::string& state) {
+  if (state == "none") return 0;
+  return 1 + static_cast<int>(std::count(state.begin(), state.end(), '-'));
+}
+
+int max_distal(const std::vector<std::string>& states) {
+  int n = 0;
+  for (const auto& s : states) n = std::max(n, state_segments(s));
+  return n;
+}
+
+// One-hot load state, κ; with the pose also the proximal sum and the distal curvatures.
+int input_count(const std::vector<std::string>& states, LoadModelInputs inputs) {
+  const int base = static_cast<int>(states.size()) + 1;
+  return inputs == LoadModelInputs::kLoadState ? base : base + 1 + max_distal(states);
 }
 
 }  // namespace
+
+std::string load_model_inputs_name(LoadModelInputs inputs) {
+  return inputs == LoadModelInputs::kLoadState ? "load-state" : "load-state+pose";
+}
+
+LoadModelInputs parse_load_model_inputs(const std::string& name, const std::string& where) {
+  if (name == "load-state") return LoadModelInputs::kLoadState;
+  if (name == "load-state+pose") return LoadModelInputs::kLoadStateAndPose;
+  throw InputError(where + ": load-model inputs '" + name +
+                   "' are neither 'load-state' nor 'load-state+pose'");
+}
 
 std::vector<std::string> load_states_for_width(const std::vector<ArmConfiguration>& configurations,
                                                int width_mm) {
@@ -71,7 +96,8 @@ LoadModel::LoadModel(int width_mm, std::vector<std::string> load_states,
   check_setup(width_mm_, load_states_, architecture_, scales_);
   learn::keep_tensor_memory();
   learn::seed_torch(seed);
-  net_ = std::make_unique<LoadRegressorNet>(architecture_, input_count(load_states_));
+  net_ = std::make_unique<LoadRegressorNet>(architecture_,
+                                            input_count(load_states_, architecture_.inputs));
 }
 
 LoadModel::LoadModel(LoadModel&&) noexcept = default;
@@ -79,6 +105,10 @@ LoadModel& LoadModel::operator=(LoadModel&&) noexcept = default;
 LoadModel::~LoadModel() = default;
 
 std::size_t LoadModel::parameter_count() const { return net_->parameter_count(); }
+
+int LoadModel::distal_inputs() const {
+  return architecture_.inputs == LoadModelInputs::kLoadState ? 0 : max_distal(load_states_);
+}
 
 int LoadModel::load_state_index(const std::string& load_state) const {
   const auto it = std::find(load_states_.begin(), load_states_.end(), load_state);
@@ -92,18 +122,44 @@ int LoadModel::load_state_index(const std::string& load_state) const {
 }
 
 std::vector<float> LoadModel::inputs(const std::vector<LoadSample>& samples) const {
-  const std::size_t per = static_cast<std::size_t>(input_count(load_states_));
+  const std::size_t per = static_cast<std::size_t>(input_count(load_states_, architecture_.inputs));
+  const std::size_t states = load_states_.size();
+  const auto distal = static_cast<std::size_t>(distal_inputs());
+  const bool pose = architecture_.inputs == LoadModelInputs::kLoadStateAndPose;
+  const double k_scale = scales_.curvature_scale_per_m;
   std::vector<float> x(per * samples.size(), 0.0f);
   for (std::size_t i = 0; i < samples.size(); ++i) {
     const LoadSample& s = samples[i];
-    if (!std::isfinite(s.curvature_per_m) || !std::isfinite(s.delta_psi)) {
-      throw InputError("load model: sample " + std::to_string(i) + " (load state '" + s.load_state +
-                       "') has a non-finite curvature or pressure");
+    const std::string which =
+        "load model: sample " + std::to_string(i) + " (load state '" + s.load_state + "')";
+    bool finite = std::isfinite(s.curvature_per_m) && std::isfinite(s.delta_psi);
+    if (pose) {
+      finite = finite && std::isfinite(s.proximal_curvature_per_m);
+      for (double k : s.distal_curvature_per_m) finite = finite && std::isfinite(k);
+      if (s.distal_curvature_per_m.size() > distal) {
+        throw InputError(which + " has " + std::to_string(s.distal_curvature_per_m.size()) +
+                         " distal curvatures; the network reads at most " + std::to_string(distal));
+      }
     }
-    x[i * per + static_cast<std::size_t>(load_state_index(s.load_state))] = 1.0f;
-    x[i * per + per - 1] = static_cast<float>(s.curvature_per_m / scales_.curvature_scale_per_m);
+    if (!finite) throw InputError(which + " has a non-finite curvature or pressure");
+    float* row = x.data() + i * per;
+    row[load_state_index(s.load_state)] = 1.0f;
+    row[states] = static_cast<float>(s.curvature_per_m / k_scale);
+    if (!pose) continue;
+    row[states + 1] = static_cast<float>(s.proximal_curvature_per_m / k_scale);
+    for (std::size_t j = 0; j < s.distal_curvature_per_m.size(); ++j)
+      row[states + 2 + j] = static_cast<float>(s.distal_curvature_per_m[j] / k_scale);
   }
   return x;
+}
+
+std::vector<double> LoadModel::predict_psi(const std::vector<LoadSample>& queries) const {
+  const std::vector<float> x = inputs(queries);
+  std::vector<float> y(queries.size());
+  if (!queries.empty()) net_->predict(x.data(), static_cast<int>(queries.size()), y.data());
+  std::vector<double> out(y.size());
+  for (std::size_t i = 0; i < y.size(); ++i) out[i] = y[i] * scales_.pressure_scale_psi;
+  return out;
 }
 
 std::vector<double> LoadModel::predict_psi(const std::string& load_state,
@@ -114,12 +170,7 @@ std::vector<double> LoadModel::predict_psi(const std::string& load_state,
     samples[i].curvature_per_m = curvature_per_m[i];
   }
   load_state_index(load_state);  // an unknown state is an error even for no curvatures
-  const std::vector<float> x = inputs(samples);
-  std::vector<float> y(samples.size());
-  if (!samples.empty()) net_->predict(x.data(), static_cast<int>(samples.size()), y.data());
-  std::vector<double> out(y.size());
-  for (std::size_t i = 0; i < y.size(); ++i) out[i] = y[i] * scales_.pressure_scale_psi;
-  return out;
+  return predict_psi(samples);
 }
 
 double LoadModel::predict_psi(const std::string& load_state, double curvature_per_m) const {
@@ -151,7 +202,7 @@ LoadModelTrainResult LoadModel::train(const std::vector<LoadSample>& train,
     throw InputError("load model: needs training and validation samples, got " +
                      std::to_string(train.size()) + " and " + std::to_string(validation.size()));
   }
-  const std::size_t per = static_cast<std::size_t>(input_count(load_states_));
+  const std::size_t per = static_cast<std::size_t>(input_count(load_states_, architecture_.inputs));
   const std::vector<float> tx = inputs(train), vx = inputs(validation);
   std::vector<float> ty(train.size()), vy(validation.size());
   for (std::size_t i = 0; i < train.size(); ++i) {
@@ -215,6 +266,7 @@ void LoadModel::save(const std::string& path) const {
   m["load_states"] = meta_join(load_states_);
   m["arch.hidden"] = meta_join(architecture_.hidden);
   m["arch.dropout"] = meta_number(architecture_.dropout);
+  m["arch.inputs"] = load_model_inputs_name(architecture_.inputs);
   m["arch.parameters"] = std::to_string(parameter_count());
   m["scales.curvature_per_m"] = meta_number(scales_.curvature_scale_per_m);
   m["scales.pressure_psi"] = meta_number(scales_.pressure_scale_psi);
@@ -232,6 +284,10 @@ LoadModel LoadModel::load(const std::string& path) {
   lm.load_states_ = meta_names(ck, "load_states");
   lm.architecture_.hidden = meta_ints(ck, "arch.hidden");
   lm.architecture_.dropout = ck.number("arch.dropout");
+  // Files written before the pose inputs existed have no key: they read the load state alone.
+  const auto inputs = ck.meta.find("arch.inputs");
+  if (inputs != ck.meta.end())
+    lm.architecture_.inputs = parse_load_model_inputs(inputs->second, path + ": arch.inputs");
   lm.scales_.curvature_scale_per_m = ck.number("scales.curvature_per_m");
   lm.scales_.pressure_scale_psi = ck.number("scales.pressure_psi");
   lm.data_hash_ = ck.get("data.hash");
@@ -243,14 +299,16 @@ LoadModel LoadModel::load(const std::string& path) {
   for (const auto& [key, value] : ck.meta) {
     if (key.rfind("train.", 0) == 0) lm.train_meta_[key] = value;
   }
-  lm.net_ = std::make_unique<LoadRegressorNet>(lm.architecture_, input_count(lm.load_states_));
+  lm.net_ = std::make_unique<LoadRegressorNet>(
+      lm.architecture_, input_count(lm.load_states_, lm.architecture_.inputs));
   try {
     lm.net_->load(ck.tensors);
   } catch (const std::runtime_error& e) {
     throw InputError::in_file(path, "tensors do not fit the network its header describes (" +
                                         std::to_string(lm.load_states_.size()) +
-                                        " load states, hidden " + ck.get("arch.hidden") +
-                                        "): " + e.what());
+                                        " load states, inputs " +
+                                        load_model_inputs_name(lm.architecture_.inputs) +
+                                        ", hidden " + ck.get("arch.hidden") + "): " + e.what());
   }
   return lm;
 }

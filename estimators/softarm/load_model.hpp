@@ -9,6 +9,11 @@
 // defaults). Training: Adam, mean squared error, early stopping on the validation loss. The caller
 // computes the targets with the quasistatic model; this file knows nothing of it. One object serves
 // one thread at a time (a forward pass sets the module's evaluation mode).
+//
+// Beyond the seed, a network may also read the arm's pose around the segment
+// (LoadModelInputs::kLoadStateAndPose): the load a segment carries depends on how the segments
+// beyond it are bent (where their weight hangs) and on the tilt of its own base, which (load
+// state, κ) cannot tell apart. docs/softarm.md (Experiment 3) has both measured.
 #pragma once
 
 #include <cstdint>
@@ -24,9 +29,21 @@ namespace sb::est {
 
 class LoadRegressorNet;  // arm_networks.hpp (LibTorch inside)
 
+// What the network reads besides its load state's one-hot code and κ.
+enum class LoadModelInputs {
+  kLoadState,         // nothing else: the seed's (s, κ)
+  kLoadStateAndPose,  // also LoadSample's proximal and distal curvatures (the pose around it)
+};
+
+// "load-state", "load-state+pose".
+std::string load_model_inputs_name(LoadModelInputs inputs);
+// Throws InputError naming `where` and the known names for another text.
+LoadModelInputs parse_load_model_inputs(const std::string& name, const std::string& where);
+
 struct LoadModelArchitecture {
   std::vector<int> hidden = {128, 32};  // ReLU dense layers (seed: 128, 32; each in [1, 65536])
   double dropout = 0.1;                 // after every hidden layer, training only (seed: 10 %)
+  LoadModelInputs inputs = LoadModelInputs::kLoadState;
 };
 
 struct LoadModelScales {
@@ -39,6 +56,12 @@ struct LoadSample {
   std::string load_state;  // e.g. "65-50", "none"
   double curvature_per_m = 0.0;
   double delta_psi = 0.0;  // u − P_qs(κ, t)
+  // Read only by kLoadStateAndPose networks. The sum of the curvatures of the segments below this
+  // one (its base's tilt divided by the segment length, when the segments share a length) and
+  // the curvature of each segment beyond it, nearest first: at most as many as the longest load
+  // state of the network names; a missing one counts as 0 (straight).
+  double proximal_curvature_per_m = 0.0;
+  std::vector<double> distal_curvature_per_m;
 };
 
 struct LoadModelTrainOptions {
@@ -88,9 +111,12 @@ class LoadModel {
                              const LoadModelTrainOptions& options = {},
                              const learn::FitProgressCallback& progress = {});
 
-  // ΔP in psi for a load state and curvature (evaluation mode). Throws InputError naming an
-  // unknown load state and listing the known ones.
+  // ΔP in psi for a load state and curvature (evaluation mode), the pose straight. Throws
+  // InputError naming an unknown load state and listing the known ones.
   double predict_psi(const std::string& load_state, double curvature_per_m) const;
+  // ΔP in psi for each sample's load state, curvature and pose (delta_psi is not read). Throws
+  // InputError for an unknown load state, a non-finite value or too many distal curvatures.
+  std::vector<double> predict_psi(const std::vector<LoadSample>& queries) const;
   // One batched forward pass over many curvatures of one load state.
   std::vector<double> predict_psi(const std::string& load_state,
                                   const std::vector<double>& curvature_per_m) const;
@@ -104,6 +130,9 @@ class LoadModel {
   int width_mm() const { return width_mm_; }
   const std::vector<std::string>& load_states() const { return load_states_; }
   const LoadModelArchitecture& architecture() const { return architecture_; }
+  // How many distal curvatures a kLoadStateAndPose network reads (0 for kLoadState): the most
+  // segments any of its load states names.
+  int distal_inputs() const;
   const LoadModelScales& scales() const { return scales_; }
   const std::string& data_hash() const { return data_hash_; }
   const std::string& source() const { return source_; }  // weights file ("" when built here)

@@ -1,12 +1,13 @@
 # Experiment 3 of the seed (dissertation section 4.3.4): calibrate once with the sweep, classify
 # the configuration, then drive each configuration to 25 random reachable arm states with
-# curvature control, the quasistatic model alone, and the quasistatic model plus the load network.
-# The classifier and the load networks are the ones Experiments 1 and 2 train
+# curvature control, the quasistatic model alone, and the quasistatic model plus the load network,
+# and, beyond the seed, plus the posed load network (which also reads the other segments' goal
+# curvatures). The classifier and the load networks are the ones Experiments 1 and 2 train
 # (scenarios/softarm/classification.yaml and load_model.yaml), shipped in models/weights/.
 name: softarm-end-effector
 description: >
   Whole-arm control: end-effector error against the constant-curvature target for the three
-  configurations and three controllers, with the shipped classifier and load networks.
+  configurations and four controllers, with the shipped classifier and load networks.
 runner: softarm
 seed: 43
 softarm:
@@ -22,7 +23,7 @@ softarm:
     weights_dir: ../../models/weights
   end_effector:
     goals: 25
-    methods: [curvature-control, quasistatic, quasistatic+load]
+    methods: [curvature-control, quasistatic, quasistatic+load, quasistatic+posed-load]
 evaluate:
   gates:
     - {metric: end_effector.max_commanded_psi, max: 12.0}

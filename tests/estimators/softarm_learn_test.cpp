@@ -343,8 +343,11 @@ std::vector<LoadSample> synthetic_load_samples(const std::vector<std::string>& s
   for (int i = 0; i < count; ++i) {
     const int s = static_cast<int>(rng.uniform_index(states.size()));
     const double kappa = rng.uniform(0.0, 6.0);
-    out.push_back({states[static_cast<std::size_t>(s)], kappa,
-                   synthetic_delta_psi(s, kappa) + rng.normal(0.0, noise_psi)});
+    LoadSample x;
+    x.load_state = states[static_cast<std::size_t>(s)];
+    x.curvature_per_m = kappa;
+    x.delta_psi = synthetic_delta_psi(s, kappa) + rng.normal(0.0, noise_psi);
+    out.push_back(x);
   }
   return out;
 }
@@ -414,6 +417,98 @@ TEST(SoftarmLearnLoadModel, LearnsNonlinearLoadPerStateAndReloadsBitExact) {
   std::vector<LoadSample> bad = train;
   bad[5].load_state = "50";
   EXPECT_THROW(model.train(bad, validation, o), InputError);
+}
+
+// ΔP of a synthetic 50 mm segment that depends on the pose: the tip's curvature (load state
+// "35") and the tilt of its base (psi).
+double synthetic_posed_delta_psi(const LoadSample& x) {
+  const double distal = x.distal_curvature_per_m.empty() ? 0.0 : x.distal_curvature_per_m[0];
+  return 1.2 * (1.0 - std::exp(-x.curvature_per_m / 1.5)) + 0.4 * distal -
+         0.3 * x.proximal_curvature_per_m;
+}
+
+std::vector<LoadSample> synthetic_posed_samples(int count, RandomStream& rng) {
+  std::vector<LoadSample> out;
+  for (int i = 0; i < count; ++i) {
+    LoadSample x;
+    x.load_state = i % 2 == 0 ? "none" : "35";
+    x.curvature_per_m = rng.uniform(0.0, 6.0);
+    x.proximal_curvature_per_m = rng.uniform(-1.0, 5.0);
+    if (x.load_state == "35") x.distal_curvature_per_m = {rng.uniform(-1.0, 4.0)};
+    x.delta_psi = synthetic_posed_delta_psi(x) + rng.normal(0.0, 0.03);
+    out.push_back(x);
+  }
+  return out;
+}
+
+TEST(SoftarmLearnLoadModel, APosedNetworkLearnsWhatTheOtherSegmentsPoseAdds) {
+  learn::set_threads(2, 1);
+  RandomStream rng(31);
+  const auto train = synthetic_posed_samples(600, rng);
+  const auto validation = synthetic_posed_samples(150, rng);
+  LoadModelTrainOptions o;
+  o.epochs = 80;
+  o.patience = 10;
+  o.learning_rate = 3e-3;
+  LoadModelArchitecture posed_arch;
+  posed_arch.inputs = LoadModelInputs::kLoadStateAndPose;
+  LoadModel posed(50, {"none", "35"}, posed_arch, {}, 5), seed(50, {"none", "35"}, {}, {}, 5);
+  EXPECT_EQ(posed.distal_inputs(), 1);
+  EXPECT_EQ(seed.distal_inputs(), 0);
+  // Two more inputs (the proximal sum and one distal curvature) into the 128-unit layer.
+  EXPECT_EQ(posed.parameter_count(), seed.parameter_count() + 2 * 128);
+  const double posed_rms = posed.train(train, validation, o).validation_rms_psi;
+  o.epochs = 20;  // enough to level out: it cannot see the pose
+  const double seed_rms = seed.train(train, validation, o).validation_rms_psi;
+  std::printf("pose-dependent load: posed network %.3f psi, (load state, kappa) %.3f psi\n",
+              posed_rms, seed_rms);
+  // The pose terms span about 3.5 psi; (load state, kappa) can only average over them.
+  EXPECT_LT(posed_rms, 0.1);
+  EXPECT_GT(seed_rms, 0.4);
+
+  const auto dir = test::scratch_dir("softarm_posed_load");
+  const std::string path = (dir / "posed50.pt").string();
+  posed.save(path);
+  const LoadModel back = LoadModel::load(path);
+  EXPECT_EQ(back.architecture().inputs, LoadModelInputs::kLoadStateAndPose);
+  const std::vector<LoadSample> queries(validation.begin(), validation.begin() + 20);
+  EXPECT_EQ(back.predict_psi(queries), posed.predict_psi(queries));  // bit-exact
+  // More distal curvatures than the longest load state names: an error, not a silent cut.
+  std::vector<LoadSample> bad = {validation[1]};
+  bad[0].distal_curvature_per_m = {1.0, 2.0};
+  try {
+    back.predict_psi(bad);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("2 distal curvatures; the network reads at most 1"),
+              std::string::npos)
+        << e.what();
+  }
+  bad[0].distal_curvature_per_m = {NAN};
+  EXPECT_THROW(back.predict_psi(bad), InputError);
+
+  // A file without the inputs key (written before they existed) reads the load state alone; an
+  // unknown value is refused with the file's name.
+  const std::string seed_path = (dir / "seed50.pt").string();
+  seed.save(seed_path);
+  learn::Checkpoint ck = learn::read_checkpoint(seed_path);
+  ASSERT_EQ(ck.meta.at("arch.inputs"), "load-state");
+  ck.meta.erase("arch.inputs");
+  const std::string old_path = (dir / "old50.pt").string();
+  learn::write_checkpoint(old_path, ck);
+  const LoadModel old = LoadModel::load(old_path);
+  EXPECT_EQ(old.architecture().inputs, LoadModelInputs::kLoadState);
+  EXPECT_EQ(old.predict_psi("35", 2.0), seed.predict_psi("35", 2.0));
+  ck.meta["arch.inputs"] = "pose-only";
+  const std::string odd_path = (dir / "odd50.pt").string();
+  learn::write_checkpoint(odd_path, ck);
+  try {
+    LoadModel::load(odd_path);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(odd_path), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("'pose-only'"), std::string::npos) << e.what();
+  }
 }
 
 TEST(SoftarmLearnLoadModel, SameSeedSameWeights) {

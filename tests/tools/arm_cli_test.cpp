@@ -252,6 +252,16 @@ TEST_F(ArmCli, TheLoadModelsTrainOnTheGeneratedLogs) {
   EXPECT_NE(refused.err.find((out / "arm_load_80mm.pt").string() + " exists; pass --force"),
             std::string::npos)
       << refused.err;
+  // --posed: the networks that also read the pose, beside the seed's in the same folder.
+  const auto posed = test::run_command(cmd + " --posed");
+  ASSERT_EQ(posed.exit_code, 0) << posed.err;
+  for (const auto& [w, states] : widths) {
+    const est::LoadModel m =
+        est::LoadModel::load((out / ("arm_posed_load_" + std::to_string(w) + "mm.pt")).string());
+    EXPECT_EQ(m.architecture().inputs, est::LoadModelInputs::kLoadStateAndPose);
+    EXPECT_EQ(m.load_states(), states);
+    EXPECT_EQ(m.distal_inputs(), w == 80 ? 2 : w == 35 ? 0 : 1);
+  }
 }
 
 TEST(ArmCliFixture, TheCommittedLogsGoThroughTheEstimatorCalls) {
@@ -319,7 +329,7 @@ TEST(ArmLoadTuples, OnlyStepsWhereTheLiftPressureHeldBecomeTuples) {
     x.command_psi.assign(6, 0.0);
     x.pressure_psi.assign(6, 0.0);
     x.pressure_psi[0] = psi[i];
-    x.curvature_per_m = {0.4 * psi[i], 0.0, 0.0};
+    x.curvature_per_m = {0.4 * psi[i], 1.5, -0.5};
     log.samples.push_back(x);
   }
   // Steady: the 24 hold samples and the ramp's last one, less the first three, whose window
@@ -332,7 +342,20 @@ TEST(ArmLoadTuples, OnlyStepsWhereTheLiftPressureHeldBecomeTuples) {
     EXPECT_EQ(t.width_mm, 80);
     EXPECT_EQ(t.load_state, "65-50");
     EXPECT_NEAR(t.pressure_psi, 5.0, 0.011);
+    // The pose a posed load network reads, from the same sample.
+    EXPECT_EQ(t.pose.proximal_curvature_per_m, 0.0);
+    EXPECT_EQ(t.pose.distal_curvature_per_m, (std::vector<double>{1.5, -0.5}));
   }
+  // The pose around a middle and a tip segment: the curvatures below summed, those beyond it.
+  const tools::SegmentPose middle = tools::segment_pose({1.0, 2.0, 4.0}, 1);
+  EXPECT_EQ(middle.proximal_curvature_per_m, 1.0);
+  EXPECT_EQ(middle.distal_curvature_per_m, (std::vector<double>{4.0}));
+  const tools::SegmentPose tip = tools::segment_pose({1.0, 2.0, 4.0}, 2);
+  EXPECT_EQ(tip.proximal_curvature_per_m, 3.0);
+  EXPECT_TRUE(tip.distal_curvature_per_m.empty());
+  // A segment mocap lost spoils the others' poses, not its own.
+  EXPECT_FALSE(tools::pose_is_finite(tools::segment_pose({1.0, NAN, 4.0}, 0)));
+  EXPECT_TRUE(tools::pose_is_finite(tools::segment_pose({1.0, NAN, 4.0}, 1)));
   // The default, window 0: every sample above 0.2 psi, as the seed used whole sweeps.
   std::size_t above = 0;
   for (double p : psi) above += p > 0.2 ? 1 : 0;

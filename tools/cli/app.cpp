@@ -283,7 +283,10 @@ int run_cli(int argc, char** argv) {
   train_load->add_option("--steady-band-psi", tl.steady_band_psi, "the band of --steady-window-s")
       ->check(CLI::Range(0.0, 12.0))
       ->capture_default_str();
-  train_load->add_flag("--force", tl.force, "replace existing arm_load_<width>mm.pt files");
+  train_load->add_flag("--posed", tl.posed,
+                       "networks that also read the other segments' curvatures, written as "
+                       "arm_posed_load_<width>mm.pt");
+  train_load->add_flag("--force", tl.force, "replace existing output files");
 
   auto* train_sonar = train->add_subcommand(
       "sonar-scorer", "a sonar frame scorer, from labelled image-folder sonar logs");

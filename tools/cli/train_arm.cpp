@@ -230,7 +230,8 @@ int train_arm_load_command(const TrainArmLoadArgs& a) {
   for (std::size_t i = 0; i < tuples.size(); ++i) {
     const LoadTuple& t = tuples[i];
     auto& set = i % kLoadValidationEvery == 0 ? validation : train;
-    set[t.width_mm].push_back({t.load_state, t.curvature_per_m, load_pressure_psi(qs, t)});
+    if (a.posed && !pose_is_finite(t.pose)) continue;
+    set[t.width_mm].push_back(load_sample(qs, t));
   }
   std::vector<int> widths;
   for (const ArmConfiguration& c : configurations) {
@@ -249,7 +250,8 @@ int train_arm_load_command(const TrainArmLoadArgs& a) {
               " (u, kappa) tuples with the lift actuator above 0.2 psi; expected at least 2 (one "
               "to train on, one to validate)");
     }
-    outputs[w] = fs::path(a.out_dir) / ("arm_load_" + std::to_string(w) + "mm.pt");
+    outputs[w] = fs::path(a.out_dir) /
+                 ((a.posed ? "arm_posed_load_" : "arm_load_") + std::to_string(w) + "mm.pt");
     refuse_overwrite(outputs[w], "--out-dir " + a.out_dir + ": " + outputs[w].string(), a.force);
   }
   std::vector<fs::path> files = all_files(sweeps);
@@ -260,12 +262,17 @@ int train_arm_load_command(const TrainArmLoadArgs& a) {
   const RandomStream root(a.seed);
   for (int w : widths) {
     const std::vector<std::string> states = est::load_states_for_width(configurations, w);
-    est::LoadModel m(w, states, {}, {},
-                     root.substream("softarm/load-init/" + std::to_string(w)).seed());
+    est::LoadModelArchitecture arch;
+    arch.inputs =
+        a.posed ? est::LoadModelInputs::kLoadStateAndPose : est::LoadModelInputs::kLoadState;
+    // The runner's substreams (build_arm_models).
+    const std::string stream = a.posed ? "softarm/posed-load" : "softarm/load";
+    est::LoadModel m(w, states, arch, {},
+                     root.substream(stream + "-init/" + std::to_string(w)).seed());
     est::LoadModelTrainOptions o;
     o.epochs = a.epochs;
     o.patience = a.patience;
-    o.seed = root.substream("softarm/load-train/" + std::to_string(w)).seed();
+    o.seed = root.substream(stream + "-train/" + std::to_string(w)).seed();
     o.threads = a.threads;
     o.data_hash = hash;
     std::unique_ptr<Progress> bar;

@@ -50,6 +50,9 @@ struct TrainArmLoadArgs {
   std::uint64_t seed = 1;  // weight initialisation, shuffling, dropout
   int threads = 2;
   bool force = false;  // replace existing arm_load_<width>mm.pt files
+  // Networks that also read the pose around the segment (est::LoadModelInputs::kLoadStateAndPose),
+  // written as arm_posed_load_<width>mm.pt.
+  bool posed = false;
   // Which samples are tuples: LoadTupleOptions (tools/softarm/arm_models.hpp), its defaults.
   double steady_window_s = 0.0;
   double steady_band_psi = 0.05;
@@ -58,7 +61,9 @@ struct TrainArmLoadArgs {
 // Reads DIR/characterisation.csv (the quasistatic model) and DIR/training, makes the (u, kappa)
 // tuples of every segment (tools/softarm/arm_models load_tuples), holds out every 5th tuple for
 // validation, trains one est::LoadModel per segment width on u - P_qs(kappa, t) and writes
-// OUT_DIR/arm_load_<width>mm.pt (the names softarm.load_model.weights_dir expects). Prints per
+// OUT_DIR/arm_load_<width>mm.pt (the names softarm.load_model.weights_dir expects; with --posed
+// the pose-reading networks, arm_posed_load_<width>mm.pt, on the tuples whose pose mocap saw
+// whole). Prints per
 // width the tuples, epochs and the validation RMS next to that of the quasistatic model alone.
 // Throws UsageError when an output file exists without --force; InputError naming the file for
 // a missing or malformed table or log, a width with fewer than 2 tuples, or the errors of

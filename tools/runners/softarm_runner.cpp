@@ -43,7 +43,12 @@ void SoftarmRunner::run(RunContext& ctx) const {
     run_classification_experiment(lab, a.at("classification"), ctx);
     return;
   }
-  const ArmModels models = build_arm_models(lab, a.at("load_model"), ctx);
+  // The posed load networks are built when the experiment compares them.
+  bool posed = false;
+  const std::string methods = experiment == "load-model" ? "load_model" : "end_effector";
+  for (const auto& m : a.at(methods).at("methods").items())
+    posed = posed || parse_arm_method(m.text(), m.where()) == ArmMethod::kQuasistaticPosedLoad;
+  const ArmModels models = build_arm_models(lab, a.at("load_model"), ctx, posed);
   if (experiment == "load-model") {
     run_load_model_experiment(lab, models, a.at("load_model"), ctx);
     return;

@@ -28,8 +28,10 @@ est::ConfigClassifier run_classification_experiment(const ArmLab& lab, const sce
 
 // The models of the load experiments: the simulated actuator characterisation, the quasistatic
 // model, and the load networks and polynomial baselines trained on simulated sweeps (or the
-// networks read from load_model.weights_dir).
-ArmModels build_arm_models(const ArmLab& lab, const scenario::Value& load_model, RunContext& ctx);
+// networks read from load_model.weights_dir). With `posed`, also the posed load networks
+// (arm_posed_load_<width>mm.pt), trained alongside or read from the same folder.
+ArmModels build_arm_models(const ArmLab& lab, const scenario::Value& load_model, RunContext& ctx,
+                           bool posed = false);
 
 // Experiment 2 and 3.
 void run_load_model_experiment(const ArmLab& lab, const ArmModels& models,

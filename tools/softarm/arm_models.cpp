@@ -17,6 +17,7 @@ const std::vector<std::pair<ArmMethod, std::string>>& method_table() {
       {ArmMethod::kQuasistaticLoad, "quasistatic+load"},
       {ArmMethod::kIndividualFit, "individual-fit"},
       {ArmMethod::kSurfaceFit, "surface-fit"},
+      {ArmMethod::kQuasistaticPosedLoad, "quasistatic+posed-load"},
   };
   return t;
 }
@@ -41,6 +42,23 @@ ArmMethod parse_arm_method(const std::string& name, const std::string& where) {
   std::string known;
   for (const auto& n : arm_method_names()) known += (known.empty() ? "" : ", ") + n;
   throw InputError(where + ": unknown arm control method '" + name + "'; known: " + known);
+}
+
+SegmentPose segment_pose(const std::vector<double>& curvature_per_m, int segment) {
+  SegmentPose p;
+  const auto s = static_cast<std::size_t>(segment);
+  for (std::size_t j = 0; j < s && j < curvature_per_m.size(); ++j)
+    p.proximal_curvature_per_m += curvature_per_m[j];
+  for (std::size_t j = s + 1; j < curvature_per_m.size(); ++j)
+    p.distal_curvature_per_m.push_back(curvature_per_m[j]);
+  return p;
+}
+
+bool pose_is_finite(const SegmentPose& pose) {
+  if (!std::isfinite(pose.proximal_curvature_per_m)) return false;
+  for (double k : pose.distal_curvature_per_m)
+    if (!std::isfinite(k)) return false;
+  return true;
 }
 
 std::vector<LoadTuple> load_tuples(const std::vector<ArmLog>& logs, const LoadTupleOptions& o) {
@@ -71,7 +89,8 @@ std::vector<LoadTuple> load_tuples(const std::vector<ArmLog>& logs, const LoadTu
         const double k = x.curvature_per_m[static_cast<std::size_t>(s)];
         if (!(u > o.min_psi) || !std::isfinite(k) || !steady(i, a)) continue;
         out.push_back({c.segment_width_mm[static_cast<std::size_t>(s)],
-                       states[static_cast<std::size_t>(s)], k, u});
+                       states[static_cast<std::size_t>(s)], k, u,
+                       segment_pose(x.curvature_per_m, s)});
       }
     }
   }
@@ -88,8 +107,13 @@ double load_pressure_psi(const est::softarm::QuasistaticModel& qs, const LoadTup
   return t.pressure_psi - signed_qs_psi(qs, t.curvature_per_m, t.width_mm * 1e-3);
 }
 
+est::LoadSample load_sample(const est::softarm::QuasistaticModel& qs, const LoadTuple& t) {
+  return {t.load_state, t.curvature_per_m, load_pressure_psi(qs, t),
+          t.pose.proximal_curvature_per_m, t.pose.distal_curvature_per_m};
+}
+
 double ArmModels::pressure_psi(ArmMethod method, int width_mm, const std::string& load_state,
-                               double curvature_per_m) const {
+                               double curvature_per_m, const SegmentPose& pose) const {
   if (!qs) throw InputError("arm models: the quasistatic model is missing");
   const double base = signed_qs_psi(*qs, curvature_per_m, width_mm * 1e-3);
   const std::string which = std::to_string(width_mm) + " mm segment, load state " + load_state;
@@ -100,6 +124,14 @@ double ArmModels::pressure_psi(ArmMethod method, int width_mm, const std::string
       const auto it = load.find(width_mm);
       if (it == load.end()) throw InputError("arm models: no load model for the " + which);
       return base + it->second.predict_psi(load_state, curvature_per_m);
+    }
+    case ArmMethod::kQuasistaticPosedLoad: {
+      const auto it = posed_load.find(width_mm);
+      if (it == posed_load.end())
+        throw InputError("arm models: no posed load model for the " + which);
+      est::LoadSample q{load_state, curvature_per_m, 0.0, pose.proximal_curvature_per_m,
+                        pose.distal_curvature_per_m};
+      return base + it->second.predict_psi(std::vector<est::LoadSample>{q}).front();
     }
     case ArmMethod::kIndividualFit: {
       const auto it = curves.find({width_mm, load_state});
@@ -125,7 +157,8 @@ std::vector<double> ArmModels::actuator_goals_psi(
   for (int s = 0; s < configuration.segment_count(); ++s) {
     const double u = pressure_psi(
         method, configuration.segment_width_mm[static_cast<std::size_t>(s)],
-        arm_load_state(configuration, s), goal_curvature_per_m[static_cast<std::size_t>(s)]);
+        arm_load_state(configuration, s), goal_curvature_per_m[static_cast<std::size_t>(s)],
+        segment_pose(goal_curvature_per_m, s));
     const std::size_t a = static_cast<std::size_t>(2 * s + (u >= 0.0 ? 0 : 1));
     goals[a] = est::softarm::clamp_goal_psi(std::fabs(u), o);
   }

@@ -30,13 +30,25 @@ enum class ArmMethod {
   kQuasistatic,
   kQuasistaticLoad,
   kIndividualFit,
-  kSurfaceFit
+  kSurfaceFit,
+  kQuasistaticPosedLoad
 };
 
-// "curvature-control", "quasistatic", "quasistatic+load", "individual-fit", "surface-fit".
+// "curvature-control", "quasistatic", "quasistatic+load", "individual-fit", "surface-fit",
+// "quasistatic+posed-load".
 std::string arm_method_name(ArmMethod m);
 ArmMethod parse_arm_method(const std::string& name, const std::string& where);
 std::vector<std::string> arm_method_names();
+
+// The arm's pose around segment s as a posed load network reads it (est::LoadSample): the sum of
+// the curvatures of segments 0..s-1 and the curvatures of segments s+1.., in 1/m.
+struct SegmentPose {
+  double proximal_curvature_per_m = 0.0;
+  std::vector<double> distal_curvature_per_m;
+};
+// The pose around `segment` of an arm with these per-segment curvatures (any may be NaN).
+SegmentPose segment_pose(const std::vector<double>& curvature_per_m, int segment);
+bool pose_is_finite(const SegmentPose& pose);
 
 // One (u, kappa) pair of a segment in a known load state, from a sweep.
 struct LoadTuple {
@@ -44,6 +56,7 @@ struct LoadTuple {
   std::string load_state;
   double curvature_per_m = 0.0;  // measured (motion capture)
   double pressure_psi = 0.0;     // measured, on the segment's lift actuator
+  SegmentPose pose;              // measured in the same sample (NaN where mocap lost a segment)
 };
 
 // Which sweep samples become load-model tuples.
@@ -71,10 +84,13 @@ std::vector<LoadTuple> load_tuples(const std::vector<ArmLog>& logs,
 double load_pressure_psi(const est::softarm::QuasistaticModel& qs, const LoadTuple& t);
 double signed_qs_psi(const est::softarm::QuasistaticModel& qs, double curvature_per_m,
                      double width_m);
+// A tuple as a training sample of the load network (target u - P_qs(kappa, t)).
+est::LoadSample load_sample(const est::softarm::QuasistaticModel& qs, const LoadTuple& t);
 
 struct ArmModels {
   std::optional<est::softarm::QuasistaticModel> qs;
-  std::map<int, est::LoadModel> load;                                           // by width (mm)
+  std::map<int, est::LoadModel> load;        // by width (mm)
+  std::map<int, est::LoadModel> posed_load;  // by width; LoadModelInputs::kLoadStateAndPose
   std::map<std::pair<int, std::string>, est::softarm::PolynomialCurve> curves;  // width, state
   std::map<int, est::softarm::PolynomialSurface> surfaces;                      // by width
   std::vector<LoadTuple> tuples;  // the sweep data they were fitted on (train and validation)
@@ -82,13 +98,15 @@ struct ArmModels {
   // curvature ranges the experiments draw goals from).
   std::vector<LoadTuple> swept;
 
-  // The lift actuator's pressure for a segment's curvature goal by a model method (not clamped).
-  // Throws InputError when the method's model for this width or load state is missing.
+  // The lift actuator's pressure for a segment's curvature goal by a model method (not clamped);
+  // `pose` is read by quasistatic+posed-load alone. Throws InputError when the method's model for
+  // this width or load state is missing.
   double pressure_psi(ArmMethod method, int width_mm, const std::string& load_state,
-                      double curvature_per_m) const;
+                      double curvature_per_m, const SegmentPose& pose = {}) const;
   // Per-actuator goals (psi) for per-segment curvature goals, clamped into the safe range: a
   // positive model pressure on the lift actuator, a negative one (a goal below what the vented
-  // segment reaches) as its magnitude on the opposite actuator.
+  // segment reaches) as its magnitude on the opposite actuator. A posed network reads the goal
+  // curvatures of the other segments as the pose.
   std::vector<double> actuator_goals_psi(ArmMethod method, const ArmConfiguration& configuration,
                                          const std::vector<double>& goal_curvature_per_m,
                                          const est::softarm::PressureControlOptions& o) const;

@@ -41,7 +41,8 @@ void add_arm_experiment_schema(scenario::Section& a) {
                     {"curvature-control", "individual-fit", "surface-fit", "quasistatic+load"},
                     arm_method_names(), "control methods compared");
   l.add_path("weights_dir", "",
-             "a folder with trained load models arm_load_<width>mm.pt to use instead of training");
+             "a folder with trained load models arm_load_<width>mm.pt (and arm_posed_load_"
+             "<width>mm.pt when a method is quasistatic+posed-load) to use instead of training");
   l.add_int("epochs", 200, "upper bound of training epochs").range(1, 100000);
   l.add_int("patience", 20, "early stopping patience").range(1, 10000);
   l.add_float("validation_fraction", 0.2, "", "share of the tuples held out").range(0.01, 0.9);

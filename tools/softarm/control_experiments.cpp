@@ -52,6 +52,8 @@ std::string short_name(ArmMethod m) {
       return "curves";
     case ArmMethod::kSurfaceFit:
       return "surface";
+    case ArmMethod::kQuasistaticPosedLoad:
+      return "qs+posed";
   }
   return "?";
 }
@@ -113,7 +115,8 @@ std::vector<std::vector<double>> held_pressure_goals(const ArmLab& lab, const Ar
 
 }  // namespace
 
-ArmModels build_arm_models(const ArmLab& lab, const scenario::Value& l, RunContext& ctx) {
+ArmModels build_arm_models(const ArmLab& lab, const scenario::Value& l, RunContext& ctx,
+                           bool posed) {
   ArmModels models;
   // The force characterisation of the actuator, measured on the simulated test stand.
   const sim::ArmSpec& spec = lab.spec(lab.configurations.front().name);
@@ -174,11 +177,17 @@ ArmModels build_arm_models(const ArmLab& lab, const scenario::Value& l, RunConte
 
   fit_polynomial_baselines(train, models);
 
-  std::map<int, std::vector<est::LoadSample>> tr, va;
-  for (const auto& t : train)
-    tr[t.width_mm].push_back({t.load_state, t.curvature_per_m, load_pressure_psi(*models.qs, t)});
-  for (const auto& t : validation)
-    va[t.width_mm].push_back({t.load_state, t.curvature_per_m, load_pressure_psi(*models.qs, t)});
+  // The posed networks read the pose in the same sample: tuples where mocap lost a segment are
+  // left out of their data.
+  std::map<int, std::vector<est::LoadSample>> tr, va, posed_tr, posed_va;
+  for (const auto& t : train) {
+    tr[t.width_mm].push_back(load_sample(*models.qs, t));
+    if (posed && pose_is_finite(t.pose)) posed_tr[t.width_mm].push_back(tr[t.width_mm].back());
+  }
+  for (const auto& t : validation) {
+    va[t.width_mm].push_back(load_sample(*models.qs, t));
+    if (posed && pose_is_finite(t.pose)) posed_va[t.width_mm].push_back(va[t.width_mm].back());
+  }
 
   report::Table fit_table("Load models on held-out sweep data (RMS of u − P_qs, psi)");
   fit_table.add_column("segment", report::NumberFormat::kFixed, 0)
@@ -188,40 +197,63 @@ ArmModels build_arm_models(const ArmLab& lab, const scenario::Value& l, RunConte
       .add_column("individual fits", report::NumberFormat::kFixed, 3)
       .add_column("surface fit", report::NumberFormat::kFixed, 3)
       .add_column("quasistatic only", report::NumberFormat::kFixed, 3);
+  if (posed) fit_table.add_column("posed network", report::NumberFormat::kFixed, 3);
   const std::string weights_dir = l.at("weights_dir").as_string();
+  // A load network of width w: read from weights_dir, or trained on `samples` (and saved into the
+  // run folder). `name` is its file's stem, `stream` names its random substreams.
+  const auto network = [&](int w, est::LoadModelInputs inputs, const std::string& name,
+                           const std::string& stream, const std::vector<est::LoadSample>& samples,
+                           const std::vector<est::LoadSample>& held_out) {
+    const std::string file = name + "_" + std::to_string(w) + "mm.pt";
+    if (!weights_dir.empty()) {
+      est::LoadModel m = est::LoadModel::load((std::filesystem::path(weights_dir) / file).string());
+      if (m.architecture().inputs != inputs) {
+        throw InputError::in_file(
+            m.source(), "its network reads " +
+                            est::load_model_inputs_name(m.architecture().inputs) + ", not " +
+                            est::load_model_inputs_name(inputs));
+      }
+      return m;
+    }
+    est::LoadModelArchitecture arch;
+    arch.inputs = inputs;
+    est::LoadModel m(w, est::load_states_for_width(lab.configurations, w), arch, {},
+                     ctx.rng.substream(stream + "-init/" + std::to_string(w)).seed());
+    est::LoadModelTrainOptions o;
+    o.epochs = static_cast<int>(l.at("epochs").as_int());
+    o.patience = static_cast<int>(l.at("patience").as_int());
+    o.seed = ctx.rng.substream(stream + "-train/" + std::to_string(w)).seed();
+    o.threads = lab.threads;
+    o.data_hash = "scenario-seed-" + std::to_string(ctx.rng.seed());
+    const auto r = m.train(samples, held_out, o);
+    spdlog::info("{} {} mm: {} epochs, validation RMS {:.3f} psi", name, w, r.epochs_run,
+                 r.validation_rms_psi);
+    if (ctx.scenario.at("softarm").at("save_models").as_bool()) {
+      std::filesystem::create_directories(ctx.dir / "models");
+      m.save((ctx.dir / "models" / file).string());
+    }
+    return m;
+  };
   for (auto& [w, samples] : tr) {
     const std::vector<std::string> states = est::load_states_for_width(lab.configurations, w);
-    if (!weights_dir.empty()) {
-      const std::filesystem::path file =
-          std::filesystem::path(weights_dir) / ("arm_load_" + std::to_string(w) + "mm.pt");
-      models.load.emplace(w, est::LoadModel::load(file.string()));
-    } else {
-      est::LoadModel m(w, states, {}, {},
-                       ctx.rng.substream("softarm/load-init/" + std::to_string(w)).seed());
-      est::LoadModelTrainOptions o;
-      o.epochs = static_cast<int>(l.at("epochs").as_int());
-      o.patience = static_cast<int>(l.at("patience").as_int());
-      o.seed = ctx.rng.substream("softarm/load-train/" + std::to_string(w)).seed();
-      o.threads = lab.threads;
-      o.data_hash = "scenario-seed-" + std::to_string(ctx.rng.seed());
-      const auto r = m.train(samples, va[w], o);
-      spdlog::info("load model {} mm: {} epochs, validation RMS {:.3f} psi", w, r.epochs_run,
-                   r.validation_rms_psi);
-      if (ctx.scenario.at("softarm").at("save_models").as_bool()) {
-        std::filesystem::create_directories(ctx.dir / "models");
-        m.save((ctx.dir / "models" / ("arm_load_" + std::to_string(w) + "mm.pt")).string());
-      }
-      models.load.emplace(w, std::move(m));
+    models.load.emplace(w, network(w, est::LoadModelInputs::kLoadState, "arm_load", "softarm/load",
+                                   samples, va[w]));
+    if (posed) {
+      models.posed_load.emplace(
+          w, network(w, est::LoadModelInputs::kLoadStateAndPose, "arm_posed_load",
+                     "softarm/posed-load", posed_tr[w], posed_va[w]));
     }
     const auto rms = [&](ArmMethod m) {
       double sum = 0;
       for (const auto& t : validation) {
         if (t.width_mm != w) continue;
+        if (m == ArmMethod::kQuasistaticPosedLoad && !pose_is_finite(t.pose)) continue;
         const double e =
-            models.pressure_psi(m, w, t.load_state, t.curvature_per_m) - t.pressure_psi;
+            models.pressure_psi(m, w, t.load_state, t.curvature_per_m, t.pose) - t.pressure_psi;
         sum += e * e;
       }
-      return std::sqrt(sum / static_cast<double>(std::max<std::size_t>(1, va[w].size())));
+      const auto& held = m == ArmMethod::kQuasistaticPosedLoad ? posed_va[w] : va[w];
+      return std::sqrt(sum / static_cast<double>(std::max<std::size_t>(1, held.size())));
     };
     const double net = rms(ArmMethod::kQuasistaticLoad), ind = rms(ArmMethod::kIndividualFit),
                  sur = rms(ArmMethod::kSurfaceFit), qs = rms(ArmMethod::kQuasistatic);
@@ -232,11 +264,16 @@ ArmModels build_arm_models(const ArmLab& lab, const scenario::Value& l, RunConte
     row.emplace_back(st);
     row.emplace_back(std::to_string(samples.size()) + " / " + std::to_string(va[w].size()));
     for (double x : {net, ind, sur, qs}) row.emplace_back(x);
+    auto& metric = ctx.metrics["load_fit"][std::to_string(w) + "mm"];
+    metric = {{"network_rms_psi", net},         {"individual_rms_psi", ind},
+              {"surface_rms_psi", sur},         {"quasistatic_rms_psi", qs},
+              {"train_tuples", samples.size()}, {"validation_tuples", va[w].size()}};
+    if (posed) {
+      const double pn = rms(ArmMethod::kQuasistaticPosedLoad);
+      row.emplace_back(pn);
+      metric["posed_network_rms_psi"] = pn;
+    }
     fit_table.add_row(row);
-    ctx.metrics["load_fit"][std::to_string(w) + "mm"] = {
-        {"network_rms_psi", net},         {"individual_rms_psi", ind},
-        {"surface_rms_psi", sur},         {"quasistatic_rms_psi", qs},
-        {"train_tuples", samples.size()}, {"validation_tuples", va[w].size()}};
   }
   ctx.tables.push_back(fit_table);
   return models;
@@ -333,7 +370,8 @@ void run_load_model_experiment(const ArmLab& lab, const ArmModels& models, const
     ctx.figures.push_back({"load_model_error.png",
                            "Curvature error of each loaded segment driven to its goals, by segment "
                            "width and method (curv.: curvature control, curves: individual fits, "
-                           "surface: surface fit, qs+load: load network, qs: quasistatic only).",
+                           "surface: surface fit, qs+load: load network, qs: quasistatic only, "
+                           "qs+posed: posed load network).",
                            report::box_plot(box, bo)});
   }
 }
@@ -445,7 +483,8 @@ void run_end_effector_experiment(const ArmLab& lab, const ArmModels& models,
     ctx.figures.push_back({"end_effector_error.png",
                            "Distance of the arm's tip from the constant-curvature target of each "
                            "random goal, by configuration and method (curv.: curvature control, "
-                           "qs: quasistatic model only, qs+load: quasistatic plus load network).",
+                           "qs: quasistatic model only, qs+load: quasistatic plus load network, "
+                           "qs+posed: quasistatic plus posed load network).",
                            report::box_plot(box, bo)});
     report::LinePlotOptions lo;
     lo.title = "Arm " + lab.configurations.front().name + " at its first goal";
