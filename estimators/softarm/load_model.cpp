@@ -133,11 +133,12 @@ std::vector<float> LoadModel::inputs(const std::vector<LoadSample>& samples) con
     const std::string which =
         "load model: sample " + std::to_string(i) + " (load state '" + s.load_state + "')";
     bool finite = std::isfinite(s.curvature_per_m) && std::isfinite(s.delta_psi);
+    const std::vector<double>& beyond = s.pose.distal_curvature_per_m;
     if (pose) {
-      finite = finite && std::isfinite(s.proximal_curvature_per_m);
-      for (double k : s.distal_curvature_per_m) finite = finite && std::isfinite(k);
-      if (s.distal_curvature_per_m.size() > distal) {
-        throw InputError(which + " has " + std::to_string(s.distal_curvature_per_m.size()) +
+      finite = finite && std::isfinite(s.pose.proximal_curvature_per_m);
+      for (double k : beyond) finite = finite && std::isfinite(k);
+      if (beyond.size() > distal) {
+        throw InputError(which + " has " + std::to_string(beyond.size()) +
                          " distal curvatures; the network reads at most " + std::to_string(distal));
       }
     }
@@ -146,9 +147,9 @@ std::vector<float> LoadModel::inputs(const std::vector<LoadSample>& samples) con
     row[load_state_index(s.load_state)] = 1.0f;
     row[states] = static_cast<float>(s.curvature_per_m / k_scale);
     if (!pose) continue;
-    row[states + 1] = static_cast<float>(s.proximal_curvature_per_m / k_scale);
-    for (std::size_t j = 0; j < s.distal_curvature_per_m.size(); ++j)
-      row[states + 2 + j] = static_cast<float>(s.distal_curvature_per_m[j] / k_scale);
+    row[states + 1] = static_cast<float>(s.pose.proximal_curvature_per_m / k_scale);
+    for (std::size_t j = 0; j < beyond.size(); ++j)
+      row[states + 2 + j] = static_cast<float>(beyond[j] / k_scale);
   }
   return x;
 }

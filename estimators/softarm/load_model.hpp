@@ -32,7 +32,7 @@ class LoadRegressorNet;  // arm_networks.hpp (LibTorch inside)
 // What the network reads besides its load state's one-hot code and κ.
 enum class LoadModelInputs {
   kLoadState,         // nothing else: the seed's (s, κ)
-  kLoadStateAndPose,  // also LoadSample's proximal and distal curvatures (the pose around it)
+  kLoadStateAndPose,  // also the pose around the segment (SegmentPose)
 };
 
 // "load-state", "load-state+pose".
@@ -51,17 +51,21 @@ struct LoadModelScales {
   double pressure_scale_psi = 12.0;    // network output times this is ΔP in psi (> 0)
 };
 
+// The arm's pose around a segment, as kLoadStateAndPose networks read it: the sum of the
+// curvatures of the segments below it (its base's tilt divided by the segment length, when the
+// segments share a length) and the curvature of each segment beyond it, nearest first (at most
+// as many as the network's longest load state names; a missing one counts as 0, straight).
+struct SegmentPose {
+  double proximal_curvature_per_m = 0.0;
+  std::vector<double> distal_curvature_per_m;
+};
+
 // One training tuple: the segment's load state, its curvature and the target ΔP.
 struct LoadSample {
   std::string load_state;  // e.g. "65-50", "none"
   double curvature_per_m = 0.0;
   double delta_psi = 0.0;  // u − P_qs(κ, t)
-  // Read only by kLoadStateAndPose networks. The sum of the curvatures of the segments below this
-  // one (its base's tilt divided by the segment length, when the segments share a length) and
-  // the curvature of each segment beyond it, nearest first: at most as many as the longest load
-  // state of the network names; a missing one counts as 0 (straight).
-  double proximal_curvature_per_m = 0.0;
-  std::vector<double> distal_curvature_per_m;
+  SegmentPose pose;        // read only by kLoadStateAndPose networks
 };
 
 struct LoadModelTrainOptions {

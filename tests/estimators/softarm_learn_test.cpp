@@ -422,9 +422,9 @@ TEST(SoftarmLearnLoadModel, LearnsNonlinearLoadPerStateAndReloadsBitExact) {
 // ΔP of a synthetic 50 mm segment that depends on the pose: the tip's curvature (load state
 // "35") and the tilt of its base (psi).
 double synthetic_posed_delta_psi(const LoadSample& x) {
-  const double distal = x.distal_curvature_per_m.empty() ? 0.0 : x.distal_curvature_per_m[0];
-  return 1.2 * (1.0 - std::exp(-x.curvature_per_m / 1.5)) + 0.4 * distal -
-         0.3 * x.proximal_curvature_per_m;
+  const auto& beyond = x.pose.distal_curvature_per_m;
+  return 1.2 * (1.0 - std::exp(-x.curvature_per_m / 1.5)) + 0.4 * (beyond.empty() ? 0 : beyond[0]) -
+         0.3 * x.pose.proximal_curvature_per_m;
 }
 
 std::vector<LoadSample> synthetic_posed_samples(int count, RandomStream& rng) {
@@ -433,8 +433,8 @@ std::vector<LoadSample> synthetic_posed_samples(int count, RandomStream& rng) {
     LoadSample x;
     x.load_state = i % 2 == 0 ? "none" : "35";
     x.curvature_per_m = rng.uniform(0.0, 6.0);
-    x.proximal_curvature_per_m = rng.uniform(-1.0, 5.0);
-    if (x.load_state == "35") x.distal_curvature_per_m = {rng.uniform(-1.0, 4.0)};
+    x.pose.proximal_curvature_per_m = rng.uniform(-1.0, 5.0);
+    if (x.load_state == "35") x.pose.distal_curvature_per_m = {rng.uniform(-1.0, 4.0)};
     x.delta_psi = synthetic_posed_delta_psi(x) + rng.normal(0.0, 0.03);
     out.push_back(x);
   }
@@ -475,7 +475,7 @@ TEST(SoftarmLearnLoadModel, APosedNetworkLearnsWhatTheOtherSegmentsPoseAdds) {
   EXPECT_EQ(back.predict_psi(queries), posed.predict_psi(queries));  // bit-exact
   // More distal curvatures than the longest load state names: an error, not a silent cut.
   std::vector<LoadSample> bad = {validation[1]};
-  bad[0].distal_curvature_per_m = {1.0, 2.0};
+  bad[0].pose.distal_curvature_per_m = {1.0, 2.0};
   try {
     back.predict_psi(bad);
     FAIL() << "expected InputError";
@@ -484,7 +484,7 @@ TEST(SoftarmLearnLoadModel, APosedNetworkLearnsWhatTheOtherSegmentsPoseAdds) {
               std::string::npos)
         << e.what();
   }
-  bad[0].distal_curvature_per_m = {NAN};
+  bad[0].pose.distal_curvature_per_m = {NAN};
   EXPECT_THROW(back.predict_psi(bad), InputError);
 
   // A file without the inputs key (written before they existed) reads the load state alone; an

@@ -49,7 +49,7 @@ struct TrainArmLoadArgs {
   int patience = 20;
   std::uint64_t seed = 1;  // weight initialisation, shuffling, dropout
   int threads = 2;
-  bool force = false;  // replace existing arm_load_<width>mm.pt files
+  bool force = false;  // replace existing output files
   // Networks that also read the pose around the segment (est::LoadModelInputs::kLoadStateAndPose),
   // written as arm_posed_load_<width>mm.pt.
   bool posed = false;
@@ -63,8 +63,8 @@ struct TrainArmLoadArgs {
 // validation, trains one est::LoadModel per segment width on u - P_qs(kappa, t) and writes
 // OUT_DIR/arm_load_<width>mm.pt (the names softarm.load_model.weights_dir expects; with --posed
 // the pose-reading networks, arm_posed_load_<width>mm.pt, on the tuples whose pose mocap saw
-// whole). Prints per
-// width the tuples, epochs and the validation RMS next to that of the quasistatic model alone.
+// whole). Prints per width the tuples, epochs and the validation RMS next to that of the
+// quasistatic model alone.
 // Throws UsageError when an output file exists without --force; InputError naming the file for
 // a missing or malformed table or log, a width with fewer than 2 tuples, or the errors of
 // train_arm_classifier_command's folders. Returns 0.

@@ -108,8 +108,7 @@ double load_pressure_psi(const est::softarm::QuasistaticModel& qs, const LoadTup
 }
 
 est::LoadSample load_sample(const est::softarm::QuasistaticModel& qs, const LoadTuple& t) {
-  return {t.load_state, t.curvature_per_m, load_pressure_psi(qs, t),
-          t.pose.proximal_curvature_per_m, t.pose.distal_curvature_per_m};
+  return {t.load_state, t.curvature_per_m, load_pressure_psi(qs, t), t.pose};
 }
 
 double ArmModels::pressure_psi(ArmMethod method, int width_mm, const std::string& load_state,
@@ -129,8 +128,7 @@ double ArmModels::pressure_psi(ArmMethod method, int width_mm, const std::string
       const auto it = posed_load.find(width_mm);
       if (it == posed_load.end())
         throw InputError("arm models: no posed load model for the " + which);
-      est::LoadSample q{load_state, curvature_per_m, 0.0, pose.proximal_curvature_per_m,
-                        pose.distal_curvature_per_m};
+      const est::LoadSample q{load_state, curvature_per_m, 0.0, pose};
       return base + it->second.predict_psi(std::vector<est::LoadSample>{q}).front();
     }
     case ArmMethod::kIndividualFit: {

@@ -40,13 +40,9 @@ std::string arm_method_name(ArmMethod m);
 ArmMethod parse_arm_method(const std::string& name, const std::string& where);
 std::vector<std::string> arm_method_names();
 
-// The arm's pose around segment s as a posed load network reads it (est::LoadSample): the sum of
-// the curvatures of segments 0..s-1 and the curvatures of segments s+1.., in 1/m.
-struct SegmentPose {
-  double proximal_curvature_per_m = 0.0;
-  std::vector<double> distal_curvature_per_m;
-};
-// The pose around `segment` of an arm with these per-segment curvatures (any may be NaN).
+using est::SegmentPose;
+// The pose around `segment` of an arm with these per-segment curvatures (any may be NaN): the sum
+// of the curvatures of segments 0..segment-1 and the curvatures of the segments beyond it.
 SegmentPose segment_pose(const std::vector<double>& curvature_per_m, int segment);
 bool pose_is_finite(const SegmentPose& pose);
 
