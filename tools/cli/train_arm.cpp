@@ -222,6 +222,8 @@ int train_arm_load_command(const TrainArmLoadArgs& a) {
 
   // The runner's calls (build_arm_models): tuples of every lifted segment, every 5th held out,
   // targets u - P_qs(kappa, t).
+  const est::LoadModelInputs inputs =
+      a.posed ? est::LoadModelInputs::kLoadStateAndPose : est::LoadModelInputs::kLoadState;
   LoadTupleOptions select;
   select.steady_window_s = a.steady_window_s;
   select.steady_band_psi = a.steady_band_psi;
@@ -250,8 +252,7 @@ int train_arm_load_command(const TrainArmLoadArgs& a) {
               " (u, kappa) tuples with the lift actuator above 0.2 psi; expected at least 2 (one "
               "to train on, one to validate)");
     }
-    outputs[w] = fs::path(a.out_dir) /
-                 ((a.posed ? "arm_posed_load_" : "arm_load_") + std::to_string(w) + "mm.pt");
+    outputs[w] = fs::path(a.out_dir) / load_network_file(inputs, w);
     refuse_overwrite(outputs[w], "--out-dir " + a.out_dir + ": " + outputs[w].string(), a.force);
   }
   std::vector<fs::path> files = all_files(sweeps);
@@ -263,10 +264,8 @@ int train_arm_load_command(const TrainArmLoadArgs& a) {
   for (int w : widths) {
     const std::vector<std::string> states = est::load_states_for_width(configurations, w);
     est::LoadModelArchitecture arch;
-    arch.inputs =
-        a.posed ? est::LoadModelInputs::kLoadStateAndPose : est::LoadModelInputs::kLoadState;
-    // The runner's substreams (build_arm_models).
-    const std::string stream = a.posed ? "softarm/posed-load" : "softarm/load";
+    arch.inputs = inputs;
+    const std::string stream = load_network_stream(inputs);
     est::LoadModel m(w, states, arch, {},
                      root.substream(stream + "-init/" + std::to_string(w)).seed());
     est::LoadModelTrainOptions o;

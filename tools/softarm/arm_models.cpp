@@ -107,6 +107,15 @@ double load_pressure_psi(const est::softarm::QuasistaticModel& qs, const LoadTup
   return t.pressure_psi - signed_qs_psi(qs, t.curvature_per_m, t.width_mm * 1e-3);
 }
 
+std::string load_network_file(est::LoadModelInputs inputs, int width_mm) {
+  const bool posed = inputs == est::LoadModelInputs::kLoadStateAndPose;
+  return (posed ? "arm_posed_load_" : "arm_load_") + std::to_string(width_mm) + "mm.pt";
+}
+
+std::string load_network_stream(est::LoadModelInputs inputs) {
+  return inputs == est::LoadModelInputs::kLoadStateAndPose ? "softarm/posed-load" : "softarm/load";
+}
+
 est::LoadSample load_sample(const est::softarm::QuasistaticModel& qs, const LoadTuple& t) {
   return {t.load_state, t.curvature_per_m, load_pressure_psi(qs, t), t.pose};
 }

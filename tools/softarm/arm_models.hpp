@@ -80,6 +80,11 @@ std::vector<LoadTuple> load_tuples(const std::vector<ArmLog>& logs,
 double load_pressure_psi(const est::softarm::QuasistaticModel& qs, const LoadTuple& t);
 double signed_qs_psi(const est::softarm::QuasistaticModel& qs, double curvature_per_m,
                      double width_m);
+// A load network's weights file name (arm_load_<width>mm.pt, arm_posed_load_<width>mm.pt) and the
+// prefix of its random substreams, as the runner and `statebench train arm-load` both use them.
+std::string load_network_file(est::LoadModelInputs inputs, int width_mm);
+std::string load_network_stream(est::LoadModelInputs inputs);
+
 // A tuple as a training sample of the load network (target u - P_qs(kappa, t)).
 est::LoadSample load_sample(const est::softarm::QuasistaticModel& qs, const LoadTuple& t);
 

@@ -200,11 +200,12 @@ ArmModels build_arm_models(const ArmLab& lab, const scenario::Value& l, RunConte
   if (posed) fit_table.add_column("posed network", report::NumberFormat::kFixed, 3);
   const std::string weights_dir = l.at("weights_dir").as_string();
   // A load network of width w: read from weights_dir, or trained on `samples` (and saved into the
-  // run folder). `name` is its file's stem, `stream` names its random substreams.
-  const auto network = [&](int w, est::LoadModelInputs inputs, const std::string& name,
-                           const std::string& stream, const std::vector<est::LoadSample>& samples,
+  // run folder).
+  const auto network = [&](int w, est::LoadModelInputs inputs,
+                           const std::vector<est::LoadSample>& samples,
                            const std::vector<est::LoadSample>& held_out) {
-    const std::string file = name + "_" + std::to_string(w) + "mm.pt";
+    const std::string file = load_network_file(inputs, w);
+    const std::string stream = load_network_stream(inputs);
     if (!weights_dir.empty()) {
       est::LoadModel m = est::LoadModel::load((std::filesystem::path(weights_dir) / file).string());
       if (m.architecture().inputs != inputs) {
@@ -226,7 +227,7 @@ ArmModels build_arm_models(const ArmLab& lab, const scenario::Value& l, RunConte
     o.threads = lab.threads;
     o.data_hash = "scenario-seed-" + std::to_string(ctx.rng.seed());
     const auto r = m.train(samples, held_out, o);
-    spdlog::info("{} {} mm: {} epochs, validation RMS {:.3f} psi", name, w, r.epochs_run,
+    spdlog::info("{}: {} epochs, validation RMS {:.3f} psi", file, r.epochs_run,
                  r.validation_rms_psi);
     if (ctx.scenario.at("softarm").at("save_models").as_bool()) {
       std::filesystem::create_directories(ctx.dir / "models");
@@ -236,12 +237,10 @@ ArmModels build_arm_models(const ArmLab& lab, const scenario::Value& l, RunConte
   };
   for (auto& [w, samples] : tr) {
     const std::vector<std::string> states = est::load_states_for_width(lab.configurations, w);
-    models.load.emplace(w, network(w, est::LoadModelInputs::kLoadState, "arm_load", "softarm/load",
-                                   samples, va[w]));
+    models.load.emplace(w, network(w, est::LoadModelInputs::kLoadState, samples, va[w]));
     if (posed) {
       models.posed_load.emplace(
-          w, network(w, est::LoadModelInputs::kLoadStateAndPose, "arm_posed_load",
-                     "softarm/posed-load", posed_tr[w], posed_va[w]));
+          w, network(w, est::LoadModelInputs::kLoadStateAndPose, posed_tr[w], posed_va[w]));
     }
     const auto rms = [&](ArmMethod m) {
       double sum = 0;
