@@ -119,7 +119,9 @@ std::vector<ValveCommand> curvature_control(const std::vector<double>& goal_curv
 
 CascadedCurvatureControl::CascadedCurvatureControl(std::vector<double> goal_curvature_per_m,
                                                    const CascadedCurvatureOptions& options)
-    : goal_curvature_per_m_(std::move(goal_curvature_per_m)), options_(options) {
+    : goal_curvature_per_m_(std::move(goal_curvature_per_m)),
+      options_(options),
+      loop_(options.pressure, options.loop) {
   const char* what = "cascaded curvature control";
   if (!(options_.gain_psi_per_m_s > 0.0) || !std::isfinite(options_.gain_psi_per_m_s)) {
     throw InputError(std::string(what) + ": gain " + num(options_.gain_psi_per_m_s) +
@@ -179,7 +181,50 @@ std::vector<ValveCommand> CascadedCurvatureControl::step(const ArmSample& measur
   }
   started_ = true;
   // The other actuator's goal stays 0: pressure_control vents it, and this one at 0 psi too.
-  return pressure_control(goal_psi_, measured, p);
+  return loop_.step(goal_psi_, measured, dt_s);
+}
+
+PressureLoop::PressureLoop(const PressureControlOptions& pressure,
+                           const PressureLoopOptions& options)
+    : pressure_(pressure), options_(options) {
+  if (!(pressure_.deadband_psi > 0.0)) {
+    throw InputError("pressure control: deadband " + num(pressure_.deadband_psi) +
+                     " psi; expected > 0");
+  }
+  if (!(options_.settle_psi_per_s > 0.0) || !std::isfinite(options_.settle_psi_per_s)) {
+    throw InputError("pressure control: settle rate " + num(options_.settle_psi_per_s) +
+                     " psi/s; expected > 0");
+  }
+}
+
+std::vector<ValveCommand> PressureLoop::step(const std::vector<double>& goal_psi,
+                                             const ArmSample& measured, double dt_s) {
+  if (!(dt_s >= 0.0) || !std::isfinite(dt_s)) {
+    throw InputError("pressure control: time step " + num(dt_s) + " s; expected >= 0");
+  }
+  std::vector<ValveCommand> out = pressure_control(goal_psi, measured, pressure_);
+  if (!options_.settling) return out;
+  if (!last_.empty()) {
+    if (last_.size() != out.size()) {
+      throw InputError("pressure control: " + std::to_string(out.size()) +
+                       " pressure goals after " + std::to_string(last_.size()) +
+                       " in the last sample");
+    }
+    for (std::size_t i = 0; i < out.size(); ++i) {
+      if (goal_psi[i] <= 0.0) continue;  // the unpressurised actuator: vented
+      const ValveCommand was = last_[i];
+      if (was != ValveCommand::kHold) {
+        // Flowing: keep on while the reading is on this side of the band, else hold.
+        if (out[i] != was) out[i] = ValveCommand::kHold;
+      } else if (std::abs(measured.pressure_psi[i] - last_psi_[i]) >
+                 options_.settle_psi_per_s * dt_s) {
+        out[i] = ValveCommand::kHold;  // still relaxing through the tube
+      }
+    }
+  }
+  last_ = out;
+  last_psi_ = measured.pressure_psi;
+  return out;
 }
 
 double clamp_goal_psi(double model_psi, const PressureControlOptions& options) {

@@ -58,12 +58,46 @@ std::vector<ValveCommand> curvature_control(const std::vector<double>& goal_curv
 // InputError for a non-finite value.
 double clamp_goal_psi(double model_psi, const PressureControlOptions& options = {});
 
+// The pressure loop as the board runs it, sample after sample. Its sensor reads the board side of
+// the accumulator tube, which runs ahead of the bladder while air flows and relaxes towards it for
+// a tube lag after the valve closes. Deciding every sample on such a reading alone
+// (pressure_control) overshoots the hold band in one sample, reverses the valve the next, and each
+// reversal dumps air the pump has to replace: the other actuators starve. The settling loop keeps
+// pressure_control's decisions, except that a valve that was inflating or venting is held, never
+// reversed, when the reading leaves its direction's side of the band, and a held actuator is only
+// inflated or vented again once its reading has settled.
+struct PressureLoopOptions {
+  // false: pressure_control's decision on each sample alone (the loop of earlier versions).
+  bool settling = true;
+  // A held actuator whose reading moved faster than this since the last sample (psi/s) is still
+  // settling and stays held. Must be > 0.
+  double settle_psi_per_s = 2.0;
+};
+
+class PressureLoop {
+ public:
+  // Throws InputError for a settle rate that is not positive, or a deadband that is not.
+  explicit PressureLoop(const PressureControlOptions& pressure = {},
+                        const PressureLoopOptions& options = {});
+  // Valve commands for goal_psi against the measurement, dt_s after the previous call, with
+  // pressure_control's checks and errors; successive calls are successive samples of one arm.
+  // Throws InputError for a negative or non-finite dt_s, or a number of goals that changed.
+  std::vector<ValveCommand> step(const std::vector<double>& goal_psi, const ArmSample& measured,
+                                 double dt_s);
+
+ private:
+  PressureControlOptions pressure_;
+  PressureLoopOptions options_;
+  std::vector<ValveCommand> last_;
+  std::vector<double> last_psi_;
+};
+
 // Curvature control through the pressure loop (a cascade): per segment, a PI law on the
 // curvature error sets the pressure goal of the actuator on the goal's side (as in
-// curvature_control), and pressure_control drives the actuator to it with its deadband; the other
-// actuator is vented. The integral takes out what the arm's load, friction and tube lag would
-// leave, and each valve decision is as small as the pressure loop's, whatever the curvature per
-// psi of the segment.
+// curvature_control), and a PressureLoop (settling unless options.loop says not) drives the
+// actuator to it with its deadband; the other actuator is vented. The integral takes out what the
+// arm's load, friction and tube lag would leave, and each valve decision is as small as the
+// pressure loop's, whatever the curvature per psi of the segment.
 struct CascadedCurvatureOptions {
   // The pressure goal is the integral of gain_psi_per_m_s times the error (psi a second per 1/m)
   // plus proportional_psi_per_m times the error (psi per 1/m); gain > 0, proportional >= 0. On
@@ -74,6 +108,7 @@ struct CascadedCurvatureOptions {
   double proportional_psi_per_m = 3.0;
   // Inner loop; its safe range bounds the pressure goal (the integral stops there).
   PressureControlOptions pressure;
+  PressureLoopOptions loop;
 };
 
 class CascadedCurvatureControl {
@@ -95,6 +130,7 @@ class CascadedCurvatureControl {
   std::vector<double> goal_psi_;
   std::vector<double> integral_psi_;
   bool started_ = false;
+  PressureLoop loop_;
 };
 
 // Per-actuator goals from signed per-segment goals given by a user: goal > 0 pressurises the lift

@@ -74,6 +74,129 @@ TEST(SoftarmControllers, PressureControlSettlesInsideTheDeadbandAndStaysSafe) {
       worst, plant.max_seen_psi);
 }
 
+// Toy pneumatics with the board's tube: the sensor reads a small accumulator that the valve fills
+// from the pump (towards 15 psi, 40 ms time constant) or vents (30 ms), and a laminar tube (50 ms)
+// feeds the bladder, six times the accumulator's volume, so the reading runs ahead of the bladder
+// while air flows and relaxes towards it afterwards. Euler substeps of 1 ms in 10 ms ticks.
+struct TubePlant {
+  std::vector<double> accumulator_psi;
+  std::vector<double> bladder_psi;
+  std::vector<double> vented_psi_s;  // air dumped per actuator (the integral of the vent flow)
+
+  explicit TubePlant(std::size_t n)
+      : accumulator_psi(n, 0.0), bladder_psi(n, 0.0), vented_psi_s(n, 0.0) {}
+  void step(const std::vector<ValveCommand>& commands) {
+    const double dt = 1e-3;
+    for (int sub = 0; sub < 10; ++sub) {
+      for (std::size_t i = 0; i < accumulator_psi.size(); ++i) {
+        double& a = accumulator_psi[i];
+        double& b = bladder_psi[i];
+        double valve = 0.0;
+        if (commands[i] == ValveCommand::kInflate) valve = (15.0 - a) / 0.04;
+        if (commands[i] == ValveCommand::kVent) valve = -a / 0.03;
+        if (valve < 0.0) vented_psi_s[i] -= valve * dt;
+        const double tube = (a - b) / 0.05;
+        a += (valve - tube) * dt;
+        b += tube / 6.0 * dt;
+      }
+    }
+  }
+};
+
+TEST(SoftarmControllers, TheSettlingLoopReachesTheBladderThroughTheTubeWithoutReversing) {
+  const std::vector<double> goal = {6.0, 0.0, 3.0, 0.0, 9.0, 0.0};
+  const auto drive = [&](bool settling, int& reversals, TubePlant& plant) {
+    softarm::PressureLoopOptions loop_options;
+    loop_options.settling = settling;
+    softarm::PressureLoop loop({}, loop_options);  // 0.1 psi band, 2 psi/s settle rate
+    std::vector<ValveCommand> last(goal.size(), ValveCommand::kHold);  // the first decision
+    ArmSample measured;
+    reversals = 0;
+    for (int k = 0; k < 1500; ++k) {  // 15 s
+      measured.pressure_psi = plant.accumulator_psi;
+      const std::vector<ValveCommand> c = loop.step(goal, measured, 0.01);
+      for (std::size_t i = 0; i < c.size(); ++i) {
+        const bool flip = (c[i] == ValveCommand::kInflate && last[i] == ValveCommand::kVent) ||
+                          (c[i] == ValveCommand::kVent && last[i] == ValveCommand::kInflate);
+        reversals += flip && goal[i] > 0.0 ? 1 : 0;
+      }
+      last = c;
+      plant.step(c);
+    }
+  };
+  int direct_reversals = 0;
+  int settling_reversals = 0;
+  TubePlant direct(goal.size());
+  TubePlant settling(goal.size());
+  drive(false, direct_reversals, direct);
+  drive(true, settling_reversals, settling);
+  double direct_worst = 0.0;
+  double settling_worst = 0.0;
+  double direct_vented = 0.0;
+  double settling_vented = 0.0;
+  for (std::size_t i = 0; i < goal.size(); i += 2) {
+    direct_worst = std::max(direct_worst, std::abs(direct.bladder_psi[i] - goal[i]));
+    settling_worst = std::max(settling_worst, std::abs(settling.bladder_psi[i] - goal[i]));
+    direct_vented += direct.vented_psi_s[i];
+    settling_vented += settling.vented_psi_s[i];
+  }
+  // Deciding on each reading alone, the valves flip between inflate and vent nearly every tick
+  // and the bladders end off by up to a psi; the settling loop never flips a valve, dumps almost
+  // no air, and leaves every bladder inside the hold band.
+  EXPECT_GT(direct_reversals, 1000);
+  EXPECT_GT(direct_worst, 0.8);
+  EXPECT_EQ(settling_reversals, 0);
+  EXPECT_LE(settling_worst, 0.1);
+  EXPECT_LT(settling_vented, 0.01 * direct_vented);
+  std::printf(
+      "tube plant: direct loop %d reversals, worst bladder error %.3f psi; settling loop %d, "
+      "%.3f psi, %.1f%% of the vented air\n",
+      direct_reversals, direct_worst, settling_reversals, settling_worst,
+      100.0 * settling_vented / direct_vented);
+}
+
+TEST(SoftarmControllers, ThePressureLoopRejectsBadOptionsAndSteps) {
+  softarm::PressureLoopOptions bad;
+  bad.settle_psi_per_s = 0.0;
+  EXPECT_NE(
+      error_of([&] { softarm::PressureLoop({}, bad); }).find("settle rate 0 psi/s; expected > 0"),
+      std::string::npos);
+  softarm::PressureControlOptions no_band;
+  no_band.deadband_psi = -0.1;
+  EXPECT_NE(error_of([&] {
+              softarm::PressureLoop loop(no_band);
+            }).find("deadband -0.1 psi; expected > 0"),
+            std::string::npos);
+  softarm::PressureLoop loop;
+  ArmSample m;
+  m.pressure_psi = {5.0, 0.0};
+  EXPECT_EQ(loop.step({4.0, 0.0}, m, 0.01),
+            (std::vector<ValveCommand>{ValveCommand::kVent, ValveCommand::kVent}));
+  EXPECT_NE(error_of([&] {
+              loop.step({4.0, 0.0}, m, -0.01);
+            }).find("time step -0.01 s"),
+            std::string::npos);
+  m.pressure_psi = {5.0, 0.0, 0.0, 0.0};
+  EXPECT_NE(error_of([&] {
+              loop.step({4.0, 0.0, 0.0, 0.0}, m, 0.01);
+            }).find("4 pressure goals after 2 in the last sample"),
+            std::string::npos);
+  // Venting, the reading crosses the band to below it: held, not inflated.
+  m.pressure_psi = {3.5, 0.0};
+  EXPECT_EQ(loop.step({4.0, 0.0}, m, 0.01)[0], ValveCommand::kHold);
+  // Held, the reading still rising through the tube (0.05 psi in 10 ms): held.
+  m.pressure_psi = {3.55, 0.0};
+  EXPECT_EQ(loop.step({4.0, 0.0}, m, 0.01)[0], ValveCommand::kHold);
+  // Settled (0.01 psi in 10 ms, under 2 psi/s) and below the band: inflated.
+  m.pressure_psi = {3.56, 0.0};
+  EXPECT_EQ(loop.step({4.0, 0.0}, m, 0.01)[0], ValveCommand::kInflate);
+  // The goal checks are pressure_control's.
+  EXPECT_NE(error_of([&] {
+              loop.step({12.5, 0.0}, m, 0.01);
+            }).find("goal 12.5 psi of actuator 0 is outside the safe 0 .. 12 psi"),
+            std::string::npos);
+}
+
 TEST(SoftarmControllers, QuasistaticGoalsReachTheCurvatureOfAnUnloadedPlant) {
   // The plant's segments obey the quasistatic model itself; the goals come from its inverse.
   const softarm::QuasistaticModel q(

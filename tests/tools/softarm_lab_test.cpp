@@ -2,7 +2,12 @@
 // configuration, as the seed's lab staged its arms.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
 #include "core/scenario/schema.hpp"
+#include "tools/softarm/arm_drive.hpp"
 #include "tools/softarm/arm_setup.hpp"
 
 namespace sb::tools {
@@ -41,6 +46,32 @@ TEST(SoftarmLab, EveryConfigurationIsStagedFromTheSameBuiltSegments) {
   // Another arm_seed is another set of segments.
   const ArmLab other = lab_of("softarm: {arm_seed: 4}\n");
   EXPECT_NE(other.arms.at("80-65-50")->instance().stiffness_factor[0], a.stiffness_factor[0]);
+}
+
+TEST(SoftarmLab, TheSettlingPressureLoopBringsEveryActuatorOfTheArmToItsGoal) {
+  // Three lift actuators inflated together from one pump for 12 s. Deciding on each board-side
+  // reading alone, the tube lag makes two valves flip between inflate and vent, each flip dumps
+  // air, and the third actuator starves far below its goal; the settling loop brings all three
+  // inside the hold band (plus the sensors' offsets).
+  const ArmLab lab = lab_of("softarm: {arm_seed: 3}\n");
+  const std::vector<double> goal = {6.1, 0.0, 7.9, 0.0, 6.1, 0.0};
+  const auto worst_error = [&](bool settling) {
+    ArmDriveOptions options = lab.drive;
+    options.duration_s = 12.0;
+    options.pressure_loop.settling = settling;
+    const auto arm = lab.simulator("pressure-loop-test", "80-65-50", 0);
+    const ArmDriveResult r = drive_to_pressures(*arm, goal, options);
+    double worst = 0.0;
+    for (std::size_t i = 0; i < goal.size(); i += 2)
+      worst = std::max(worst, std::abs(r.pressure_psi[i] - goal[i]));
+    return worst;
+  };
+  const double direct = worst_error(false);
+  const double settling = worst_error(true);
+  EXPECT_GT(direct, 1.0);
+  EXPECT_LT(settling, 0.15);
+  std::printf("whole-arm pressure drive: worst actuator error %.3f psi direct, %.3f settling\n",
+              direct, settling);
 }
 
 }  // namespace

@@ -30,6 +30,7 @@ seed: 3
 softarm:
   experiment: end-effector
   configurations: [80-65-50, 80-50-35]
+  control: {duration_s: 12}
   classification:
     recorded_sweeps: 4
     train_sweeps: 24
@@ -62,14 +63,18 @@ TEST(SoftarmRunner, SmallEndEffectorRunStaysInTheSafeRangeAndReproduces) {
   // No commanded pressure leaves the actuators' 0-12 psi rating.
   EXPECT_LE(e["max_commanded_psi"].get<double>(), 12.0);
   EXPECT_GT(e["max_commanded_psi"].get<double>(), 0.5);
-  // The load matters: the quasistatic model alone is far from the curvature-control baseline,
-  // and every method's error is a finite distance of the order of the arm's size.
+  // The load matters: the quasistatic model alone leaves the segments far from their goal
+  // curvatures (8-19 times curvature control's error on this seed) and the tip farther from the
+  // target; every method's error is a finite distance of the order of the arm's size.
   for (const char* c : {"80-65-50", "80-50-35"}) {
     const double cc = e[c]["curvature-control"]["mean"].get<double>();
     const double qs = e[c]["quasistatic"]["mean"].get<double>();
+    const double cc_k = e[c]["curvature-control"]["curvature_error_per_m"]["mean"].get<double>();
+    const double qs_k = e[c]["quasistatic"]["curvature_error_per_m"]["mean"].get<double>();
     EXPECT_GT(cc, 0.0) << c;
     EXPECT_LT(cc, 30.0) << c;
-    EXPECT_GT(qs, cc + 2.0) << c;
+    EXPECT_GT(qs, cc) << c;
+    EXPECT_GT(qs_k, 4.0 * cc_k) << c;
   }
   // Same scenario and seed, same numbers (the run's timing lives outside metrics.json).
   EXPECT_EQ(m[0]["end_effector"].dump(), m[1]["end_effector"].dump());
@@ -78,8 +83,9 @@ TEST(SoftarmRunner, SmallEndEffectorRunStaysInTheSafeRangeAndReproduces) {
 
 TEST(SoftarmRunner, HeldPressureGoalsAreStatesCurvatureControlReaches) {
   // Each goal is the state the arm settled in under random held pressures, so curvature control
-  // comes close to it; goals drawn per segment from the sweeps' curvature ranges need not be
-  // reachable as a whole arm (on this seed, 4-link arms: 0.16 against 0.41 1/m).
+  // comes close to it; so it does to goals drawn per segment from the sweeps' curvature ranges,
+  // now that its inner pressure loop lets the valves settle (on this seed, 4-link arms: 0.17 and
+  // 0.11 1/m; deciding on each reading alone starves the pump and leaves 0.41 on the latter).
   const auto dir = test::scratch_dir("softarm-goals");
   const std::string base =
       R"(runner: softarm
@@ -114,8 +120,8 @@ softarm:
     }
     ++i;
   }
-  EXPECT_LT(k[0], 0.2);
-  EXPECT_GT(k[1], 2.0 * k[0]);
+  EXPECT_LT(k[0], 0.25);
+  EXPECT_LT(k[1], 0.25);
   std::ofstream(dir / "psi.yaml") << "name: psi\n"
                                   << base << "    goal_min_psi: 9\n    goal_max_psi: 4\n";
   const auto r = test::run_command(exe() + " validate " + q(dir / "psi.yaml"));

@@ -57,9 +57,10 @@ ArmDriveResult run_loop(sim::ArmSimulator& sim, const ArmDriveOptions& options,
 
 ArmDriveResult drive_to_pressures(sim::ArmSimulator& sim, const std::vector<double>& goal_psi,
                                   const ArmDriveOptions& options) {
-  return run_loop(sim, options, goal_psi, [&](const ArmSample& s) {
-    return est::softarm::pressure_control(goal_psi, s, options.pressure);
-  });
+  est::softarm::PressureLoop loop(options.pressure, options.pressure_loop);
+  const double period_s = 1.0 / options.control_rate_hz;
+  return run_loop(sim, options, goal_psi,
+                  [&](const ArmSample& s) { return loop.step(goal_psi, s, period_s); });
 }
 
 ArmDriveResult drive_to_curvatures(sim::ArmSimulator& sim,
@@ -73,6 +74,7 @@ ArmDriveResult drive_to_curvatures(sim::ArmSimulator& sim,
   const double period_s = 1.0 / options.control_rate_hz;
   est::softarm::CascadedCurvatureOptions cascade_options = options.cascade;
   cascade_options.pressure = options.pressure;
+  cascade_options.loop = options.pressure_loop;
   est::softarm::CascadedCurvatureControl cascade(goal_curvature_per_m, cascade_options);
   const bool cascaded = options.curvature_loop == CurvatureLoop::kCascade;
   double max_goal_psi = 0.0;

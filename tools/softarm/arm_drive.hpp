@@ -33,9 +33,12 @@ struct ArmDriveOptions {
   // did): a slower pump makes each 1/control_rate_hz inflation step smaller than the hold band.
   double pump_speed = 1.0;
   est::softarm::PressureControlOptions pressure;
+  // How the pressure loop decides, sample after sample (also the cascade's inner loop).
+  est::softarm::PressureLoopOptions pressure_loop;
   CurvatureLoop curvature_loop = CurvatureLoop::kCascade;
   est::softarm::CurvatureControlOptions curvature;  // the direct loop
-  // The cascade's gains; its inner loop runs with `pressure` above (cascade.pressure is unused).
+  // The cascade's gains; its inner loop runs with `pressure` and `pressure_loop` above
+  // (cascade.pressure and cascade.loop are unused).
   est::softarm::CascadedCurvatureOptions cascade;
 };
 

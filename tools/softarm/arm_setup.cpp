@@ -32,6 +32,14 @@ void add_arm_lab_schema(scenario::Section& a) {
   c.add_float("duration_s", 4.0, "s", "time given to reach a goal").range(0.01, 600.0);
   c.add_float("pressure_deadband_psi", 0.1, "psi", "hold band of pressure control")
       .range(1e-4, 5.0);
+  c.add_choice("pressure_loop", {"settling", "direct"}, "settling",
+               "how the pressure loop decides: settling (a valve is held, never reversed, when "
+               "the reading crosses the band, and acts again once the reading has settled) or "
+               "direct (inflate, vent or hold on each sample's reading alone)");
+  c.add_float("settle_psi_per_s", 2.0, "",
+              "the settling loop holds an actuator while its reading moves faster than this, "
+              "psi a second")
+      .range(1e-3, 1000.0);
   c.add_choice("curvature_loop", {"cascade", "direct"}, "cascade",
                "how curvature control closes its loop: cascade (a PI law on the curvature error "
                "sets the pressure loop's goal) or direct (on/off valves on the curvature error)");
@@ -97,6 +105,8 @@ ArmLab make_arm_lab(const scenario::Value& a, const RandomStream& root) {
   lab.drive.duration_s = c.at("duration_s").as_double();
   lab.drive.pressure.deadband_psi = c.at("pressure_deadband_psi").as_double();
   lab.drive.curvature.deadband_per_m = c.at("curvature_deadband_per_m").as_double();
+  lab.drive.pressure_loop.settling = c.at("pressure_loop").as_string() == "settling";
+  lab.drive.pressure_loop.settle_psi_per_s = c.at("settle_psi_per_s").as_double();
   {
     const scenario::Value& loop = c.at("curvature_loop");
     lab.drive.curvature_loop = parse_curvature_loop(
