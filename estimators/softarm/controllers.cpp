@@ -143,7 +143,7 @@ CascadedCurvatureControl::CascadedCurvatureControl(std::vector<double> goal_curv
                      num(options_.proportional_psi_per_m) + " psi/(1/m); expected >= 0");
   }
   goal_psi_.assign(2 * goal_curvature_per_m_.size(), 0.0);
-  integral_psi_.assign(goal_psi_.size(), 0.0);
+  integral_psi_.assign(goal_curvature_per_m_.size(), 0.0);
 }
 
 std::vector<ValveCommand> CascadedCurvatureControl::step(const ArmSample& measured, double dt_s) {
@@ -164,23 +164,28 @@ std::vector<ValveCommand> CascadedCurvatureControl::step(const ArmSample& measur
       throw InputError(std::string(what) + ": measured curvature of segment " + std::to_string(s) +
                        " is not finite");
     }
-    const std::size_t a = 2 * s + (goal < 0.0 ? 1 : 0);
-    double& integral = integral_psi_[a];
+    // One signed pressure per segment: on the lift actuator 2s when positive, on 2s+1 when
+    // negative. A goal the segment holds only with some lift (one that droops under the load,
+    // kappa_goal < 0) is reached from above as from below.
+    double& integral = integral_psi_[s];
     if (!started_) {
-      integral = measured.pressure_psi[a];
-      if (!std::isfinite(integral)) {
-        throw InputError(std::string(what) + ": measured pressure of actuator " +
-                         std::to_string(a) + " is not finite");
+      for (std::size_t a = 2 * s; a < 2 * s + 2; ++a) {
+        if (!std::isfinite(measured.pressure_psi[a])) {
+          throw InputError(std::string(what) + ": measured pressure of actuator " +
+                           std::to_string(a) + " is not finite");
+        }
       }
+      integral = measured.pressure_psi[2 * s] - measured.pressure_psi[2 * s + 1];
     }
-    const double error = (goal < 0.0 ? -1.0 : 1.0) * (goal - k);
-    integral = std::clamp(integral + options_.gain_psi_per_m_s * error * dt_s, p.min_pressure_psi,
-                          p.max_pressure_psi);
-    goal_psi_[a] = std::clamp(integral + options_.proportional_psi_per_m * error,
-                              p.min_pressure_psi, p.max_pressure_psi);
+    const double error = goal - k;
+    const double max = p.max_pressure_psi;
+    integral = std::clamp(integral + options_.gain_psi_per_m_s * error * dt_s, -max, max);
+    const double u = std::clamp(integral + options_.proportional_psi_per_m * error, -max, max);
+    goal_psi_[2 * s] = u > 0.0 ? std::max(u, p.min_pressure_psi) : 0.0;
+    goal_psi_[2 * s + 1] = u < 0.0 ? std::max(-u, p.min_pressure_psi) : 0.0;
   }
   started_ = true;
-  // The other actuator's goal stays 0: pressure_control vents it, and this one at 0 psi too.
+  // The other actuator's goal is 0: the pressure loop vents it.
   return loop_.step(goal_psi_, measured, dt_s);
 }
 

@@ -93,11 +93,12 @@ class PressureLoop {
 };
 
 // Curvature control through the pressure loop (a cascade): per segment, a PI law on the
-// curvature error sets the pressure goal of the actuator on the goal's side (as in
-// curvature_control), and a PressureLoop (settling unless options.loop says not) drives the
-// actuator to it with its deadband; the other actuator is vented. The integral takes out what the
-// arm's load, friction and tube lag would leave, and each valve decision is as small as the
-// pressure loop's, whatever the curvature per psi of the segment.
+// curvature error sets a signed pressure goal, on the lift actuator 2s when positive and on 2s+1
+// when negative, and a PressureLoop (settling unless options.loop says not) drives that actuator
+// to it with its deadband; the other actuator is vented. The sign follows the law, not the goal's
+// sign: a segment that droops under its load below a goal curvature < 0 is lifted back to it.
+// The integral takes out what the arm's load, friction and tube lag would leave, and each valve
+// decision is as small as the pressure loop's, whatever the curvature per psi of the segment.
 struct CascadedCurvatureOptions {
   // The pressure goal is the integral of gain_psi_per_m_s times the error (psi a second per 1/m)
   // plus proportional_psi_per_m times the error (psi per 1/m); gain > 0, proportional >= 0. On
@@ -128,7 +129,7 @@ class CascadedCurvatureControl {
   std::vector<double> goal_curvature_per_m_;
   CascadedCurvatureOptions options_;
   std::vector<double> goal_psi_;
-  std::vector<double> integral_psi_;
+  std::vector<double> integral_psi_;  // per segment, signed as the goal above
   bool started_ = false;
   PressureLoop loop_;
 };

@@ -31,14 +31,17 @@ evaluate:
     # 80-50-35 the seed's network misses (8.3 cm; docs/softarm.md, Experiment 3).
     - {metric: end_effector.80-65-50.quasistatic+load.mean, max: 8.0}
     - {metric: end_effector.80-65-35.quasistatic+load.mean, max: 8.0}
-    # The posed load networks: 4.8 and 4.5 cm, against curvature control's 5.1 and 4.2, and
+    # The posed load networks: 4.8 and 4.5 cm, against curvature control's 5.05 and 4.2, and
     # 0.051 1/m from the goal curvatures (the seed's network: 6.1 and 8.3 cm, 0.19 1/m in
     # 80-50-35, fails these gates).
     - {metric: end_effector.80-65-50.quasistatic+posed-load.mean, max: 5.5}
     - {metric: end_effector.80-50-35.quasistatic+posed-load.mean, max: 5.5}
     - {metric: end_effector.80-50-35.quasistatic+posed-load.curvature_error_per_m.mean, max: 0.1}
-    # The cascaded curvature loop through the settling pressure loop: 0.020 1/m (4.9 cm) on these
-    # goals (through the loop that decides on each reading alone: 0.059, which fails).
+    # From the tip of the held goal state itself (no lengthening floor): the posed network 0.78 cm,
+    # the seed's 3.89 (fails), the quasistatic model alone 8.97, curvature control 0.53.
+    - {metric: end_effector.80-50-35.quasistatic+posed-load.goal_tip_error_cm.mean, max: 2.0}
+    # The cascaded curvature loop through the settling pressure loop: 0.016 1/m (4.9 cm) on these
+    # goals (through the loop that decides on each reading alone: 0.062, which fails).
     - {metric: end_effector.80-65-35.curvature-control.curvature_error_per_m.mean, max: 0.05}
     # The load matters: the quasistatic model alone leaves 0.52 1/m (14.3 cm).
     - {metric: end_effector.80-65-50.quasistatic.curvature_error_per_m.mean, min: 0.3}

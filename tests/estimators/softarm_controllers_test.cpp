@@ -305,6 +305,32 @@ TEST(SoftarmControllers, CascadedCurvatureControlSettlesThroughTheLagAndStaysSaf
               mean_error[0], mean_error[1], mean_error[2]);
 }
 
+TEST(SoftarmControllers, CascadedCurvatureControlLiftsADroopingSegmentToItsGoal) {
+  // A segment that droops to -0.3 1/m under its load, vented: a goal of -0.1 1/m needs 0.67 psi
+  // on the lift actuator (0.3 1/m per psi), though the goal bends down. Choosing the actuator by
+  // the goal's sign would only ever pressurise the other one and leave it at -0.3.
+  const std::vector<double> goal_k = {-0.1};
+  ToyPlant plant{std::vector<double>(2, 0.0)};
+  double k = -0.3;
+  softarm::CascadedCurvatureControl control(goal_k);
+  ArmSample measured;
+  double mean_error = 0.0;
+  const int ticks = 400;
+  for (int t = 0; t < ticks; ++t) {
+    measured.pressure_psi = plant.pressure_psi;
+    measured.curvature_per_m = {k};
+    plant.step(control.step(measured, 0.01));
+    const double target = 0.3 * (plant.pressure_psi[0] - plant.pressure_psi[1]) - 0.3;
+    k += (target - k) * (1.0 - std::exp(-0.01 / 0.15));
+    if (t >= ticks - 50) mean_error += (k - goal_k[0]) / 50.0;
+  }
+  EXPECT_LT(std::abs(mean_error), 0.03);
+  EXPECT_GT(plant.pressure_psi[0], 0.4);
+  EXPECT_LT(plant.pressure_psi[1], 1e-6);
+  std::printf("drooping segment: mean error %.4f 1/m with %.3f psi on the lift actuator\n",
+              mean_error, plant.pressure_psi[0]);
+}
+
 TEST(SoftarmControllers, CascadedCurvatureControlRejectsBadGainsAndInputs) {
   softarm::CascadedCurvatureOptions bad;
   bad.gain_psi_per_m_s = 0.0;

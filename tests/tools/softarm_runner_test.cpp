@@ -64,8 +64,9 @@ TEST(SoftarmRunner, SmallEndEffectorRunStaysInTheSafeRangeAndReproduces) {
   EXPECT_LE(e["max_commanded_psi"].get<double>(), 12.0);
   EXPECT_GT(e["max_commanded_psi"].get<double>(), 0.5);
   // The load matters: the quasistatic model alone leaves the segments far from their goal
-  // curvatures (8-19 times curvature control's error on this seed) and the tip farther from the
-  // target; every method's error is a finite distance of the order of the arm's size.
+  // curvatures (19-90 times curvature control's error on this seed) and the tip farther from the
+  // target, and from the held goal state's own tip (15-56 times); every method's error is a
+  // finite distance of the order of the arm's size.
   for (const char* c : {"80-65-50", "80-50-35"}) {
     const double cc = e[c]["curvature-control"]["mean"].get<double>();
     const double qs = e[c]["quasistatic"]["mean"].get<double>();
@@ -75,6 +76,10 @@ TEST(SoftarmRunner, SmallEndEffectorRunStaysInTheSafeRangeAndReproduces) {
     EXPECT_LT(cc, 30.0) << c;
     EXPECT_GT(qs, cc) << c;
     EXPECT_GT(qs_k, 4.0 * cc_k) << c;
+    const double cc_tip = e[c]["curvature-control"]["goal_tip_error_cm"]["mean"].get<double>();
+    const double qs_tip = e[c]["quasistatic"]["goal_tip_error_cm"]["mean"].get<double>();
+    EXPECT_LT(cc_tip, 2.0) << c;
+    EXPECT_GT(qs_tip, 4.0 * cc_tip) << c;
   }
   // Same scenario and seed, same numbers (the run's timing lives outside metrics.json).
   EXPECT_EQ(m[0]["end_effector"].dump(), m[1]["end_effector"].dump());
@@ -84,7 +89,7 @@ TEST(SoftarmRunner, SmallEndEffectorRunStaysInTheSafeRangeAndReproduces) {
 TEST(SoftarmRunner, HeldPressureGoalsAreStatesCurvatureControlReaches) {
   // Each goal is the state the arm settled in under random held pressures, so curvature control
   // comes close to it; so it does to goals drawn per segment from the sweeps' curvature ranges,
-  // now that its inner pressure loop lets the valves settle (on this seed, 4-link arms: 0.17 and
+  // now that its inner pressure loop lets the valves settle (on this seed, 4-link arms: 0.13 and
   // 0.11 1/m; deciding on each reading alone starves the pump and leaves 0.41 on the latter).
   const auto dir = test::scratch_dir("softarm-goals");
   const std::string base =

@@ -94,11 +94,13 @@ ArmDriveResult drive(const ArmLab& lab, const ArmModels& models, ArmMethod metho
 
 // Random reachable arm states: every segment's lift actuator driven to a pressure drawn from
 // [psi.first, psi.second] and held for the drive's duration on a fresh arm; the state it settles
-// in (the simulator's ground truth) is the goal, so each goal is a state the arm holds.
+// in (the simulator's ground truth) is the goal, so each goal is a state the arm holds. `tips`
+// gets the tip of each goal state.
 std::vector<std::vector<double>> held_pressure_goals(const ArmLab& lab, const ArmConfiguration& c,
                                                      std::size_t n,
                                                      const std::pair<double, double>& psi,
-                                                     RandomStream& rng) {
+                                                     RandomStream& rng,
+                                                     std::vector<Eigen::Vector3d>& tips) {
   std::vector<std::vector<double>> pressures(n);
   for (auto& p : pressures) {
     p.assign(static_cast<std::size_t>(2 * c.segment_count()), 0.0);
@@ -106,9 +108,12 @@ std::vector<std::vector<double>> held_pressure_goals(const ArmLab& lab, const Ar
       p[static_cast<std::size_t>(2 * s)] = rng.uniform(psi.first, psi.second);
   }
   std::vector<std::vector<double>> goals(n);
+  tips.assign(n, Eigen::Vector3d::Zero());
   parallel(lab.threads, n, [&](std::size_t j) {
     const auto arm = lab.simulator("end-effector-pose", c.name, j);
-    goals[j] = drive_to_pressures(*arm, pressures[j], lab.drive).curvature_per_m;
+    const ArmDriveResult held = drive_to_pressures(*arm, pressures[j], lab.drive);
+    goals[j] = held.curvature_per_m;
+    tips[j] = held.tip_m;
   });
   return goals;
 }
@@ -393,8 +398,20 @@ void run_end_effector_experiment(const ArmLab& lab, const ArmModels& models,
     t.add_column(c.name + " mean", report::NumberFormat::kFixed, 0);
     t.add_column(c.name + " max", report::NumberFormat::kFixed, 3);
   }
+  // Held goals are states the arm was in: the distance from that state's tip leaves out the floor
+  // the constant-curvature target puts under every method (the segments lengthen as they bend).
+  report::Table held_table("Tip error (cm) against the tip of the held goal state");
+  held_table.add_column("method", report::NumberFormat::kFixed, 0);
+  for (const auto& c : lab.configurations) {
+    held_table.add_column(c.name + " mean", report::NumberFormat::kFixed, 0);
+    held_table.add_column(c.name + " max", report::NumberFormat::kFixed, 3);
+  }
   std::map<ArmMethod, std::vector<report::Cell>> rows;
-  for (ArmMethod m : methods) rows[m].emplace_back(arm_method_name(m));
+  std::map<ArmMethod, std::vector<report::Cell>> held_rows;
+  for (ArmMethod m : methods) {
+    rows[m].emplace_back(arm_method_name(m));
+    held_rows[m].emplace_back(arm_method_name(m));
+  }
   std::vector<report::Sample> box;
   std::vector<report::Series> arm_figure;
   int correct = 0;
@@ -418,8 +435,9 @@ void run_end_effector_experiment(const ArmLab& lab, const ArmModels& models,
     }
     RandomStream goal_rng = ctx.rng.substream("softarm/end-effector-goals/" + c.name);
     std::vector<std::vector<double>> goals;
+    std::vector<Eigen::Vector3d> goal_tips;
     if (held_pressures) {
-      goals = held_pressure_goals(lab, c, n_goals, goal_psi, goal_rng);
+      goals = held_pressure_goals(lab, c, n_goals, goal_psi, goal_rng, goal_tips);
     } else {
       for (std::size_t j = 0; j < n_goals; ++j)
         goals.push_back(est::softarm::random_curvatures_per_m(r, goal_rng));
@@ -427,12 +445,14 @@ void run_end_effector_experiment(const ArmLab& lab, const ArmModels& models,
     const std::vector<bool> all(static_cast<std::size_t>(c.segment_count()), true);
     for (ArmMethod m : methods) {
       std::vector<double> err(goals.size()), cmd(goals.size()), kerr(goals.size());
+      std::vector<double> held_err(goal_tips.size());
       std::vector<ArmDriveResult> first(1);
       parallel(lab.threads, goals.size(), [&](std::size_t j) {
         const auto arm = lab.simulator("end-effector", c.name, j);
         const ArmDriveResult res = drive(lab, models, m, believed, *arm, goals[j], all);
         const Eigen::Vector3d target = est::softarm::tip_position_m(lengths, goals[j]);
         err[j] = 100.0 * (res.tip_m - target).norm();
+        if (held_pressures) held_err[j] = 100.0 * (res.tip_m - goal_tips[j]).norm();
         for (std::size_t s = 0; s < goals[j].size(); ++s)
           kerr[j] += std::fabs(res.curvature_per_m[s] - goals[j][s]) /
                      static_cast<double>(goals[j].size());
@@ -446,6 +466,14 @@ void run_end_effector_experiment(const ArmLab& lab, const ArmModels& models,
       // The mean over segments of |kappa - kappa_goal| (ground truth), 1/m.
       ctx.metrics["end_effector"][c.name][arm_method_name(m)]["curvature_error_per_m"] =
           summary_json(metrics::summarize(kerr));
+      if (held_pressures) {
+        // The distance from the tip of the held goal state, cm.
+        const metrics::Summary h = metrics::summarize(held_err);
+        held_rows[m].push_back(pm(h, 2));
+        held_rows[m].push_back(h.max);
+        ctx.metrics["end_effector"][c.name][arm_method_name(m)]["goal_tip_error_cm"] =
+            summary_json(h);
+      }
       box.push_back({c.name + " " + short_name(m), err});
       for (double x : cmd) max_commanded = std::max(max_commanded, x);
       if (&c == &lab.configurations.front()) {
@@ -471,6 +499,10 @@ void run_end_effector_experiment(const ArmLab& lab, const ArmModels& models,
   }
   for (ArmMethod m : methods) t.add_row(rows[m]);
   ctx.tables.push_back(t);
+  if (held_pressures) {
+    for (ArmMethod m : methods) held_table.add_row(held_rows[m]);
+    ctx.tables.push_back(held_table);
+  }
   ctx.metrics["end_effector"]["calibration_correct"] = correct;
   ctx.metrics["end_effector"]["configurations"] = lab.configurations.size();
   ctx.metrics["end_effector"]["max_commanded_psi"] = max_commanded;
