@@ -127,10 +127,7 @@ CascadedCurvatureControl::CascadedCurvatureControl(std::vector<double> goal_curv
     throw InputError(std::string(what) + ": gain " + num(options_.gain_psi_per_m_s) +
                      " psi/(1/m s); expected > 0");
   }
-  if (!(options_.pressure.deadband_psi > 0.0)) {
-    throw InputError(std::string(what) + ": deadband " + num(options_.pressure.deadband_psi) +
-                     " psi; expected > 0");
-  }
+  // The deadband is checked by loop_, constructed before this body.
   for (std::size_t s = 0; s < goal_curvature_per_m_.size(); ++s) {
     if (!std::isfinite(goal_curvature_per_m_[s])) {
       throw InputError(std::string(what) + ": goal of segment " + std::to_string(s) + " is " +

@@ -344,6 +344,12 @@ TEST(SoftarmControllers, CascadedCurvatureControlRejectsBadGainsAndInputs) {
               softarm::CascadedCurvatureControl({1.0}, bad);
             }).find("proportional gain -1 psi/(1/m); expected >= 0"),
             std::string::npos);
+  bad = {};
+  bad.pressure.deadband_psi = 0.0;
+  EXPECT_NE(error_of([&] {
+              softarm::CascadedCurvatureControl({1.0}, bad);
+            }).find("deadband 0 psi; expected > 0"),
+            std::string::npos);
   EXPECT_NE(error_of([] {
               softarm::CascadedCurvatureControl({1.0, std::nan("")});
             }).find("goal of segment 1 is nan 1/m"),

@@ -392,20 +392,22 @@ void run_end_effector_experiment(const ArmLab& lab, const ArmModels& models,
   // goal_min_psi < goal_max_psi: SoftarmRunner::check rejects the scenario otherwise.
   const std::pair<double, double> goal_psi{e.at("goal_min_psi").as_double(),
                                            e.at("goal_max_psi").as_double()};
-  report::Table t("End-effector error (cm) against the constant-curvature target");
-  t.add_column("method", report::NumberFormat::kFixed, 0);
-  for (const auto& c : lab.configurations) {
-    t.add_column(c.name + " mean", report::NumberFormat::kFixed, 0);
-    t.add_column(c.name + " max", report::NumberFormat::kFixed, 3);
-  }
+  // A method per row; mean ± std and max per configuration.
+  const auto per_configuration = [&](const std::string& title) {
+    report::Table table(title);
+    table.add_column("method", report::NumberFormat::kFixed, 0);
+    for (const auto& c : lab.configurations) {
+      table.add_column(c.name + " mean", report::NumberFormat::kFixed, 0);
+      table.add_column(c.name + " max", report::NumberFormat::kFixed, 3);
+    }
+    return table;
+  };
+  report::Table t =
+      per_configuration("End-effector error (cm) against the constant-curvature target");
   // Held goals are states the arm was in: the distance from that state's tip leaves out the floor
   // the constant-curvature target puts under every method (the segments lengthen as they bend).
-  report::Table held_table("Tip error (cm) against the tip of the held goal state");
-  held_table.add_column("method", report::NumberFormat::kFixed, 0);
-  for (const auto& c : lab.configurations) {
-    held_table.add_column(c.name + " mean", report::NumberFormat::kFixed, 0);
-    held_table.add_column(c.name + " max", report::NumberFormat::kFixed, 3);
-  }
+  report::Table held_table =
+      per_configuration("Tip error (cm) against the tip of the held goal state");
   std::map<ArmMethod, std::vector<report::Cell>> rows;
   std::map<ArmMethod, std::vector<report::Cell>> held_rows;
   for (ArmMethod m : methods) {
