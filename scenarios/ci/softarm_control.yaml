@@ -31,15 +31,17 @@ evaluate:
     # 80-50-35 the seed's network misses (8.3 cm; docs/softarm.md, Experiment 3).
     - {metric: end_effector.80-65-50.quasistatic+load.mean, max: 8.0}
     - {metric: end_effector.80-65-35.quasistatic+load.mean, max: 8.0}
-    # The posed load networks: 4.8 and 4.5 cm, against curvature control's 5.05 and 4.2, and
-    # 0.051 1/m from the goal curvatures (the seed's network: 6.1 and 8.3 cm, 0.19 1/m in
-    # 80-50-35, fails these gates).
+    # The posed load networks (trained on steady sweep samples): 5.2 and 4.3 cm, against
+    # curvature control's 5.05 and 4.2, and 0.035 1/m from the goal curvatures (the seed's
+    # network: 6.1 and 8.3 cm, 0.19 1/m in 80-50-35, fails these gates).
     - {metric: end_effector.80-65-50.quasistatic+posed-load.mean, max: 5.5}
     - {metric: end_effector.80-50-35.quasistatic+posed-load.mean, max: 5.5}
-    - {metric: end_effector.80-50-35.quasistatic+posed-load.curvature_error_per_m.mean, max: 0.1}
-    # From the tip of the held goal state itself (no lengthening floor): the posed network 0.78 cm,
-    # the seed's 3.89 (fails), the quasistatic model alone 8.97, curvature control 0.53.
-    - {metric: end_effector.80-50-35.quasistatic+posed-load.goal_tip_error_cm.mean, max: 2.0}
+    - {metric: end_effector.80-50-35.quasistatic+posed-load.curvature_error_per_m.mean, max: 0.06}
+    # From the tip of the held goal state itself (no lengthening floor): the posed network 0.30
+    # and 0.46 cm, curvature control 0.34 and 0.53; trained on every sweep sample it was 1.31 and
+    # 0.78 (fails), the seed's network 1.86 and 3.89, the quasistatic model alone 17.1 and 8.97.
+    - {metric: end_effector.80-65-50.quasistatic+posed-load.goal_tip_error_cm.mean, max: 0.7}
+    - {metric: end_effector.80-50-35.quasistatic+posed-load.goal_tip_error_cm.mean, max: 0.7}
     # The cascaded curvature loop through the settling pressure loop: 0.016 1/m (4.9 cm) on these
     # goals (through the loop that decides on each reading alone: 0.062, which fails).
     - {metric: end_effector.80-65-35.curvature-control.curvature_error_per_m.mean, max: 0.05}

@@ -368,7 +368,12 @@ TEST(ArmLoadTuples, OnlyStepsWhereTheLiftPressureHeldBecomeTuples) {
   bad.steady_window_s = -1.0;
   EXPECT_THROW(tools::load_tuples({log}, bad), std::invalid_argument);
   // `statebench train arm-load` selects as the runner does.
-  EXPECT_EQ(tools::TrainArmLoadArgs{}.steady_window_s, tools::LoadTupleOptions{}.steady_window_s);
+  tools::TrainArmLoadArgs args;
+  EXPECT_EQ(args.effective_steady_window_s(), tools::LoadTupleOptions{}.steady_window_s);
+  args.posed = true;  // the posed networks train on steady samples unless told otherwise
+  EXPECT_EQ(args.effective_steady_window_s(), tools::kPosedSteadyWindow_s);
+  args.steady_window_s = 0.0;
+  EXPECT_EQ(args.effective_steady_window_s(), 0.0);
   EXPECT_EQ(tools::TrainArmLoadArgs{}.steady_band_psi, tools::LoadTupleOptions{}.steady_band_psi);
 }
 

@@ -277,9 +277,9 @@ int run_cli(int argc, char** argv) {
   train_load
       ->add_option("--steady-window-s", tl.steady_window_s,
                    "a sample is a tuple only when its lift pressure held within "
-                   "--steady-band-psi over this long before it (0: every sample)")
-      ->check(CLI::Range(0.0, 10.0))
-      ->capture_default_str();
+                   "--steady-band-psi over this long before it (0: every sample; default 0, "
+                   "with --posed 0.1)")
+      ->check(CLI::Range(0.0, 10.0));
   train_load->add_option("--steady-band-psi", tl.steady_band_psi, "the band of --steady-window-s")
       ->check(CLI::Range(0.0, 12.0))
       ->capture_default_str();

@@ -209,6 +209,11 @@ int train_arm_classifier_command(const TrainArmClassifierArgs& a) {
   return 0;
 }
 
+double TrainArmLoadArgs::effective_steady_window_s() const {
+  return steady_window_s.value_or(posed ? kPosedSteadyWindow_s
+                                        : LoadTupleOptions{}.steady_window_s);
+}
+
 int train_arm_load_command(const TrainArmLoadArgs& a) {
   const fs::path data = a.data;
   const est::softarm::QuasistaticModel qs = read_quasistatic_model(data);
@@ -225,7 +230,7 @@ int train_arm_load_command(const TrainArmLoadArgs& a) {
   const est::LoadModelInputs inputs =
       a.posed ? est::LoadModelInputs::kLoadStateAndPose : est::LoadModelInputs::kLoadState;
   LoadTupleOptions select;
-  select.steady_window_s = a.steady_window_s;
+  select.steady_window_s = a.effective_steady_window_s();
   select.steady_band_psi = a.steady_band_psi;
   const std::vector<LoadTuple> tuples = load_tuples(logs, select);
   std::map<int, std::vector<est::LoadSample>> train, validation;

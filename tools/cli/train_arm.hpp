@@ -17,6 +17,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 
 namespace sb::tools {
@@ -53,9 +54,13 @@ struct TrainArmLoadArgs {
   // Networks that also read the pose around the segment (est::LoadModelInputs::kLoadStateAndPose),
   // written as arm_posed_load_<width>mm.pt.
   bool posed = false;
-  // Which samples are tuples: LoadTupleOptions (tools/softarm/arm_models.hpp), its defaults.
-  double steady_window_s = 0.0;
+  // Which samples are tuples: LoadTupleOptions (tools/softarm/arm_models.hpp). Without a steady
+  // window: every sample for the seed's networks, kPosedSteadyWindow_s with --posed (as the
+  // scenarios' defaults).
+  std::optional<double> steady_window_s;
   double steady_band_psi = 0.05;
+
+  double effective_steady_window_s() const;
 };
 
 // Reads DIR/characterisation.csv (the quasistatic model) and DIR/training, makes the (u, kappa)

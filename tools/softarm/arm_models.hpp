@@ -70,6 +70,11 @@ struct LoadTupleOptions {
   double steady_band_psi = 0.05;
 };
 
+// The steady window of the posed networks' tuples by default (softarm.load_model.
+// posed_steady_window_s, `statebench train arm-load --posed`): 0.1 s, the tube's lag, so a
+// tuple is a state the segment holds at that pressure with the others in that pose.
+inline constexpr double kPosedSteadyWindow_s = 0.1;
+
 // Every sample of each log that passes `options` for a segment, one tuple a segment (load states
 // from the log's configuration). Throws std::invalid_argument for a negative option.
 std::vector<LoadTuple> load_tuples(const std::vector<ArmLog>& logs,

@@ -54,7 +54,10 @@ void add_arm_experiment_schema(scenario::Section& a) {
               "a sweep sample is a tuple only when its lift actuator's reading held within "
               "steady_band_psi over this long before it (0: every sample, as the seed)")
       .range(0.0, 10.0);
-  l.add_float("steady_band_psi", 0.05, "psi", "the band of steady_window_s").range(0.0, 12.0);
+  l.add_float("posed_steady_window_s", kPosedSteadyWindow_s, "s",
+              "the same for the posed networks' tuples (0: every sample)")
+      .range(0.0, 10.0);
+  l.add_float("steady_band_psi", 0.05, "psi", "the band of both steady windows").range(0.0, 12.0);
   l.add_int("tuples_per_load_state", 1200,
             "sweep samples kept per segment width and load state, evenly spaced (the seed: 1000 "
             "for training and 200 for validation)")

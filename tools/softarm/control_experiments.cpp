@@ -135,28 +135,40 @@ ArmModels build_arm_models(const ArmLab& lab, const scenario::Value& l, RunConte
     ctx.metrics["quasistatic"]["max_curvature_per_m"][c.name] = reach;
   }
 
-  // Load-model data from training sweeps of every configuration.
-  std::vector<LoadTuple> tuples, swept;
+  // Load-model data from training sweeps of every configuration. The seed's methods and the
+  // posed networks each select their tuples (LoadTupleOptions) from the same samples.
+  std::vector<LoadTuple> tuples, posed_tuples, swept;
   const auto n = static_cast<std::size_t>(l.at("training_sweeps").as_int());
-  LoadTupleOptions select;
+  LoadTupleOptions every_sample;
+  every_sample.steady_band_psi = l.at("steady_band_psi").as_double();
+  LoadTupleOptions select = every_sample;
   select.steady_window_s = l.at("steady_window_s").as_double();
-  select.steady_band_psi = l.at("steady_band_psi").as_double();
-  LoadTupleOptions every_sample = select;
-  every_sample.steady_window_s = 0.0;
+  LoadTupleOptions posed_select = every_sample;
+  posed_select.steady_window_s = l.at("posed_steady_window_s").as_double();
   for (const auto& c : lab.configurations) {
     const auto logs =
         simulate_training_sweeps(lab, c.name, "load-training", 0, n, training_sweep_options(l));
-    const auto t = load_tuples(logs, select);
-    tuples.insert(tuples.end(), t.begin(), t.end());
-    const auto all = select.steady_window_s > 0.0 ? load_tuples(logs, every_sample) : t;
+    const auto all = load_tuples(logs, every_sample);
     swept.insert(swept.end(), all.begin(), all.end());
+    const auto selected = [&](const LoadTupleOptions& o) {
+      return o.steady_window_s > 0.0 ? load_tuples(logs, o) : all;
+    };
+    const auto t = selected(select);
+    tuples.insert(tuples.end(), t.begin(), t.end());
+    if (posed) {
+      const auto p =
+          posed_select.steady_window_s == select.steady_window_s ? t : selected(posed_select);
+      posed_tuples.insert(posed_tuples.end(), p.begin(), p.end());
+    }
   }
-  {
+  const auto log_count = [](const std::vector<LoadTuple>& v, const char* which) {
     std::map<Key, std::size_t> count;
-    for (const auto& t : tuples) count[{t.width_mm, t.load_state}]++;
+    for (const auto& t : v) count[{t.width_mm, t.load_state}]++;
     for (const auto& [k, c] : count)
-      spdlog::info("load data: {} mm, load state {}: {} tuples", k.first, k.second, c);
-  }
+      spdlog::info("{}: {} mm, load state {}: {} tuples", which, k.first, k.second, c);
+  };
+  log_count(tuples, "load data");
+  if (posed) log_count(posed_tuples, "posed load data");
   // At most tuples_per_load_state per (width, load state), evenly spaced over the sweeps.
   const auto keep = static_cast<std::size_t>(l.at("tuples_per_load_state").as_int());
   const auto thin = [keep](std::vector<LoadTuple>& v) {
@@ -169,30 +181,37 @@ ArmModels build_arm_models(const ArmLab& lab, const scenario::Value& l, RunConte
     }
   };
   thin(tuples);
+  thin(posed_tuples);
   thin(swept);
   models.swept = swept;
   // Held out: every k-th tuple of each (width, load state), the seed's 1000 / 200 split.
   const double frac = l.at("validation_fraction").as_double();
   const std::size_t every =
       std::max<std::size_t>(2, static_cast<std::size_t>(std::lround(1.0 / frac)));
-  std::vector<LoadTuple> train, validation;
-  for (std::size_t i = 0; i < tuples.size(); ++i)
-    (i % every == 0 ? validation : train).push_back(tuples[i]);
+  const auto split = [every](const std::vector<LoadTuple>& v, std::vector<LoadTuple>& train,
+                             std::vector<LoadTuple>& validation) {
+    for (std::size_t i = 0; i < v.size(); ++i)
+      (i % every == 0 ? validation : train).push_back(v[i]);
+  };
+  std::vector<LoadTuple> train, validation, posed_train, posed_validation;
+  split(tuples, train, validation);
   models.tuples = tuples;
 
   fit_polynomial_baselines(train, models);
 
-  // The posed networks read the pose in the same sample: tuples where mocap lost a segment are
-  // left out of their data.
   std::map<int, std::vector<est::LoadSample>> tr, va, posed_tr, posed_va;
-  for (const auto& t : train) {
-    tr[t.width_mm].push_back(load_sample(*models.qs, t));
-    if (posed && pose_is_finite(t.pose)) posed_tr[t.width_mm].push_back(tr[t.width_mm].back());
-  }
-  for (const auto& t : validation) {
-    va[t.width_mm].push_back(load_sample(*models.qs, t));
-    if (posed && pose_is_finite(t.pose)) posed_va[t.width_mm].push_back(va[t.width_mm].back());
-  }
+  for (const auto& t : train) tr[t.width_mm].push_back(load_sample(*models.qs, t));
+  for (const auto& t : validation) va[t.width_mm].push_back(load_sample(*models.qs, t));
+  // The posed networks read the pose in the same sample: tuples where mocap lost a segment are
+  // left out of their data (after the split, as `statebench train arm-load --posed` does).
+  split(posed_tuples, posed_train, posed_validation);
+  const auto add_posed = [&](const std::vector<LoadTuple>& v,
+                             std::map<int, std::vector<est::LoadSample>>& to) {
+    for (const auto& t : v)
+      if (pose_is_finite(t.pose)) to[t.width_mm].push_back(load_sample(*models.qs, t));
+  };
+  add_posed(posed_train, posed_tr);
+  add_posed(posed_validation, posed_va);
 
   report::Table fit_table("Load models on held-out sweep data (RMS of u − P_qs, psi)");
   fit_table.add_column("segment", report::NumberFormat::kFixed, 0)
@@ -248,16 +267,17 @@ ArmModels build_arm_models(const ArmLab& lab, const scenario::Value& l, RunConte
           w, network(w, est::LoadModelInputs::kLoadStateAndPose, posed_tr[w], posed_va[w]));
     }
     const auto rms = [&](ArmMethod m) {
+      const bool by_pose = m == ArmMethod::kQuasistaticPosedLoad;
       double sum = 0;
-      for (const auto& t : validation) {
-        if (t.width_mm != w) continue;
-        if (m == ArmMethod::kQuasistaticPosedLoad && !pose_is_finite(t.pose)) continue;
+      std::size_t count = 0;
+      for (const auto& t : by_pose ? posed_validation : validation) {
+        if (t.width_mm != w || (by_pose && !pose_is_finite(t.pose))) continue;
         const double e =
             models.pressure_psi(m, w, t.load_state, t.curvature_per_m, t.pose) - t.pressure_psi;
         sum += e * e;
+        ++count;
       }
-      const auto& held = m == ArmMethod::kQuasistaticPosedLoad ? posed_va[w] : va[w];
-      return std::sqrt(sum / static_cast<double>(std::max<std::size_t>(1, held.size())));
+      return std::sqrt(sum / static_cast<double>(std::max<std::size_t>(1, count)));
     };
     const double net = rms(ArmMethod::kQuasistaticLoad), ind = rms(ArmMethod::kIndividualFit),
                  sur = rms(ArmMethod::kSurfaceFit), qs = rms(ArmMethod::kQuasistatic);
@@ -276,6 +296,8 @@ ArmModels build_arm_models(const ArmLab& lab, const scenario::Value& l, RunConte
       const double pn = rms(ArmMethod::kQuasistaticPosedLoad);
       row.emplace_back(pn);
       metric["posed_network_rms_psi"] = pn;
+      metric["posed_train_tuples"] = posed_tr[w].size();
+      metric["posed_validation_tuples"] = posed_va[w].size();
     }
     fit_table.add_row(row);
   }
