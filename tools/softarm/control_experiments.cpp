@@ -95,12 +95,11 @@ ArmDriveResult drive(const ArmLab& lab, const ArmModels& models, ArmMethod metho
 // Random reachable arm states: every segment's lift actuator driven to a pressure drawn from
 // [psi.first, psi.second] and held for the drive's duration on a fresh arm; the state it settles
 // in (the simulator's ground truth) is the goal, so each goal is a state the arm holds. `tips`
-// gets the tip of each goal state.
-std::vector<std::vector<double>> held_pressure_goals(const ArmLab& lab, const ArmConfiguration& c,
-                                                     std::size_t n,
-                                                     const std::pair<double, double>& psi,
-                                                     RandomStream& rng,
-                                                     std::vector<Eigen::Vector3d>& tips) {
+// gets the tip of each goal state, `first_centre_line` the centre line of the first.
+std::vector<std::vector<double>> held_pressure_goals(
+    const ArmLab& lab, const ArmConfiguration& c, std::size_t n,
+    const std::pair<double, double>& psi, RandomStream& rng, std::vector<Eigen::Vector3d>& tips,
+    std::vector<Eigen::Vector3d>& first_centre_line) {
   std::vector<std::vector<double>> pressures(n);
   for (auto& p : pressures) {
     p.assign(static_cast<std::size_t>(2 * c.segment_count()), 0.0);
@@ -114,6 +113,7 @@ std::vector<std::vector<double>> held_pressure_goals(const ArmLab& lab, const Ar
     const ArmDriveResult held = drive_to_pressures(*arm, pressures[j], lab.drive);
     goals[j] = held.curvature_per_m;
     tips[j] = held.tip_m;
+    if (j == 0) first_centre_line = held.centre_line_m;
   });
   return goals;
 }
@@ -459,9 +459,9 @@ void run_end_effector_experiment(const ArmLab& lab, const ArmModels& models,
     }
     RandomStream goal_rng = ctx.rng.substream("softarm/end-effector-goals/" + c.name);
     std::vector<std::vector<double>> goals;
-    std::vector<Eigen::Vector3d> goal_tips;
+    std::vector<Eigen::Vector3d> goal_tips, goal_line;
     if (held_pressures) {
-      goals = held_pressure_goals(lab, c, n_goals, goal_psi, goal_rng, goal_tips);
+      goals = held_pressure_goals(lab, c, n_goals, goal_psi, goal_rng, goal_tips, goal_line);
     } else {
       for (std::size_t j = 0; j < n_goals; ++j)
         goals.push_back(est::softarm::random_curvatures_per_m(r, goal_rng));
@@ -519,6 +519,14 @@ void run_end_effector_experiment(const ArmLab& lab, const ArmModels& models,
         target.y.push_back(100.0 * q.z());
       }
       arm_figure.push_back(target);
+      if (!goal_line.empty()) {
+        report::Series held{"held goal state", {}, {}};
+        for (const auto& q : goal_line) {
+          held.x.push_back(100.0 * q.x());
+          held.y.push_back(100.0 * q.z());
+        }
+        arm_figure.push_back(held);
+      }
     }
   }
   for (ArmMethod m : methods) t.add_row(rows[m]);
@@ -549,7 +557,8 @@ void run_end_effector_experiment(const ArmLab& lab, const ArmModels& models,
     lo.marker_radius_px = 2;
     ctx.figures.push_back({"arm_pose.png",
                            "Side view of the arm's centre line at the end of each method's drive "
-                           "to the same goal, with the constant-curvature target.",
+                           "to the same goal, with the constant-curvature target and, for held "
+                           "goals, the goal state itself (the arm's tip is measured from both).",
                            report::line_plot(arm_figure, lo)});
   }
 }
