@@ -42,6 +42,11 @@ evaluate:
     # 0.78 (fails), the seed's network 1.86 and 3.89, the quasistatic model alone 17.1 and 8.97.
     - {metric: end_effector.80-65-50.quasistatic+posed-load.goal_tip_error_cm.mean, max: 0.7}
     - {metric: end_effector.80-50-35.quasistatic+posed-load.goal_tip_error_cm.mean, max: 0.7}
+    # The issue's targets from the goal's tip, in 80-65-50: the posed network −0.04 cm against
+    # curvature control (within 1 cm), the quasistatic model alone 51 times as far off (twice).
+    - metric: end_effector.80-65-50.quasistatic+posed-load.goal_tip_error_cm.minus_curvature_control_cm
+      max: 1.0
+    - {metric: end_effector.80-65-50.quasistatic.goal_tip_error_cm.over_curvature_control, min: 2.0}
     # The cascaded curvature loop through the settling pressure loop: 0.016 1/m (4.9 cm) on these
     # goals (through the loop that decides on each reading alone: 0.062, which fails).
     - {metric: end_effector.80-65-35.curvature-control.curvature_error_per_m.mean, max: 0.05}

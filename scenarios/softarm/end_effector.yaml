@@ -28,3 +28,20 @@ evaluate:
   gates:
     - {metric: end_effector.max_commanded_psi, max: 12.0}
     - {metric: end_effector.calibration_correct, min: 3}
+    # The issue's targets: quasistatic plus load within 1 cm of curvature control in every
+    # configuration, from the constant-curvature target and from the goal state's tip (the posed
+    # network; the seed's misses, docs/softarm.md), and the quasistatic model alone at least twice
+    # as far off from the goal's tip. Against the constant-curvature target that ratio is 1.92 in
+    # 80-65-50 on this seed (the lengthening floor, docs/softarm.md): in the report, not gated.
+    - {metric: end_effector.80-65-50.quasistatic+posed-load.minus_curvature_control_cm, max: 1.0}
+    - {metric: end_effector.80-65-35.quasistatic+posed-load.minus_curvature_control_cm, max: 1.0}
+    - {metric: end_effector.80-50-35.quasistatic+posed-load.minus_curvature_control_cm, max: 1.0}
+    - metric: end_effector.80-65-50.quasistatic+posed-load.goal_tip_error_cm.minus_curvature_control_cm
+      max: 1.0
+    - metric: end_effector.80-65-35.quasistatic+posed-load.goal_tip_error_cm.minus_curvature_control_cm
+      max: 1.0
+    - metric: end_effector.80-50-35.quasistatic+posed-load.goal_tip_error_cm.minus_curvature_control_cm
+      max: 1.0
+    - {metric: end_effector.80-65-50.quasistatic.goal_tip_error_cm.over_curvature_control, min: 2.0}
+    - {metric: end_effector.80-65-35.quasistatic.goal_tip_error_cm.over_curvature_control, min: 2.0}
+    - {metric: end_effector.80-50-35.quasistatic.goal_tip_error_cm.over_curvature_control, min: 2.0}

@@ -80,6 +80,14 @@ TEST(SoftarmRunner, SmallEndEffectorRunStaysInTheSafeRangeAndReproduces) {
     const double qs_tip = e[c]["quasistatic"]["goal_tip_error_cm"]["mean"].get<double>();
     EXPECT_LT(cc_tip, 2.0) << c;
     EXPECT_GT(qs_tip, 4.0 * cc_tip) << c;
+    // The targets' comparisons, as the scenarios gate them.
+    const nlohmann::json& q = e[c]["quasistatic"];
+    EXPECT_DOUBLE_EQ(q["minus_curvature_control_cm"].get<double>(), qs - cc) << c;
+    EXPECT_DOUBLE_EQ(q["over_curvature_control"].get<double>(), qs / cc) << c;
+    EXPECT_DOUBLE_EQ(q["goal_tip_error_cm"]["over_curvature_control"].get<double>(),
+                     qs_tip / cc_tip)
+        << c;
+    EXPECT_FALSE(e[c]["curvature-control"].contains("over_curvature_control")) << c;
   }
   // Same scenario and seed, same numbers (the run's timing lives outside metrics.json).
   EXPECT_EQ(m[0]["end_effector"].dump(), m[1]["end_effector"].dump());

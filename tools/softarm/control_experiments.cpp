@@ -430,11 +430,25 @@ void run_end_effector_experiment(const ArmLab& lab, const ArmModels& models,
   // the constant-curvature target puts under every method (the segments lengthen as they bend).
   report::Table held_table =
       per_configuration("Tip error (cm) against the tip of the held goal state");
+  // The targets side by side: each method's mean error minus curvature control's, and
+  // their ratio, from the constant-curvature target and from the goal's tip.
+  const std::string cc_name = arm_method_name(ArmMethod::kCurvatureControl);
+  const bool against_cc =
+      std::find(methods.begin(), methods.end(), ArmMethod::kCurvatureControl) != methods.end();
+  report::Table vs_table("Mean error against curvature control's (cm more, and times as far)");
+  vs_table.add_column("method", report::NumberFormat::kFixed, 0);
+  for (const auto& c : lab.configurations) {
+    vs_table.add_column(c.name + " from the target", report::NumberFormat::kFixed, 0);
+    if (held_pressures)
+      vs_table.add_column(c.name + " from the goal's tip", report::NumberFormat::kFixed, 0);
+  }
   std::map<ArmMethod, std::vector<report::Cell>> rows;
   std::map<ArmMethod, std::vector<report::Cell>> held_rows;
+  std::map<ArmMethod, std::vector<report::Cell>> vs_rows;
   for (ArmMethod m : methods) {
     rows[m].emplace_back(arm_method_name(m));
     held_rows[m].emplace_back(arm_method_name(m));
+    vs_rows[m].emplace_back(arm_method_name(m));
   }
   std::vector<report::Sample> box;
   std::vector<report::Series> arm_figure;
@@ -511,6 +525,30 @@ void run_end_effector_experiment(const ArmLab& lab, const ArmModels& models,
       spdlog::info("end-effector {} {}: {:.2f} ± {:.2f} cm (max {:.2f})", c.name,
                    arm_method_name(m), s.mean, s.std, s.max);
     }
+    if (against_cc) {
+      nlohmann::json& by_method = ctx.metrics["end_effector"][c.name];
+      // Writes minus_curvature_control_cm and over_curvature_control into `mine`; the cell.
+      const auto compare = [](nlohmann::json& mine, const nlohmann::json& cc) {
+        const double a = mine["mean"].get<double>(), b = cc["mean"].get<double>();
+        mine["minus_curvature_control_cm"] = a - b;
+        std::string cell = report::format_number(a - b, report::NumberFormat::kFixed, 2);
+        if (a - b >= 0.0) cell = "+" + cell;
+        if (b > 0.0) {
+          mine["over_curvature_control"] = a / b;
+          cell += " (" + report::format_number(a / b, report::NumberFormat::kFixed, 2) + "x)";
+        }
+        return cell;
+      };
+      for (ArmMethod m : methods) {
+        if (m == ArmMethod::kCurvatureControl) continue;
+        nlohmann::json& mine = by_method[arm_method_name(m)];
+        vs_rows[m].emplace_back(compare(mine, by_method[cc_name]));
+        if (held_pressures) {
+          vs_rows[m].emplace_back(
+              compare(mine["goal_tip_error_cm"], by_method[cc_name]["goal_tip_error_cm"]));
+        }
+      }
+    }
     if (&c == &lab.configurations.front()) {
       const auto shape = est::softarm::forward_kinematics(lengths, goals.front());
       report::Series target{"constant-curvature target", {}, {}};
@@ -534,6 +572,11 @@ void run_end_effector_experiment(const ArmLab& lab, const ArmModels& models,
   if (held_pressures) {
     for (ArmMethod m : methods) held_table.add_row(held_rows[m]);
     ctx.tables.push_back(held_table);
+  }
+  if (against_cc && methods.size() > 1) {
+    for (ArmMethod m : methods)
+      if (m != ArmMethod::kCurvatureControl) vs_table.add_row(vs_rows[m]);
+    ctx.tables.push_back(vs_table);
   }
   ctx.metrics["end_effector"]["calibration_correct"] = correct;
   ctx.metrics["end_effector"]["configurations"] = lab.configurations.size();
