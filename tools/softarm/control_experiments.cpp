@@ -58,6 +58,16 @@ std::string short_name(ArmMethod m) {
   return "?";
 }
 
+// A centre line (m) as a side-view series (x, z in cm).
+report::Series side_view(const std::string& name, const std::vector<Eigen::Vector3d>& line_m) {
+  report::Series out{name, {}, {}};
+  for (const auto& q : line_m) {
+    out.x.push_back(100.0 * q.x());
+    out.y.push_back(100.0 * q.z());
+  }
+  return out;
+}
+
 std::string pm(const metrics::Summary& s, int digits) {
   return report::format_number(s.mean, report::NumberFormat::kFixed, digits) + " ± " +
          report::format_number(s.count > 1 ? s.std : 0.0, report::NumberFormat::kFixed, digits);
@@ -514,14 +524,8 @@ void run_end_effector_experiment(const ArmLab& lab, const ArmModels& models,
       }
       box.push_back({c.name + " " + short_name(m), err});
       for (double x : cmd) max_commanded = std::max(max_commanded, x);
-      if (&c == &lab.configurations.front()) {
-        report::Series line{arm_method_name(m), {}, {}};
-        for (const auto& q : first[0].centre_line_m) {
-          line.x.push_back(100.0 * q.x());
-          line.y.push_back(100.0 * q.z());
-        }
-        arm_figure.push_back(line);
-      }
+      if (&c == &lab.configurations.front())
+        arm_figure.push_back(side_view(arm_method_name(m), first[0].centre_line_m));
       spdlog::info("end-effector {} {}: {:.2f} ± {:.2f} cm (max {:.2f})", c.name,
                    arm_method_name(m), s.mean, s.std, s.max);
     }
@@ -551,20 +555,8 @@ void run_end_effector_experiment(const ArmLab& lab, const ArmModels& models,
     }
     if (&c == &lab.configurations.front()) {
       const auto shape = est::softarm::forward_kinematics(lengths, goals.front());
-      report::Series target{"constant-curvature target", {}, {}};
-      for (const auto& q : shape.centre_line_m) {
-        target.x.push_back(100.0 * q.x());
-        target.y.push_back(100.0 * q.z());
-      }
-      arm_figure.push_back(target);
-      if (!goal_line.empty()) {
-        report::Series held{"held goal state", {}, {}};
-        for (const auto& q : goal_line) {
-          held.x.push_back(100.0 * q.x());
-          held.y.push_back(100.0 * q.z());
-        }
-        arm_figure.push_back(held);
-      }
+      arm_figure.push_back(side_view("constant-curvature target", shape.centre_line_m));
+      if (!goal_line.empty()) arm_figure.push_back(side_view("held goal state", goal_line));
     }
   }
   for (ArmMethod m : methods) t.add_row(rows[m]);
