@@ -262,6 +262,17 @@ TEST_F(ArmCli, TheLoadModelsTrainOnTheGeneratedLogs) {
     EXPECT_EQ(m.load_states(), states);
     EXPECT_EQ(m.distal_inputs(), w == 80 ? 2 : w == 35 ? 0 : 1);
   }
+  // They train on the steady samples unless told otherwise: fewer tuples than every sample.
+  const auto every = test::run_command(cmd + " --posed --force --steady-window-s 0");
+  ASSERT_EQ(every.exit_code, 0) << every.err;
+  const auto tuples_80mm = [](const std::string& out) {
+    const std::size_t at = out.find("80 mm (load states");
+    const std::size_t colon = out.find("): ", at);
+    return at == std::string::npos || colon == std::string::npos ? 0L
+                                                                 : std::stol(out.substr(colon + 3));
+  };
+  EXPECT_GT(tuples_80mm(posed.out), 0L) << posed.out;
+  EXPECT_LT(tuples_80mm(posed.out), tuples_80mm(every.out)) << posed.out << every.out;
 }
 
 TEST(ArmCliFixture, TheCommittedLogsGoThroughTheEstimatorCalls) {
