@@ -2,7 +2,7 @@
 # every load state of the three configurations) driven to 25 curvatures across its range by
 # curvature control (motion-capture feedback), individual curve fits, one surface fit per width,
 # and the deep load network, each on top of the quasistatic model; and, beyond the seed, the posed
-# load network (the other segments are vented here, and it reads their goals as straight).
+# load network (the other segments are vented here; it reads them where it expects them to droop).
 name: softarm-load-model
 description: >
   Single-segment curvature control accuracy of the load models, trained on simulated sweeps of

@@ -5,9 +5,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
 
 #include "core/scenario/schema.hpp"
+#include "estimators/softarm/actuator_curves.hpp"
+#include "tests/support/test_paths.hpp"
 #include "tools/softarm/arm_drive.hpp"
+#include "tools/softarm/arm_models.hpp"
 #include "tools/softarm/arm_setup.hpp"
 
 namespace sb::tools {
@@ -72,6 +76,64 @@ TEST(SoftarmLab, TheSettlingPressureLoopBringsEveryActuatorOfTheArmToItsGoal) {
   EXPECT_LT(settling, 0.15);
   std::printf("whole-arm pressure drive: worst actuator error %.3f psi direct, %.3f settling\n",
               direct, settling);
+}
+
+TEST(SoftarmLab, APosedNetworkExpectsAVentedLoadedSegmentToDroopWhereTheArmDoes) {
+  // Only the 65 mm segment of 80-65-50 has a goal; the base and the tip are vented. The posed
+  // network reads the base's curvature as the tilt under the 65 mm segment, so it must expect the
+  // base's droop, not the straight line of a zero goal. The lab's default arms are the ones the
+  // shipped networks were trained on.
+  const ArmLab lab = lab_of("softarm: {}\n");
+  ArmModels models;
+  const sim::ArmSpec& spec = lab.spec("80-65-50");
+  models.qs.emplace(est::softarm::ActuatorCurves(
+      sim::characterise_actuator(spec, sim::CharacterisationOptions{})));
+  for (int w : {80, 65, 50})
+    models.posed_load.emplace(
+        w, est::LoadModel::load((test::source_dir() / "models" / "weights" /
+                                 load_network_file(est::LoadModelInputs::kLoadStateAndPose, w))
+                                    .string()));
+  const ArmConfiguration c = parse_arm_configuration("80-65-50", "test");
+  const std::vector<double> goal = {0.0, 1.5, 0.0};
+  const std::vector<bool> active = {false, true, false};
+  const ArmMethod posed = ArmMethod::kQuasistaticPosedLoad;
+
+  const std::vector<double> expected = models.expected_curvatures_per_m(posed, c, goal, active);
+  ASSERT_EQ(expected.size(), 3u);
+  EXPECT_EQ(expected[1], 1.5);
+  EXPECT_LT(expected[0], -0.5);  // the base droops under the two segments it carries
+  // A vented segment rests where the model asks for no pressure.
+  EXPECT_NEAR(
+      models.pressure_psi(posed, 80, arm_load_state(c, 0), expected[0], segment_pose(expected, 0)),
+      0.0, 1e-3);
+  // The other methods read no pose: the goals come back as they are.
+  EXPECT_EQ(models.expected_curvatures_per_m(ArmMethod::kQuasistatic, c, goal, active), goal);
+  EXPECT_THROW(models.expected_curvatures_per_m(posed, c, goal, {true, false}),
+               std::invalid_argument);
+
+  // Driven: the vented actuators get no pressure, and the base droops where the model expected.
+  const std::vector<double> psi =
+      models.actuator_goals_psi(posed, c, goal, lab.drive.pressure, active);
+  EXPECT_EQ(psi[0] + psi[1] + psi[4] + psi[5], 0.0);
+  EXPECT_GT(psi[2], 0.0);
+  ArmDriveOptions options = lab.drive;
+  options.duration_s = 12.0;
+  const auto arm = lab.simulator("vented-pose-test", "80-65-50", 0);
+  const ArmDriveResult r = drive_to_pressures(*arm, psi, options);
+  EXPECT_NEAR(r.curvature_per_m[0], expected[0], 0.1);
+  EXPECT_NEAR(r.curvature_per_m[2], expected[2], 0.1);
+  EXPECT_NEAR(r.curvature_per_m[1], 1.5, 0.05);
+  // Read as straight (every segment active, the vented ones' goals 0), the base's droop is
+  // missing from the pose, and the 65 mm segment lands farther from its goal.
+  std::vector<double> straight = models.actuator_goals_psi(posed, c, goal, lab.drive.pressure);
+  straight[0] = straight[1] = straight[4] = straight[5] = 0.0;
+  const auto arm2 = lab.simulator("vented-pose-test", "80-65-50", 0);
+  const ArmDriveResult s = drive_to_pressures(*arm2, straight, options);
+  EXPECT_LT(std::fabs(r.curvature_per_m[1] - 1.5), std::fabs(s.curvature_per_m[1] - 1.5));
+  std::printf(
+      "vented base: expected %.3f 1/m, arm %.3f; 65 mm segment %.3f for 1.5 (read as "
+      "straight: %.3f)\n",
+      expected[0], r.curvature_per_m[0], r.curvature_per_m[1], s.curvature_per_m[1]);
 }
 
 }  // namespace

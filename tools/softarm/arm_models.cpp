@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "core/error.hpp"
+#include "estimators/softarm/bracketed_root.hpp"
 
 namespace sb::tools {
 
@@ -156,16 +157,57 @@ double ArmModels::pressure_psi(ArmMethod method, int width_mm, const std::string
   throw InputError("arm models: curvature control has no pressure model");
 }
 
-std::vector<double> ArmModels::actuator_goals_psi(
+std::vector<double> ArmModels::expected_curvatures_per_m(
     ArmMethod method, const ArmConfiguration& configuration,
-    const std::vector<double>& goal_curvature_per_m,
-    const est::softarm::PressureControlOptions& o) const {
+    const std::vector<double>& goal_curvature_per_m, const std::vector<bool>& active) const {
+  const auto n = static_cast<std::size_t>(configuration.segment_count());
+  if (goal_curvature_per_m.size() != n || (!active.empty() && active.size() != n))
+    throw std::invalid_argument("arm models: one goal and one active flag per segment");
+  std::vector<double> k = goal_curvature_per_m;
+  if (method != ArmMethod::kQuasistaticPosedLoad || !qs) return k;
+  const auto vented = [&](std::size_t s) { return !active.empty() && !active[s]; };
+  // A vented segment's resting curvature depends on the others' (through its pose) and theirs
+  // on it; the coupling is weak, so a few Gauss-Seidel sweeps from straight settle it.
+  constexpr int kMaxSweeps = 6;
+  constexpr double kSettled_per_m = 1e-4;
+  for (std::size_t s = 0; s < n; ++s)
+    if (vented(s)) k[s] = 0.0;
+  double change = 1.0;
+  for (int sweep = 0; sweep < kMaxSweeps && change > kSettled_per_m; ++sweep) {
+    change = 0.0;
+    for (std::size_t s = 0; s < n; ++s) {
+      if (!vented(s)) continue;
+      const int width_mm = configuration.segment_width_mm[s];
+      const std::string state = arm_load_state(configuration, static_cast<int>(s));
+      const auto u = [&](double kappa) {
+        std::vector<double> x = k;
+        x[s] = kappa;
+        return pressure_psi(method, width_mm, state, kappa, segment_pose(x, static_cast<int>(s)));
+      };
+      const double reach = qs->max_curvature_per_m(width_mm * 1e-3);
+      const double rest =
+          est::softarm::root_or_closest_end(u, -reach, reach, u(-reach), u(reach), {1e-6, 200});
+      change = std::max(change, std::fabs(rest - k[s]));
+      k[s] = rest;
+    }
+  }
+  return k;
+}
+
+std::vector<double> ArmModels::actuator_goals_psi(ArmMethod method,
+                                                  const ArmConfiguration& configuration,
+                                                  const std::vector<double>& goal_curvature_per_m,
+                                                  const est::softarm::PressureControlOptions& o,
+                                                  const std::vector<bool>& active) const {
+  const std::vector<double> pose =
+      expected_curvatures_per_m(method, configuration, goal_curvature_per_m, active);
   std::vector<double> goals(static_cast<std::size_t>(2 * configuration.segment_count()), 0.0);
   for (int s = 0; s < configuration.segment_count(); ++s) {
-    const double u = pressure_psi(
-        method, configuration.segment_width_mm[static_cast<std::size_t>(s)],
-        arm_load_state(configuration, s), goal_curvature_per_m[static_cast<std::size_t>(s)],
-        segment_pose(goal_curvature_per_m, s));
+    const auto i = static_cast<std::size_t>(s);
+    if (!active.empty() && !active[i]) continue;
+    const double u =
+        pressure_psi(method, configuration.segment_width_mm[i], arm_load_state(configuration, s),
+                     goal_curvature_per_m[i], segment_pose(pose, s));
     const std::size_t a = static_cast<std::size_t>(2 * s + (u >= 0.0 ? 0 : 1));
     goals[a] = est::softarm::clamp_goal_psi(std::fabs(u), o);
   }

@@ -111,11 +111,22 @@ struct ArmModels {
                       double curvature_per_m, const SegmentPose& pose = {}) const;
   // Per-actuator goals (psi) for per-segment curvature goals, clamped into the safe range: a
   // positive model pressure on the lift actuator, a negative one (a goal below what the vented
-  // segment reaches) as its magnitude on the opposite actuator. A posed network reads the goal
-  // curvatures of the other segments as the pose.
+  // segment reaches) as its magnitude on the opposite actuator. `active` (empty: every segment)
+  // names the segments with goals; the others are vented (both goals 0). A posed network reads
+  // the pose from expected_curvatures_per_m.
   std::vector<double> actuator_goals_psi(ArmMethod method, const ArmConfiguration& configuration,
                                          const std::vector<double>& goal_curvature_per_m,
-                                         const est::softarm::PressureControlOptions& o) const;
+                                         const est::softarm::PressureControlOptions& o,
+                                         const std::vector<bool>& active = {}) const;
+  // The curvatures `method` expects of the arm when the `active` segments (empty: every
+  // segment) hold their goals and the others are vented. An active segment is at its goal; a
+  // vented one rests where the model's pressure for it is zero, which for a loaded segment is
+  // a droop below straight. Only a posed network's pressure depends on the other segments, so
+  // for every other method the vented segments' entries are the goals, unread.
+  std::vector<double> expected_curvatures_per_m(ArmMethod method,
+                                                const ArmConfiguration& configuration,
+                                                const std::vector<double>& goal_curvature_per_m,
+                                                const std::vector<bool>& active) const;
 };
 
 // Fits the curve and surface baselines from tuples (per width and load state; order 6).

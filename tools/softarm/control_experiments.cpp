@@ -94,12 +94,9 @@ ArmDriveResult drive(const ArmLab& lab, const ArmModels& models, ArmMethod metho
                      const std::vector<double>& goal_per_m, const std::vector<bool>& active) {
   if (method == ArmMethod::kCurvatureControl)
     return drive_to_curvatures(arm, goal_per_m, lab.drive, active);
-  std::vector<double> goals =
-      models.actuator_goals_psi(method, believed, goal_per_m, lab.drive.pressure);
-  for (std::size_t s = 0; s < active.size(); ++s) {
-    if (!active[s]) goals[2 * s] = goals[2 * s + 1] = 0.0;
-  }
-  return drive_to_pressures(arm, goals, lab.drive);
+  return drive_to_pressures(
+      arm, models.actuator_goals_psi(method, believed, goal_per_m, lab.drive.pressure, active),
+      lab.drive);
 }
 
 // Random reachable arm states: every segment's lift actuator driven to a pressure drawn from
