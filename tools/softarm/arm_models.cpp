@@ -179,10 +179,10 @@ std::vector<double> ArmModels::expected_curvatures_per_m(
       if (!vented(s)) continue;
       const int width_mm = configuration.segment_width_mm[s];
       const std::string state = arm_load_state(configuration, static_cast<int>(s));
+      // The pose around s leaves out s itself, so it is fixed during the search.
+      const SegmentPose pose = segment_pose(k, static_cast<int>(s));
       const auto u = [&](double kappa) {
-        std::vector<double> x = k;
-        x[s] = kappa;
-        return pressure_psi(method, width_mm, state, kappa, segment_pose(x, static_cast<int>(s)));
+        return pressure_psi(method, width_mm, state, kappa, pose);
       };
       const double reach = qs->max_curvature_per_m(width_mm * 1e-3);
       const double rest =
