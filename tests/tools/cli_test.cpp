@@ -43,7 +43,8 @@ TEST(CliBasics, VersionAndUsageErrors) {
 
 TEST(CliValidate, EveryShippedScenarioIsValid) {
   std::string files;
-  for (const char* dir : {"scenarios/ci", "scenarios/demo", "scenarios/lidar"}) {
+  for (const char* dir : {"scenarios/ci", "scenarios/demo", "scenarios/lidar", "scenarios/softarm",
+                          "scenarios/sonar"}) {
     for (const auto& e : std::filesystem::directory_iterator(test::source_dir() / dir))
       if (e.path().extension() == ".yaml") files += " " + q(e.path());
   }
@@ -240,6 +241,16 @@ TEST_F(CliRun, SameScenarioAndSeedGiveTheSameBytes) {
             0);
   const auto c = only_subfolder(dir / "c") / "kitti07-noisy-odometry";
   EXPECT_NE(io::read_file(a / "metrics.json"), io::read_file(c / "metrics.json"));
+
+  // `--seed` in place of the file's seed gives the same run, and the resolved scenario says so.
+  ASSERT_EQ(test::run_command(cmd + q(dir / "d") + " --seed 1").exit_code, 0);
+  const auto d = only_subfolder(dir / "d") / "kitti07-noisy-odometry";
+  EXPECT_EQ(io::read_file(c / "metrics.json"), io::read_file(d / "metrics.json"));
+  EXPECT_NE(io::read_file(d / "scenario.resolved.yaml").find("\nseed: 1\n"), std::string::npos);
+  const auto bad = test::run_command(cmd + q(dir / "e") + " --seed -1");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("--seed"), std::string::npos) << bad.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "e"));
 }
 
 }  // namespace

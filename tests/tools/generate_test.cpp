@@ -71,6 +71,16 @@ TEST(CliGenerate, SameScenarioSameBytesAndNoOverwrite) {
   ASSERT_EQ(test::run_command(cmd + q(dir / "a")).exit_code, 0);
   ASSERT_EQ(test::run_command(cmd + q(dir / "b")).exit_code, 0);
   EXPECT_EQ(io::read_file(dir / "a" / "manifest.json"), io::read_file(dir / "b" / "manifest.json"));
+  // `--seed` in place of the file's seed makes the dataset of a file with that seed.
+  std::ofstream(dir / "s12.yaml") << "include: s.yaml\nseed: 12\n";
+  ASSERT_EQ(test::run_command(cmd + q(dir / "c") + " --seed 12").exit_code, 0);
+  ASSERT_EQ(test::run_command(exe() + " generate " + q(dir / "s12.yaml") + " --out " + q(dir / "d"))
+                .exit_code,
+            0);
+  const std::string c = io::read_file(dir / "c" / "manifest.json");
+  EXPECT_EQ(c, io::read_file(dir / "d" / "manifest.json"));
+  EXPECT_NE(c, io::read_file(dir / "a" / "manifest.json"));
+  EXPECT_EQ(nlohmann::json::parse(c)["seed"], 12);
   const auto r = test::run_command(cmd + q(dir / "a"));
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("exists; statebench does not overwrite datasets"), std::string::npos)

@@ -74,6 +74,15 @@ int eval_traj(const EvalTrajArgs& a) {
   return 0;
 }
 
+// `--seed N`: the root seed in place of the scenario's own (the schema's range).
+void add_seed_option(CLI::App& command, std::optional<std::int64_t>& seed) {
+  command
+      .add_option("--seed", seed,
+                  "root seed in place of the scenario's `seed:`; the run's "
+                  "scenario.resolved.yaml records it")
+      ->check(CLI::Range(std::int64_t{0}, std::int64_t{9'200'000'000'000'000'000}));
+}
+
 }  // namespace
 
 int run_cli(int argc, char** argv) {
@@ -148,7 +157,8 @@ int run_cli(int argc, char** argv) {
       "finished one, making again only what is missing or does not match its hash.");
   GenerateOptions go;
   std::string go_scenario, go_out;
-  generate->add_option("scenario", go_scenario, "a lidar or softarm scenario file")->required();
+  generate->add_option("scenario", go_scenario, "a lidar, softarm or sonar scenario file")
+      ->required();
   generate->add_option("--out", go_out, "new folder for the dataset")->required();
   generate->add_option("--labels", go.labels, "per-point labels: label (SemanticKITTI), npy, none")
       ->check(CLI::IsMember({"label", "npy", "none"}))
@@ -168,6 +178,7 @@ int run_cli(int argc, char** argv) {
       ->capture_default_str();
   generate->add_flag("--resume", resume,
                      "continue DIR.partial, or verify DIR, making only missing or corrupt units");
+  add_seed_option(*generate, go.seed);
 
   auto* merge = app.add_subcommand(
       "merge", "verify the shards of a generated dataset and join them into one dataset");
@@ -332,6 +343,7 @@ int run_cli(int argc, char** argv) {
       ->capture_default_str();
   run->add_option("--junit", junit, "also write the JUnit XML of the gates here");
   run->add_flag("--force", ro.force, "replace an existing --junit file");
+  add_seed_option(*run, ro.seed);
 
   if (argc > 1 && argv[1][0] != '-') {
     const std::string command = argv[1];

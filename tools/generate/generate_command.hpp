@@ -7,7 +7,9 @@
 // its SHA-256) written last; generation.hpp describes sharding and --resume.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 
 #include "tools/generate/generation.hpp"
@@ -21,8 +23,9 @@ struct GenerateOptions {
   bool timestamps = true;
   bool ply = false;
   bool nclt = false;
-  bool figures = false;  // figures/NNNNNN_top_down.png and _range.png for every sweep
-  ShardOptions shard;    // which shard to make, and whether to resume (generation.hpp)
+  bool figures = false;              // figures/NNNNNN_top_down.png and _range.png for every sweep
+  ShardOptions shard;                // which shard to make, and whether to resume (generation.hpp)
+  std::optional<std::int64_t> seed;  // replaces the scenario's `seed:` (--seed)
 };
 
 // What a generation made, for its closing line: "generated ...", with the shard and what a

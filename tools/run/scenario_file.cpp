@@ -37,8 +37,9 @@ scenario::Section scenario_schema(const Runner& runner) {
   return top;
 }
 
-ScenarioFile load_scenario(const std::filesystem::path& path) {
-  const scenario::Document doc = scenario::read_document(path);
+ScenarioFile load_scenario(const std::filesystem::path& path, std::optional<std::int64_t> seed) {
+  scenario::Document doc = scenario::read_document(path);
+  if (seed) doc.root.set("seed", scenario::Value::scalar(std::to_string(*seed), {"--seed", 0, 0}));
   const scenario::Value* runner_value = doc.root.find("runner");
   if (!runner_value) {
     throw InputError::at_line(

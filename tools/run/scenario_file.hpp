@@ -2,7 +2,9 @@
 // has, plus the section of the runner it names.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 
 #include "core/scenario/schema.hpp"
@@ -21,7 +23,9 @@ struct ScenarioFile {
 // The full schema of a scenario run by `runner`.
 scenario::Section scenario_schema(const Runner& runner);
 
-// Reads, merges includes and validates. Throws InputError naming file:line:column.
-ScenarioFile load_scenario(const std::filesystem::path& path);
+// Reads, merges includes and validates. Throws InputError naming file:line:column. A seed, when
+// given (`--seed`), replaces the file's `seed:`; the resolved scenario then holds it.
+ScenarioFile load_scenario(const std::filesystem::path& path,
+                           std::optional<std::int64_t> seed = std::nullopt);
 
 }  // namespace sb::tools
