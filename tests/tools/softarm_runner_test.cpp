@@ -143,6 +143,42 @@ softarm:
   EXPECT_NE(r.err.find("goal_min_psi must be below goal_max_psi"), std::string::npos) << r.err;
 }
 
+TEST(SoftarmRunner, AClassifierIsScoredOnSegmentsItNeverSaw) {
+  // The shipped LSTM knows the lab's own segments (arm seed 1) and scores their sweeps; another
+  // lab's segments (arm seed 2) move the calibration sweep more than the load does, and it puts
+  // them all in one class. A classifier trained on two sets of segments validates on both.
+  const auto dir = test::scratch_dir("softarm-segment-sets");
+  std::ofstream(dir / "shipped.yaml")
+      << "name: shipped\nrunner: softarm\nseed: 4\nsoftarm:\n  experiment: classification\n"
+      << "  classification:\n    weights: "
+      << (test::source_dir() / "models" / "weights" / "arm_classifier_lstm.pt").string()
+      << "\n    validation_sweeps: 2\n    held_out_segment_sets: 1\n    held_out_sweeps: 2\n";
+  auto r = test::run_command(exe() + " run " + q(dir / "shipped.yaml") + " --out " +
+                             q(dir / "runs-shipped"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto m = nlohmann::json::parse(
+      io::read_file(only_subfolder(dir / "runs-shipped") / "shipped" / "metrics.json"));
+  EXPECT_EQ(m["classification"]["lstm"]["accuracy"].get<double>(), 1.0);
+  EXPECT_EQ(m["classification"]["lstm"]["validation_sweeps"], 6);
+  const auto& held = m["classification"]["lstm"]["held_out"];
+  EXPECT_EQ(held["arm_seeds"], nlohmann::json::array({2}));
+  EXPECT_EQ(held["sweeps"], 6);
+  EXPECT_LT(held["accuracy"].get<double>(), 0.5);
+
+  std::ofstream(dir / "two.yaml")
+      << "name: two\nrunner: softarm\nseed: 4\nsoftarm:\n  experiment: classification\n"
+      << "  simulation: {links_per_segment: 4}\n  save_models: false\n  classification:\n"
+      << "    classifiers: [fc]\n    segment_sets: 2\n    recorded_sweeps: 2\n"
+      << "    train_sweeps: 4\n    validation_sweeps: 1\n    epochs: 2\n";
+  r = test::run_command(exe() + " run " + q(dir / "two.yaml") + " --out " + q(dir / "runs-two"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  m = nlohmann::json::parse(
+      io::read_file(only_subfolder(dir / "runs-two") / "two" / "metrics.json"));
+  EXPECT_EQ(m["classification"]["fc"]["arm_seeds"], nlohmann::json::array({1, 2}));
+  EXPECT_EQ(m["classification"]["fc"]["validation_sweeps"], 6);
+  EXPECT_FALSE(m["classification"]["fc"].contains("held_out"));
+}
+
 TEST(SoftarmRunner, BadConfigurationsAreRejectedWithTheirLine) {
   const auto dir = test::scratch_dir("softarm-bad");
   std::ofstream(dir / "wider.yaml") << "name: wider\nrunner: softarm\nsoftarm:\n"

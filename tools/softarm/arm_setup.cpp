@@ -78,6 +78,26 @@ std::unique_ptr<sim::ArmSimulator> ArmLab::simulator(const std::string& purpose,
                                              stream(purpose, configuration, index));
 }
 
+namespace {
+
+// One set of built segments and one set of sensors for every configuration, as in a lab that
+// stages its arms from interchangeable segments: draw_instance draws each segment from the
+// width's own substream, so the 80 mm base is the same object in all three arms.
+void build_arms(ArmLab& lab) {
+  const RandomStream built(lab.arm_seed);
+  lab.arms.clear();
+  for (const auto& cfg : lab.configurations) {
+    const sim::ArmSpec& spec = lab.specs.at(cfg.name);
+    const sim::ArmInstance instance =
+        lab.sim.manufacturing_variation
+            ? sim::draw_instance(spec, lab.sim.links_per_segment, built.substream("softarm/arm"))
+            : sim::nominal_instance(spec, lab.sim.links_per_segment);
+    lab.arms.emplace(cfg.name, std::make_shared<const sim::ArmModel>(spec, lab.sim, instance));
+  }
+}
+
+}  // namespace
+
 ArmLab make_arm_lab(const scenario::Value& a, const RandomStream& root) {
   ArmLab lab;
   lab.models_dir = models_dir();
@@ -117,19 +137,16 @@ ArmLab make_arm_lab(const scenario::Value& a, const RandomStream& root) {
   lab.drive.curvature_filter_ticks = static_cast<int>(c.at("curvature_filter_ticks").as_int());
   lab.drive.pump_speed = c.at("pump_speed").as_double();
   sim::check_arm_sim_options(lab.sim);
-  // One set of built segments and one set of sensors for every configuration, as in a lab that
-  // stages its arms from interchangeable segments: draw_instance draws each segment from the
-  // width's own substream, so the 80 mm base is the same object in all three arms.
-  const RandomStream built(static_cast<std::uint64_t>(a.at("arm_seed").as_int()));
-  for (const auto& cfg : lab.configurations) {
-    const sim::ArmSpec& spec = lab.specs.at(cfg.name);
-    const sim::ArmInstance instance =
-        lab.sim.manufacturing_variation
-            ? sim::draw_instance(spec, lab.sim.links_per_segment, built.substream("softarm/arm"))
-            : sim::nominal_instance(spec, lab.sim.links_per_segment);
-    lab.arms.emplace(cfg.name, std::make_shared<const sim::ArmModel>(spec, lab.sim, instance));
-  }
+  lab.arm_seed = static_cast<std::uint64_t>(a.at("arm_seed").as_int());
+  build_arms(lab);
   return lab;
+}
+
+ArmLab with_arm_seed(const ArmLab& lab, std::uint64_t arm_seed) {
+  ArmLab other = lab;
+  other.arm_seed = arm_seed;
+  build_arms(other);
+  return other;
 }
 
 namespace {

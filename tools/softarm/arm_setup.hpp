@@ -12,6 +12,7 @@
 // order or thread.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <map>
 #include <memory>
@@ -41,6 +42,7 @@ struct ArmLab {
   sim::ArmSimOptions sim;
   ArmDriveOptions drive;
   int threads = 2;
+  std::uint64_t arm_seed = 1;  // softarm.arm_seed: which segments were built (arms)
   RandomStream root{0};
 
   const sim::ArmSpec& spec(const std::string& configuration) const;
@@ -54,6 +56,10 @@ struct ArmLab {
 
 // Reads the section and loads every configuration's spec (InputError naming the scenario line).
 ArmLab make_arm_lab(const scenario::Value& softarm, const RandomStream& root);
+
+// The same lab with the segments of another arm seed built instead (another set of segments of
+// the same specs, as another lab would have built them).
+ArmLab with_arm_seed(const ArmLab& lab, std::uint64_t arm_seed);
 
 // `count` calibration sweeps of a configuration, numbers first .. first + count - 1 of `purpose`,
 // simulated in parallel, each on its own freshly built arm.

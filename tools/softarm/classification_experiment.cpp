@@ -21,6 +21,16 @@ void add_arm_experiment_schema(scenario::Section& a) {
       .range(1, 1000000);
   c.add_int("validation_sweeps", 150, "calibration sweeps simulated per configuration to validate")
       .range(1, 100000);
+  c.add_int("segment_sets", 1,
+            "sets of built segments the classifier trains and validates on: those of arm seeds "
+            "softarm.arm_seed, arm_seed + 1, ...; the sweep counts are per configuration and set")
+      .range(1, 1000);
+  c.add_int("held_out_segment_sets", 0,
+            "further sets (the next arm seeds) whose calibration sweeps are only classified, "
+            "after training: how the classifier carries to segments it never saw")
+      .range(0, 1000);
+  c.add_int("held_out_sweeps", 150, "calibration sweeps per configuration and held-out set")
+      .range(1, 100000);
   c.add_string_list("classifiers", {"lstm", "fc"}, {"lstm", "fc"}, "networks to train and compare");
   c.add_path("weights", "", "a trained classifier to evaluate instead of training one");
   c.add_int("epochs", 500, "upper bound of training epochs").range(1, 100000);
@@ -85,6 +95,86 @@ std::string percent(double x) {
                           : "n/a";
 }
 
+// The sweeps of one purpose on the segments of lab (numbered from 0), labelled by the index of
+// their configuration in `names`. The lab's own segments keep the plain purpose, so a scenario of
+// one set makes the sweeps it always made; the other sets' sweeps take their noise from streams
+// of their own.
+void add_sweeps(const ArmLab& lab, const ArmLab& own, const std::vector<std::string>& names,
+                const std::string& purpose, std::size_t count,
+                const est::SweepFeatureOptions& features, est::LabelledSweeps& out) {
+  const std::string p = lab.arm_seed == own.arm_seed
+                            ? purpose
+                            : purpose + "/segments-" + std::to_string(lab.arm_seed);
+  for (std::size_t k = 0; k < names.size(); ++k) {
+    for (const ArmLog& log : simulate_calibration_sweeps(lab, names[k], p, 0, count)) {
+      out.sweeps.push_back(est::sweep_features(log, features));
+      out.labels.push_back(static_cast<int>(k));
+    }
+  }
+}
+
+struct Scores {
+  double mean_precision = 0, mean_recall = 0;
+  std::vector<metrics::ClassScores> per_class;
+  nlohmann::json json;  // mean_precision, mean_recall, accuracy, per_configuration, confusion
+};
+
+Scores score(const est::ConfigClassifier& clf, const est::LabelledSweeps& sweeps,
+             const std::vector<std::string>& names) {
+  std::vector<int> predicted;
+  // Labels are indices into the scenario's configurations; the classifier may order its classes
+  // differently (a weights file trained elsewhere).
+  for (const auto& p : clf.predict(sweeps.sweeps)) {
+    predicted.push_back(
+        static_cast<int>(std::find(names.begin(), names.end(), p.configuration) - names.begin()));
+  }
+  const metrics::ConfusionMatrix cm =
+      metrics::confusion_matrix(sweeps.labels, predicted, static_cast<int>(names.size()));
+  Scores out;
+  out.per_class = metrics::class_scores(cm);
+  nlohmann::json per;
+  for (std::size_t k = 0; k < names.size(); ++k) {
+    out.mean_precision += out.per_class[k].precision / static_cast<double>(names.size());
+    out.mean_recall += out.per_class[k].recall / static_cast<double>(names.size());
+    per[names[k]] = {{"precision", out.per_class[k].precision},
+                     {"recall", out.per_class[k].recall},
+                     {"support", out.per_class[k].support}};
+  }
+  nlohmann::json confusion = nlohmann::json::array();
+  for (std::size_t a = 0; a < names.size(); ++a) {
+    nlohmann::json row = nlohmann::json::array();
+    for (std::size_t b = 0; b < names.size(); ++b)
+      row.push_back(cm.at(static_cast<int>(a), static_cast<int>(b)));
+    confusion.push_back(row);
+  }
+  out.json = {{"mean_precision", out.mean_precision},
+              {"mean_recall", out.mean_recall},
+              {"accuracy", metrics::accuracy(cm)},
+              {"per_configuration", per},
+              {"confusion", confusion}};
+  return out;
+}
+
+report::Table scores_table(const std::string& title, const std::vector<std::string>& names) {
+  report::Table t(title);
+  t.add_column("classifier", report::NumberFormat::kFixed, 0)
+      .add_column("mean precision", report::NumberFormat::kFixed, 0)
+      .add_column("mean recall", report::NumberFormat::kFixed, 0);
+  for (const auto& n : names) t.add_column("precision " + n, report::NumberFormat::kFixed, 0);
+  for (const auto& n : names) t.add_column("recall " + n, report::NumberFormat::kFixed, 0);
+  return t;
+}
+
+std::vector<report::Cell> scores_row(const std::string& kind, const Scores& s) {
+  std::vector<report::Cell> row;
+  row.emplace_back(kind);
+  row.emplace_back(percent(s.mean_precision));
+  row.emplace_back(percent(s.mean_recall));
+  for (const auto& c : s.per_class) row.push_back(percent(c.precision));
+  for (const auto& c : s.per_class) row.push_back(percent(c.recall));
+  return row;
+}
+
 }  // namespace
 
 est::ConfigClassifier run_classification_experiment(const ArmLab& lab, const scenario::Value& c,
@@ -94,17 +184,25 @@ est::ConfigClassifier run_classification_experiment(const ArmLab& lab, const sce
   const auto n_rec = static_cast<std::size_t>(c.at("recorded_sweeps").as_int());
   const auto n_val = static_cast<std::size_t>(c.at("validation_sweeps").as_int());
   const auto n_train = static_cast<std::size_t>(c.at("train_sweeps").as_int());
+  const auto n_sets = static_cast<std::size_t>(c.at("segment_sets").as_int());
+  const auto n_held_out = static_cast<std::size_t>(c.at("held_out_segment_sets").as_int());
   const std::string weights = c.at("weights").as_string();
   est::SweepFeatureOptions features;
   features.curvature_scale_per_m = c.at("curvature_scale_per_m").as_double();
 
+  // The sets of segments: the lab's own (arm seed s), then s + 1, s + 2, ...; the held-out sets
+  // after the training sets.
+  std::vector<ArmLab> sets;
+  nlohmann::json set_seeds = nlohmann::json::array(), held_out_seeds = nlohmann::json::array();
+  for (std::size_t j = 1; j < n_sets + n_held_out; ++j)
+    sets.push_back(with_arm_seed(lab, lab.arm_seed + j));
+  const auto set = [&](std::size_t j) -> const ArmLab& { return j == 0 ? lab : sets[j - 1]; };
+  for (std::size_t j = 0; j < n_sets + n_held_out; ++j)
+    (j < n_sets ? set_seeds : held_out_seeds).push_back(set(j).arm_seed);
+
   est::LabelledSweeps validation;
-  for (std::size_t k = 0; k < names.size(); ++k) {
-    for (const ArmLog& log : simulate_calibration_sweeps(lab, names[k], "validation", 0, n_val)) {
-      validation.sweeps.push_back(est::sweep_features(log, features));
-      validation.labels.push_back(static_cast<int>(k));
-    }
-  }
+  for (std::size_t j = 0; j < n_sets; ++j)
+    add_sweeps(set(j), lab, names, "validation", n_val, features, validation);
 
   std::vector<est::ConfigClassifier> classifiers;
   std::vector<est::ConfigTrainResult> results;
@@ -117,15 +215,20 @@ est::ConfigClassifier run_classification_experiment(const ArmLab& lab, const sce
                                 "softarm.configurations of the scenario");
     }
   } else {
+    // Algorithm 1 stitches the sweeps of one set of segments and one configuration only.
     est::LabelledSweeps train;
     RandomStream aug = ctx.rng.substream("softarm/augment");
-    for (std::size_t k = 0; k < names.size(); ++k) {
-      std::vector<est::SweepSequence> recorded;
-      for (const ArmLog& log : simulate_calibration_sweeps(lab, names[k], "recorded", 0, n_rec))
-        recorded.push_back(est::sweep_features(log, features));
-      for (auto& s : est::augment_sweeps(recorded, n_train, aug)) {
-        train.sweeps.push_back(std::move(s));
-        train.labels.push_back(static_cast<int>(k));
+    for (std::size_t j = 0; j < n_sets; ++j) {
+      est::LabelledSweeps recorded;
+      add_sweeps(set(j), lab, names, "recorded", n_rec, features, recorded);
+      for (std::size_t k = 0; k < names.size(); ++k) {
+        std::vector<est::SweepSequence> of_k;
+        for (std::size_t i = 0; i < recorded.sweeps.size(); ++i)
+          if (recorded.labels[i] == static_cast<int>(k)) of_k.push_back(recorded.sweeps[i]);
+        for (auto& s : est::augment_sweeps(of_k, n_train, aug)) {
+          train.sweeps.push_back(std::move(s));
+          train.labels.push_back(static_cast<int>(k));
+        }
       }
     }
     std::size_t kind_index = 0;
@@ -144,6 +247,7 @@ est::ConfigClassifier run_classification_experiment(const ArmLab& lab, const sce
       o.seed = ctx.rng.substream("softarm/train/" + kind_value.text()).seed();
       o.threads = lab.threads;
       o.data_hash = "scenario-seed-" + std::to_string(ctx.rng.seed());
+      if (n_sets > 1) o.data_hash += "-segment-sets-" + std::to_string(n_sets);
       spdlog::info("training the {} classifier on {} sweeps ({} validation)", kind_value.text(),
                    train.sweeps.size(), validation.sweeps.size());
       results.push_back(clf.train(train, validation, o, [&](const learn::FitProgress& p) {
@@ -160,65 +264,50 @@ est::ConfigClassifier run_classification_experiment(const ArmLab& lab, const sce
   }
 
   if (report) {
-    report::Table t("Configuration classification on the validation sweeps");
-    t.add_column("classifier", report::NumberFormat::kFixed, 0)
-        .add_column("mean precision", report::NumberFormat::kFixed, 0)
-        .add_column("mean recall", report::NumberFormat::kFixed, 0);
-    for (const auto& n : names) t.add_column("precision " + n, report::NumberFormat::kFixed, 0);
-    for (const auto& n : names) t.add_column("recall " + n, report::NumberFormat::kFixed, 0);
+    report::Table t = scores_table("Configuration classification on the validation sweeps", names);
     t.add_column("parameters", report::NumberFormat::kFixed, 0)
         .add_column("epochs (best)", report::NumberFormat::kFixed, 0);
     for (std::size_t i = 0; i < classifiers.size(); ++i) {
       const est::ConfigClassifier& clf = classifiers[i];
       const std::string kind = est::classifier_kind_name(clf.architecture().kind);
-      std::vector<int> predicted;
-      // Labels are indices into the scenario's configurations; the classifier may order its
-      // classes differently (a weights file trained elsewhere).
-      for (const auto& p : clf.predict(validation.sweeps)) {
-        predicted.push_back(static_cast<int>(
-            std::find(names.begin(), names.end(), p.configuration) - names.begin()));
-      }
-      const metrics::ConfusionMatrix cm =
-          metrics::confusion_matrix(validation.labels, predicted, static_cast<int>(names.size()));
-      const auto scores = metrics::class_scores(cm);
-      double mp = 0, mr = 0;
-      nlohmann::json per;
-      for (std::size_t k = 0; k < names.size(); ++k) {
-        mp += scores[k].precision / static_cast<double>(names.size());
-        mr += scores[k].recall / static_cast<double>(names.size());
-        per[names[k]] = {{"precision", scores[k].precision},
-                         {"recall", scores[k].recall},
-                         {"support", scores[k].support}};
-      }
-      nlohmann::json confusion = nlohmann::json::array();
-      for (std::size_t a = 0; a < names.size(); ++a) {
-        nlohmann::json row = nlohmann::json::array();
-        for (std::size_t b = 0; b < names.size(); ++b)
-          row.push_back(cm.at(static_cast<int>(a), static_cast<int>(b)));
-        confusion.push_back(row);
-      }
-      ctx.metrics["classification"][kind] = {{"mean_precision", mp},
-                                             {"mean_recall", mr},
-                                             {"accuracy", metrics::accuracy(cm)},
-                                             {"parameters", clf.parameter_count()},
-                                             {"epochs_run", results[i].epochs_run},
-                                             {"best_epoch", results[i].best_epoch},
-                                             {"per_configuration", per},
-                                             {"confusion", confusion},
-                                             {"validation_sweeps", validation.sweeps.size()}};
-      std::vector<report::Cell> row;
-      row.emplace_back(kind);
-      row.emplace_back(percent(mp));
-      row.emplace_back(percent(mr));
-      for (const auto& s : scores) row.push_back(percent(s.precision));
-      for (const auto& s : scores) row.push_back(percent(s.recall));
+      const Scores s = score(clf, validation, names);
+      nlohmann::json m = s.json;
+      m["parameters"] = clf.parameter_count();
+      m["epochs_run"] = results[i].epochs_run;
+      m["best_epoch"] = results[i].best_epoch;
+      m["validation_sweeps"] = validation.sweeps.size();
+      if (n_sets > 1) m["arm_seeds"] = set_seeds;
+      ctx.metrics["classification"][kind] = m;
+      std::vector<report::Cell> row = scores_row(kind, s);
       row.push_back(static_cast<double>(clf.parameter_count()));
       row.push_back(weights.empty() ? std::to_string(results[i].epochs_run) + " (" +
                                           std::to_string(results[i].best_epoch) + ")"
                                     : std::string("trained before"));
       t.add_row(row);
-      spdlog::info("{}: precision {:.2f} %, recall {:.2f} % on {} sweeps", kind, 100 * mp, 100 * mr,
-                   validation.sweeps.size());
+      spdlog::info("{}: precision {:.2f} %, recall {:.2f} % on {} sweeps", kind,
+                   100 * s.mean_precision, 100 * s.mean_recall, validation.sweeps.size());
+    }
+    ctx.tables.push_back(t);
+  }
+
+  if (n_held_out > 0) {
+    est::LabelledSweeps held_out;
+    const auto n_sweeps = static_cast<std::size_t>(c.at("held_out_sweeps").as_int());
+    for (std::size_t j = n_sets; j < n_sets + n_held_out; ++j)
+      add_sweeps(set(j), lab, names, "held-out", n_sweeps, features, held_out);
+    report::Table t = scores_table("Configuration classification on segments it never saw (" +
+                                       std::to_string(n_held_out) + " held-out sets)",
+                                   names);
+    for (const est::ConfigClassifier& clf : classifiers) {
+      const std::string kind = est::classifier_kind_name(clf.architecture().kind);
+      const Scores s = score(clf, held_out, names);
+      nlohmann::json m = s.json;
+      m["sweeps"] = held_out.sweeps.size();
+      m["arm_seeds"] = held_out_seeds;
+      ctx.metrics["classification"][kind]["held_out"] = m;
+      t.add_row(scores_row(kind, s));
+      spdlog::info("{} on held-out segments: precision {:.2f} %, recall {:.2f} % on {} sweeps",
+                   kind, 100 * s.mean_precision, 100 * s.mean_recall, held_out.sweeps.size());
     }
     ctx.tables.push_back(t);
   }
