@@ -290,7 +290,7 @@ est::ConfigClassifier run_classification_experiment(const ArmLab& lab, const sce
     ctx.tables.push_back(t);
   }
 
-  if (n_held_out > 0) {
+  if (report && n_held_out > 0) {
     est::LabelledSweeps held_out;
     const auto n_sweeps = static_cast<std::size_t>(c.at("held_out_sweeps").as_int());
     for (std::size_t j = n_sets; j < n_sets + n_held_out; ++j)
