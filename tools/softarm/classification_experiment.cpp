@@ -95,19 +95,29 @@ std::string percent(double x) {
                           : "n/a";
 }
 
-// The sweeps of one purpose on the segments of lab (numbered from 0), labelled by the index of
-// their configuration in `names`. The lab's own segments keep the plain purpose, so a scenario of
-// one set makes the sweeps it always made; the other sets' sweeps take their noise from streams
-// of their own.
-void add_sweeps(const ArmLab& lab, const ArmLab& own, const std::vector<std::string>& names,
+// The calibration sweeps of one purpose and configuration on a set of segments, as the
+// classifier's inputs. The lab's own segments keep the plain purpose, so a scenario of one set
+// makes the sweeps it always made; another set's sweeps take their noise from streams of their own.
+std::vector<est::SweepSequence> set_sweeps(const ArmLab& set, const ArmLab& lab,
+                                           const std::string& configuration,
+                                           const std::string& purpose, std::size_t count,
+                                           const est::SweepFeatureOptions& features) {
+  const std::string p = set.arm_seed == lab.arm_seed
+                            ? purpose
+                            : purpose + "/segments-" + std::to_string(set.arm_seed);
+  std::vector<est::SweepSequence> out;
+  for (const ArmLog& log : simulate_calibration_sweeps(set, configuration, p, 0, count))
+    out.push_back(est::sweep_features(log, features));
+  return out;
+}
+
+// The same for every configuration, labelled by its index in `names`.
+void add_sweeps(const ArmLab& set, const ArmLab& lab, const std::vector<std::string>& names,
                 const std::string& purpose, std::size_t count,
                 const est::SweepFeatureOptions& features, est::LabelledSweeps& out) {
-  const std::string p = lab.arm_seed == own.arm_seed
-                            ? purpose
-                            : purpose + "/segments-" + std::to_string(lab.arm_seed);
   for (std::size_t k = 0; k < names.size(); ++k) {
-    for (const ArmLog& log : simulate_calibration_sweeps(lab, names[k], p, 0, count)) {
-      out.sweeps.push_back(est::sweep_features(log, features));
+    for (auto& s : set_sweeps(set, lab, names[k], purpose, count, features)) {
+      out.sweeps.push_back(std::move(s));
       out.labels.push_back(static_cast<int>(k));
     }
   }
@@ -219,13 +229,9 @@ est::ConfigClassifier run_classification_experiment(const ArmLab& lab, const sce
     est::LabelledSweeps train;
     RandomStream aug = ctx.rng.substream("softarm/augment");
     for (std::size_t j = 0; j < n_sets; ++j) {
-      est::LabelledSweeps recorded;
-      add_sweeps(set(j), lab, names, "recorded", n_rec, features, recorded);
       for (std::size_t k = 0; k < names.size(); ++k) {
-        std::vector<est::SweepSequence> of_k;
-        for (std::size_t i = 0; i < recorded.sweeps.size(); ++i)
-          if (recorded.labels[i] == static_cast<int>(k)) of_k.push_back(recorded.sweeps[i]);
-        for (auto& s : est::augment_sweeps(of_k, n_train, aug)) {
+        const auto recorded = set_sweeps(set(j), lab, names[k], "recorded", n_rec, features);
+        for (auto& s : est::augment_sweeps(recorded, n_train, aug)) {
           train.sweeps.push_back(std::move(s));
           train.labels.push_back(static_cast<int>(k));
         }
