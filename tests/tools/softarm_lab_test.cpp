@@ -11,6 +11,7 @@
 #include "estimators/softarm/actuator_curves.hpp"
 #include "tests/support/test_paths.hpp"
 #include "tools/softarm/arm_drive.hpp"
+#include "tools/softarm/arm_experiments.hpp"
 #include "tools/softarm/arm_models.hpp"
 #include "tools/softarm/arm_setup.hpp"
 
@@ -50,6 +51,37 @@ TEST(SoftarmLab, EveryConfigurationIsStagedFromTheSameBuiltSegments) {
   // Another arm_seed is another set of segments.
   const ArmLab other = lab_of("softarm: {arm_seed: 4}\n");
   EXPECT_NE(other.arms.at("80-65-50")->instance().stiffness_factor[0], a.stiffness_factor[0]);
+}
+
+TEST(SoftarmLab, TheRunRecordsEveryBuiltSegmentOnceByWidth) {
+  scenario::Section root;
+  add_arm_lab_schema(root.add_section("softarm", "the lab"));
+  const scenario::Value v =
+      scenario::validate(scenario::parse_yaml("softarm: {arm_seed: 3}\n", "lab.yaml"), root);
+  const ArmLab lab = make_arm_lab(v.at("softarm"), RandomStream(5));
+  RunContext ctx(v, "unused", RandomStream(5));
+  record_built_segments(lab, ctx);
+  const nlohmann::json& m = ctx.metrics.at("built_segments");
+  const sim::ArmInstance& a = lab.arms.at("80-65-50")->instance();
+  const sim::ArmInstance& c = lab.arms.at("80-50-35")->instance();
+  EXPECT_EQ(m.at("arm_seed").get<int>(), 3);
+  // Segment s of an arm has the lift actuator 2s and the opposite one 2s + 1.
+  EXPECT_EQ(m.at("80mm").at("stiffness_factor").get<double>(), a.stiffness_factor[0]);
+  EXPECT_EQ(m.at("65mm").at("rest_curvature_per_m").get<double>(), a.rest_curvature_per_m[1]);
+  EXPECT_EQ(m.at("50mm").at("lift_area_factor").get<double>(), a.area_factor[4]);
+  EXPECT_EQ(m.at("50mm").at("opposite_area_factor").get<double>(), a.area_factor[5]);
+  EXPECT_EQ(m.at("35mm").at("lift_area_factor").get<double>(), c.area_factor[4]);
+  double friction = 0.0;  // the 35 mm tip's hinges: the last 10 of 80-50-35
+  for (std::size_t k = 20; k < 30; ++k) friction += c.friction_factor[k] / 10.0;
+  EXPECT_NEAR(m.at("35mm").at("mean_friction_factor").get<double>(), friction, 1e-12);
+  EXPECT_EQ(m.at("sensor_offset_psi").get<std::vector<double>>(), a.sensor_offset_psi);
+  // One row a width, base first.
+  ASSERT_EQ(ctx.tables.size(), 1u);
+  const auto& rows = ctx.tables.front().rows();
+  ASSERT_EQ(rows.size(), 4u);
+  EXPECT_EQ(std::get<std::string>(rows[0][0]), "80 mm");
+  EXPECT_EQ(std::get<std::string>(rows[3][0]), "35 mm");
+  EXPECT_EQ(std::get<double>(rows[3][3]), c.area_factor[4]);
 }
 
 TEST(SoftarmLab, TheSettlingPressureLoopBringsEveryActuatorOfTheArmToItsGoal) {

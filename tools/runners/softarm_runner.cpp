@@ -38,6 +38,7 @@ void SoftarmRunner::check(const scenario::Value& resolved) const {
 void SoftarmRunner::run(RunContext& ctx) const {
   const scenario::Value& a = ctx.scenario.at("softarm");
   const ArmLab lab = make_arm_lab(a, ctx.rng);
+  record_built_segments(lab, ctx);
   const std::string experiment = a.at("experiment").as_string();
   if (experiment == "classification") {
     run_classification_experiment(lab, a.at("classification"), ctx);

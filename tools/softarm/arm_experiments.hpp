@@ -21,6 +21,12 @@ namespace sb::tools {
 // softarm.classification, softarm.load_model and softarm.end_effector.
 void add_arm_experiment_schema(scenario::Section& softarm);
 
+// The lab's built segments (softarm.arm_seed): each width's drawn stiffness, rest curvature,
+// actuator areas and hinge friction, and the sensors' offsets, in metrics.json
+// ("built_segments") and a report table. The quasistatic model knows none of them: it reads the
+// nominal actuator's characterisation.
+void record_built_segments(const ArmLab& lab, RunContext& ctx);
+
 // Experiment 1. Returns the classifier of the first kind listed (trained, or read from
 // classification.weights), for the end-effector experiment.
 est::ConfigClassifier run_classification_experiment(const ArmLab& lab, const scenario::Value& c,
