@@ -253,5 +253,48 @@ TEST_F(CliRun, SameScenarioAndSeedGiveTheSameBytes) {
   EXPECT_FALSE(std::filesystem::exists(dir / "e"));
 }
 
+TEST_F(CliRun, SetReplacesAKeyAsTheFileWould) {
+  const auto dir = test::scratch_dir("cli-run-set");
+  const std::string demo =
+      (test::source_dir() / "scenarios/demo/kitti07_noisy_odometry.yaml").string();
+  std::ofstream(dir / "noisy.yaml") << "include: " << demo << "\ntrajectory:\n  frames: 300\n";
+  std::ofstream(dir / "shorter.yaml") << "include: noisy.yaml\ntrajectory:\n  frames: 200\n";
+  const auto run = [&](const std::string& args, const char* out) {
+    return test::run_command(exe() + " run " + args + " --out " + q(dir / out));
+  };
+  ASSERT_EQ(run(q(dir / "shorter.yaml"), "file").exit_code, 0);
+  const auto file = only_subfolder(dir / "file") / "kitti07-noisy-odometry";
+  const std::string expected = io::read_file(file / "metrics.json");
+  // One key, or a map merged into its section key by key: the same run as the edited file.
+  ASSERT_EQ(run(q(dir / "noisy.yaml") + " --set trajectory.frames=200", "key").exit_code, 0);
+  const auto key = only_subfolder(dir / "key") / "kitti07-noisy-odometry";
+  EXPECT_EQ(io::read_file(key / "metrics.json"), expected);
+  ASSERT_EQ(run("--set 'trajectory={frames: 200}' " + q(dir / "noisy.yaml"), "map").exit_code, 0);
+  EXPECT_EQ(io::read_file(only_subfolder(dir / "map") / "kitti07-noisy-odometry" / "metrics.json"),
+            expected);
+  // The run folder's resolved scenario holds the value and runs again as it is.
+  const std::string resolved = io::read_file(key / "scenario.resolved.yaml");
+  EXPECT_NE(resolved.find("frames: 200"), std::string::npos) << resolved;
+  ASSERT_EQ(run(q(key / "scenario.resolved.yaml"), "again").exit_code, 0);
+  EXPECT_EQ(
+      io::read_file(only_subfolder(dir / "again") / "kitti07-noisy-odometry" / "metrics.json"),
+      expected);
+  // Bad overrides exit 2 naming the --set, and write nothing.
+  for (const auto& [set, says] : std::vector<std::pair<std::string, std::string>>{
+           {"trajectory.frams=200",
+            "--set trajectory.frams:1: unknown key 'frams' in "
+            "'trajectory'; did you mean 'frames'?"},
+           {"trajectory.frames=-5", "--set trajectory.frames:1:1:"},
+           {"trajectory.frames", "expected KEY=VALUE"},
+           {"trajectory.frames=", "no value after '='"},
+           {"name.x=1", "'name' is not a section (" + demo + ":3:7)"},
+           {"trajectory..frames=1", "KEY must be names joined by '.'"}}) {
+    const auto r = run(q(dir / "noisy.yaml") + " --set '" + set + "'", "bad");
+    EXPECT_EQ(r.exit_code, 2) << set;
+    EXPECT_NE(r.err.find(says), std::string::npos) << set << ": " << r.err;
+    EXPECT_FALSE(std::filesystem::exists(dir / "bad")) << set;
+  }
+}
+
 }  // namespace
 }  // namespace sb

@@ -81,6 +81,9 @@ TEST(CliGenerate, SameScenarioSameBytesAndNoOverwrite) {
   EXPECT_EQ(c, io::read_file(dir / "d" / "manifest.json"));
   EXPECT_NE(c, io::read_file(dir / "a" / "manifest.json"));
   EXPECT_EQ(nlohmann::json::parse(c)["seed"], 12);
+  // So does `--set seed=12`, and the manifest's scenario hash covers what --set changed.
+  ASSERT_EQ(test::run_command(cmd + q(dir / "e") + " --set seed=12").exit_code, 0);
+  EXPECT_EQ(io::read_file(dir / "e" / "manifest.json"), c);
   const auto r = test::run_command(cmd + q(dir / "a"));
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("exists; statebench does not overwrite datasets"), std::string::npos)

@@ -27,9 +27,9 @@ namespace sb::tools {
 
 namespace {
 
-int validate_files(const std::vector<std::string>& files) {
+int validate_files(const std::vector<std::string>& files, const std::vector<std::string>& sets) {
   for (const auto& f : files) {
-    const ScenarioFile sc = load_scenario(f);
+    const ScenarioFile sc = load_scenario(f, std::nullopt, sets);
     std::cout << f << ": ok (scenario '" << sc.name << "', runner '" << sc.runner->name() << "')\n";
   }
   return 0;
@@ -83,6 +83,16 @@ void add_seed_option(CLI::App& command, std::optional<std::int64_t>& seed) {
       ->check(CLI::Range(std::int64_t{0}, std::int64_t{9'200'000'000'000'000'000}));
 }
 
+// `--set KEY=VALUE`, repeatable: one scenario key replaced or added (tools/run/scenario_file.hpp).
+void add_set_option(CLI::App& command, std::vector<std::string>& sets) {
+  command
+      .add_option("--set", sets,
+                  "replace or add one scenario key, KEY=VALUE with KEY dotted and VALUE in YAML "
+                  "(e.g. --set softarm.arm_seed=2); repeatable, applied in order before --seed")
+      ->allow_extra_args(false)
+      ->type_name("KEY=VALUE");
+}
+
 }  // namespace
 
 int run_cli(int argc, char** argv) {
@@ -106,6 +116,8 @@ int run_cli(int argc, char** argv) {
   validate->add_option("files", validate_paths, "scenario files");
   validate->add_option("--schema", schema_runner,
                        "print every key of the scenarios of this runner, with defaults");
+  std::vector<std::string> validate_sets;
+  add_set_option(*validate, validate_sets);
 
   auto* eval = app.add_subcommand("eval", "evaluate estimates against ground truth");
   eval->require_subcommand(1);
@@ -179,6 +191,7 @@ int run_cli(int argc, char** argv) {
   generate->add_flag("--resume", resume,
                      "continue DIR.partial, or verify DIR, making only missing or corrupt units");
   add_seed_option(*generate, go.seed);
+  add_set_option(*generate, go.sets);
 
   auto* merge = app.add_subcommand(
       "merge", "verify the shards of a generated dataset and join them into one dataset");
@@ -344,6 +357,7 @@ int run_cli(int argc, char** argv) {
   run->add_option("--junit", junit, "also write the JUnit XML of the gates here");
   run->add_flag("--force", ro.force, "replace an existing --junit file");
   add_seed_option(*run, ro.seed);
+  add_set_option(*run, ro.sets);
 
   if (argc > 1 && argv[1][0] != '-') {
     const std::string command = argv[1];
@@ -378,7 +392,7 @@ int run_cli(int argc, char** argv) {
     if (validate->parsed()) {
       if (!schema_runner.empty()) return print_schema(schema_runner);
       if (validate_paths.empty()) throw UsageError("validate needs scenario files (or --schema)");
-      return validate_files(validate_paths);
+      return validate_files(validate_paths, validate_sets);
     }
     if (traj->parsed()) return eval_traj(et);
     if (convert->parsed()) return convert_cloud(co);

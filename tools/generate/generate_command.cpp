@@ -52,7 +52,7 @@ std::string generation_summary(const GenerationResult& r, const ShardOptions& sh
 
 int generate_dataset(const GenerateOptions& o) {
   check_output_folder(o.out, o.shard);
-  const ScenarioFile sc = load_scenario(o.scenario, o.seed);
+  const ScenarioFile sc = load_scenario(o.scenario, o.seed, o.sets);
   if (sc.runner->name() == "softarm") return generate_arm_dataset(sc, o);
   if (sc.runner->name() == "sonar") return generate_sonar_dataset(sc, o);
   if (sc.runner->name() != "lidar") {

@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "tools/generate/generation.hpp"
 
@@ -26,6 +27,7 @@ struct GenerateOptions {
   bool figures = false;              // figures/NNNNNN_top_down.png and _range.png for every sweep
   ShardOptions shard;                // which shard to make, and whether to resume (generation.hpp)
   std::optional<std::int64_t> seed;  // replaces the scenario's `seed:` (--seed)
+  std::vector<std::string> sets;     // --set KEY=VALUE, in order (scenario_file.hpp)
 };
 
 // What a generation made, for its closing line: "generated ...", with the shard and what a

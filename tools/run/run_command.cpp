@@ -207,7 +207,8 @@ int run_scenarios(const RunOptions& options) {
   }
   // Every file is checked before anything runs or is written.
   std::vector<ScenarioFile> scenarios;
-  for (const auto& path : options.scenarios) scenarios.push_back(load_scenario(path, options.seed));
+  for (const auto& path : options.scenarios)
+    scenarios.push_back(load_scenario(path, options.seed, options.sets));
 
   const auto run_dir = new_folder(options.out_root, utc_stamp());
   std::vector<ScenarioOutcome> outcomes;

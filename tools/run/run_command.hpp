@@ -1,4 +1,4 @@
-// `statebench run SCENARIO... [--out DIR] [--junit FILE] [--seed N]`.
+// `statebench run SCENARIO... [--out DIR] [--junit FILE] [--seed N] [--set KEY=VALUE]...`.
 //
 // Validates every scenario first (a bad file stops the run before anything is written), makes one
 // new run folder DIR/<UTC time> (never reusing an existing one), and gives each scenario its own
@@ -20,6 +20,7 @@ struct RunOptions {
   std::filesystem::path junit;       // extra copy of junit.xml; empty: none
   bool force = false;                // allow replacing an existing --junit file
   std::optional<std::int64_t> seed;  // replaces every scenario's `seed:` (--seed)
+  std::vector<std::string> sets;     // --set KEY=VALUE, applied to every scenario in order
 };
 
 // Exit code: 0 all gates passed, 1 a gate failed, 2 bad input or usage (message on stderr).
