@@ -2,7 +2,9 @@
 // a fixed base.yaml beside it; it is read with read_document (include merging) and validated
 // against a schema holding every key type of core/scenario/schema.hpp, as tools/run/
 // scenario_file.cpp does with a runner's schema. The resolved document must then survive
-// to_yaml -> parse_yaml (a failure there is a bug, not bad input, and aborts).
+// to_yaml -> parse_yaml (a failure there is a bug, not bad input, and aborts). An input whose first
+// line is "#set KEY=VALUE" (a YAML comment) also has that override applied to the document before
+// validation, as `statebench run --set` does (scenario::apply_override).
 #include "core/scenario/loader.hpp"
 #include "core/scenario/schema.hpp"
 #include "fuzz/fuzz_support.hpp"
@@ -46,8 +48,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   (void)base_written;
   const auto path = sb::fuzz::input_file(data, size, "scenario.yaml");
   sb::scenario::Value resolved;
-  const bool ok = sb::fuzz::expect_input_error(path.filename().string(), [&] {
-    const sb::scenario::Document doc = sb::scenario::read_document(path);
+  const std::string text(reinterpret_cast<const char*>(data), size);
+  const bool has_set = text.rfind("#set ", 0) == 0;
+  std::vector<std::string> named{path.filename().string()};
+  if (has_set) named.emplace_back("--set ");
+  const bool ok = sb::fuzz::expect_input_error(named, [&] {
+    sb::scenario::Document doc = sb::scenario::read_document(path);
+    if (has_set) sb::scenario::apply_override(doc.root, text.substr(5, text.find('\n') - 5));
     resolved = sb::scenario::validate(doc.root, schema);
   });
   if (!ok) return 0;

@@ -17,6 +17,8 @@
 #include <fstream>
 #include <string>
 #include <string_view>
+#include <utility>
+#include <vector>
 
 #include "core/error.hpp"
 
@@ -55,22 +57,29 @@ inline void write_bytes(const std::filesystem::path& path, const std::uint8_t* d
 }
 
 // Runs read(); returns true when it succeeded, false when it threw an InputError whose message
-// holds `named` (the file name the reader was given). Aborts on anything else.
+// holds one of `named` (the file name the reader was given, or another source of its input, such
+// as a "--set" override). Aborts on anything else.
 template <class Read>
-bool expect_input_error(const std::string& named, Read&& read) {
+bool expect_input_error(const std::vector<std::string>& named, Read&& read) {
   try {
     read();
     return true;
   } catch (const sb::InputError& e) {
-    if (std::string_view(e.what()).find(named) == std::string_view::npos) {
-      fail("InputError without the file name", e.what());
-    }
+    const std::string_view what(e.what());
+    bool found = false;
+    for (const auto& n : named) found = found || what.find(n) != std::string_view::npos;
+    if (!found) fail("InputError without the file name", e.what());
     return false;
   } catch (const std::exception& e) {
     fail("exception other than sb::InputError", e.what());
   } catch (...) {
     fail("exception other than sb::InputError", "(not a std::exception)");
   }
+}
+
+template <class Read>
+bool expect_input_error(const std::string& named, Read&& read) {
+  return expect_input_error(std::vector<std::string>{named}, std::forward<Read>(read));
 }
 
 // Writes the input to scratch_dir()/file_name; returns that path.

@@ -1,6 +1,7 @@
 #include "core/scenario/loader.hpp"
 
 #include <algorithm>
+#include <cctype>
 
 #include "core/error.hpp"
 
@@ -81,6 +82,57 @@ Document read_document(const std::filesystem::path& path) {
   std::vector<std::filesystem::path> stack;
   d.root = read_recursive(path, stack, d.files);
   return d;
+}
+
+void apply_override(Value& root, const std::string& assignment) {
+  const std::size_t eq = assignment.find('=');
+  const std::string key = assignment.substr(0, eq);
+  const auto usage = [&](const std::string& why) {
+    return InputError("--set " + assignment + ": " + why);
+  };
+  if (eq == std::string::npos) throw usage("expected KEY=VALUE, e.g. softarm.arm_seed=2");
+  std::vector<std::string> path;
+  for (std::size_t start = 0;;) {
+    const std::size_t dot = key.find('.', start);
+    path.push_back(key.substr(start, dot == std::string::npos ? std::string::npos : dot - start));
+    if (dot == std::string::npos) break;
+    start = dot + 1;
+  }
+  for (const auto& part : path) {
+    const bool ok = !part.empty() && std::all_of(part.begin(), part.end(), [](char c) {
+      return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-';
+    });
+    if (!ok) throw usage("KEY must be names joined by '.', e.g. softarm.arm_seed");
+  }
+  if (path.front() == "include") throw usage("includes are read before --set applies");
+  const std::string label = "--set " + key;
+  const std::string text = assignment.substr(eq + 1);
+  if (std::all_of(text.begin(), text.end(),
+                  [](char c) { return std::isspace(static_cast<unsigned char>(c)); })) {
+    throw usage("no value after '='");
+  }
+  Value value = parse_yaml(text, label);
+  const Origin key_origin{label, 1, 0};
+  Value* node = &root;
+  std::string walked;
+  for (std::size_t i = 0; i + 1 < path.size(); ++i) {
+    walked += (walked.empty() ? "" : ".") + path[i];
+    Value* next = node->find(path[i]);
+    if (!next) {
+      node->set(path[i], Value::map(key_origin), key_origin);
+      next = node->find(path[i]);
+    } else if (!next->is_map()) {
+      throw usage("'" + walked + "' is not a section (" + next->where() + ")");
+    }
+    node = next;
+  }
+  // A map merges into the section key by key, as an including file's keys do.
+  Value* existing = node->find(path.back());
+  if (existing && existing->is_map() && value.is_map()) {
+    *existing = merge(*existing, value);
+  } else {
+    node->set(path.back(), std::move(value), key_origin);
+  }
 }
 
 }  // namespace sb::scenario

@@ -26,4 +26,12 @@ struct Document {
 // include cycle.
 Document read_document(const std::filesystem::path& path);
 
+// One `--set KEY=VALUE` on a document's root: KEY is a dotted path through its sections
+// ("softarm.arm_seed"; sections it names that are missing are added), VALUE is YAML ("2",
+// "[80-65-50]", "{goals: 5}"). A map merges into the section key by key, as an including file's
+// keys do; anything else replaces. Values carry the origin "--set KEY", so schema errors and
+// relative paths (to the working folder) name it. Throws InputError "--set ASSIGNMENT: ..." on a
+// missing '=', a malformed KEY, an empty VALUE, `include`, or a KEY through a non-section.
+void apply_override(Value& root, const std::string& assignment);
+
 }  // namespace sb::scenario

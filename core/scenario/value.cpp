@@ -24,9 +24,18 @@ Origin origin_of(const YAML::Node& node, const std::string& file) {
 // node, but a Value tree copies it, so a few hundred bytes of aliases repeating aliases ("billion
 // laughs") would otherwise expand to billions of values; no scenario comes near this count.
 constexpr std::size_t kMaxValues = 250000;
+// Levels of nesting one document may hold. An alias inside the node it names ("a: &x [*x]") makes
+// a cycle that would otherwise recurse until the stack overflows; no scenario nests past a dozen.
+constexpr std::size_t kMaxDepth = 100;
 
-Value convert(const YAML::Node& node, const std::string& file, std::size_t& budget) {
+Value convert(const YAML::Node& node, const std::string& file, std::size_t& budget,
+              std::size_t depth = 0) {
   const Origin origin = origin_of(node, file);
+  if (depth > kMaxDepth) {
+    throw InputError::at_line(file, origin.line, origin.column,
+                              "values nest deeper than " + std::to_string(kMaxDepth) +
+                                  " levels (a YAML alias inside the node it names?)");
+  }
   if (budget == 0) {
     throw InputError::at_line(file, origin.line, origin.column,
                               "the document expands to more than " + std::to_string(kMaxValues) +
@@ -45,7 +54,7 @@ Value convert(const YAML::Node& node, const std::string& file, std::size_t& budg
       return Value::scalar(node.Scalar(), origin);
     case YAML::NodeType::Sequence: {
       Value v = Value::sequence(origin);
-      for (const auto& item : node) v.push_back(convert(item, file, budget));
+      for (const auto& item : node) v.push_back(convert(item, file, budget, depth + 1));
       return v;
     }
     case YAML::NodeType::Map: {
@@ -60,7 +69,7 @@ Value convert(const YAML::Node& node, const std::string& file, std::size_t& budg
           const Origin ko = origin_of(kv.first, file);
           throw InputError::at_line(file, ko.line, ko.column, "duplicate key '" + key + "'");
         }
-        v.set(key, convert(kv.second, file, budget), origin_of(kv.first, file));
+        v.set(key, convert(kv.second, file, budget, depth + 1), origin_of(kv.first, file));
       }
       return v;
     }

@@ -79,6 +79,11 @@ const std::vector<Regression>& regressions() {
       {"fuzz_scenario", "crash-b84c0aa0389a24b8df48d6be28b7e522a8b87a37",
        ":4:10: included file '../' is a folder; expected a YAML file",
        [](const fs::path& p) { (void)sb::scenario::read_document(p); }},
+      // An alias inside the node its anchor names: a cycle that the value conversion followed
+      // until the stack overflowed (found by fuzz_scenario in a 180 s run).
+      {"fuzz_scenario", "crash-989748629de058c25dd81aaaadb97b859389cefa",
+       ":2:15: values nest deeper than 100 levels",
+       [](const fs::path& p) { (void)sb::scenario::read_document(p); }},
       // 95 bytes of PNG whose header declares 17000 x 17000 RGBA pixels of 16 bits: OpenCV
       // allocated 2.3 GB before finding the data missing.
       {"fuzz_sonar_image_log", "oom-png-17000x17000-rgba16",

@@ -118,6 +118,19 @@ TEST(ScenarioSchema, YamlSyntaxErrorNamesLine) {
   EXPECT_NE(msg.find("s.yaml:3:"), std::string::npos) << msg;
 }
 
+TEST(ScenarioSchema, AnAliasInsideItsOwnNodeIsAnErrorNotAStackOverflow) {
+  // The anchor names the sequence that holds its alias: a cycle in yaml-cpp's node graph.
+  const std::string msg = error_of("name: x\nloop: &x\n  - *x\n");
+  EXPECT_EQ(msg.rfind("s.yaml:", 0), 0u) << msg;
+  EXPECT_NE(msg.find("nest deeper than 100 levels"), std::string::npos) << msg;
+  // Deep but finite nesting below the limit still reads.
+  std::string deep = "name: x\nextra: ";
+  for (int i = 0; i < 90; ++i) deep += "[";
+  for (int i = 0; i < 90; ++i) deep += "]";
+  const auto dir = test::scratch_dir("scenario-deep");
+  EXPECT_NO_THROW(read_document(write(dir, "d.yaml", deep + "\n")));
+}
+
 TEST(ScenarioSchema, DuplicateKeyIsAnError) {
   EXPECT_EQ(error_of("name: x\nseed: 1\nseed: 2\n"), "s.yaml:3:1: duplicate key 'seed'");
 }
@@ -145,6 +158,42 @@ TEST(ScenarioLoader, IncludesMergeInOrderAndFileOverrides) {
   EXPECT_EQ(std::filesystem::path(v.at("poses").as_string()),
             (dir / "common" / "p.txt").lexically_normal());
   EXPECT_FALSE(v.has("include"));
+}
+
+TEST(ScenarioLoader, OverridesAddReplaceAndMergeKeys) {
+  const auto dir = test::scratch_dir("scenario-override");
+  const auto file =
+      write(dir, "s.yaml", "name: s\nposes: p.txt\nevaluate:\n  gates:\n    - {metric: ate}\n");
+  Document doc = read_document(file);
+  apply_override(doc.root, "seed=7");                         // a new top-level key
+  apply_override(doc.root, "evaluate={rpe_step_frames: 4}");  // merges: gates stay
+  apply_override(doc.root, "poses=q.txt");                    // replaces
+  apply_override(doc.root, "max_range_m=20");
+  apply_override(doc.root, "max_range_m=30");  // the last one counts
+  const Value v = validate(doc.root, test_schema());
+  EXPECT_EQ(v.at("seed").as_int(), 7);
+  EXPECT_DOUBLE_EQ(v.at("max_range_m").as_double(), 30.0);
+  EXPECT_EQ(v.find_path("evaluate.rpe_step_frames")->as_int(), 4);
+  EXPECT_EQ(v.find_path("evaluate.gates")->items().size(), 1u);
+  // A path given on the command line is relative to the working folder, not to the file.
+  EXPECT_EQ(std::filesystem::path(v.at("poses").as_string()),
+            (std::filesystem::current_path() / "q.txt").lexically_normal());
+  // A missing section is added; the schema then checks what it holds, naming the --set.
+  Document other = read_document(file);
+  apply_override(other.root, "evaluate.rpe_step_frames=400");
+  try {
+    validate(other.root, test_schema());
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("--set evaluate.rpe_step_frames:1:1: ", 0), 0u)
+        << e.what();
+  }
+  EXPECT_THROW(apply_override(other.root, "name.first=1"), InputError);
+  EXPECT_THROW(apply_override(other.root, "seed"), InputError);
+  EXPECT_THROW(apply_override(other.root, ".seed=1"), InputError);
+  EXPECT_THROW(apply_override(other.root, "seed=  "), InputError);
+  EXPECT_THROW(apply_override(other.root, "include=s.yaml"), InputError);
+  EXPECT_THROW(apply_override(other.root, "seed=[1"), InputError);
 }
 
 TEST(ScenarioLoader, ErrorInIncludedFileNamesThatFile) {

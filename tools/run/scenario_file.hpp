@@ -25,16 +25,11 @@ struct ScenarioFile {
 scenario::Section scenario_schema(const Runner& runner);
 
 // Reads, merges includes and validates. Throws InputError naming file:line:column.
-// `sets` (`--set KEY=VALUE`, in order) then replace or add single keys: KEY is a dotted path
-// through the scenario's sections ("softarm.arm_seed"), VALUE is YAML ("2", "[80-65-50]",
-// "{goals: 5}"; a map merges into the section key by key, anything else replaces), and a relative
-// path in it is relative to the working folder. Errors in them name "--set KEY". A seed, when given (`--seed`), replaces the file's `seed:` last. The resolved
+// `sets` (`--set KEY=VALUE`, scenario::apply_override) then replace or add single keys, in order.
+// A seed, when given (`--seed`), replaces the file's `seed:` last. The resolved
 // scenario holds all of them, so a run folder's scenario.resolved.yaml runs again as it is.
 ScenarioFile load_scenario(const std::filesystem::path& path,
                            std::optional<std::int64_t> seed = std::nullopt,
                            const std::vector<std::string>& sets = {});
-
-// Applies one `--set KEY=VALUE` to a scenario document's root (as load_scenario does).
-void apply_scenario_override(scenario::Value& root, const std::string& assignment);
 
 }  // namespace sb::tools

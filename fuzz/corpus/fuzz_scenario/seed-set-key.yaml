@@ -1,0 +1,3 @@
+#set sensor.beams=16
+name: a
+include: base.yaml

@@ -1,0 +1,4 @@
+#set sensor={fov_deg: 90}
+name: b
+sensor:
+  beams: 8

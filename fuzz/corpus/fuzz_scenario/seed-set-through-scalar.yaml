@@ -1,0 +1,2 @@
+#set name.x=1
+name: c
