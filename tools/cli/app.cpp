@@ -83,7 +83,7 @@ void add_seed_option(CLI::App& command, std::optional<std::int64_t>& seed) {
       ->check(CLI::Range(std::int64_t{0}, std::int64_t{9'200'000'000'000'000'000}));
 }
 
-// `--set KEY=VALUE`, repeatable: one scenario key replaced or added (tools/run/scenario_file.hpp).
+// `--set KEY=VALUE`, repeatable: one scenario key replaced or added (scenario::apply_override).
 void add_set_option(CLI::App& command, std::vector<std::string>& sets) {
   command
       .add_option("--set", sets,
