@@ -14,6 +14,7 @@
 #include "core/runtime/allocator.hpp"
 #include "core/scenario/schema.hpp"
 #include "tools/cli/convert.hpp"
+#include "tools/cli/predict_arm.hpp"
 #include "tools/cli/train.hpp"
 #include "tools/cli/train_arm.hpp"
 #include "tools/cli/train_sonar.hpp"
@@ -346,6 +347,54 @@ int run_cli(int argc, char** argv) {
       ->capture_default_str();
   train_sonar->add_flag("--force", ts.force, "replace an existing --out file");
 
+  auto* predict = app.add_subcommand("predict", "apply trained networks to logs or goals");
+  predict->require_subcommand(1);
+  auto* predict_cfg = predict->add_subcommand(
+      "arm-configuration", "which soft arm is mounted, from calibration-sweep logs");
+  predict_cfg->footer(
+      "Classifies each arm log (a calibration sweep: the base segment's lift actuator ramped "
+      "through its range, docs/arm-log.md) with a classifier written by `statebench train "
+      "arm-classifier` or a run (the shipped one: models/weights/arm_classifier_lstm.pt). Only "
+      "the base's pressure and curvature are read; the configuration the log names is shown "
+      "beside the prediction and counted when it is one of the classes.");
+  PredictArmConfigurationArgs pc;
+  predict_cfg->add_option("logs", pc.logs, "arm logs (.csv), or folders of them")->required();
+  predict_cfg->add_option("--weights", pc.weights, "the classifier's weights file")->required();
+  predict_cfg->add_option("--out", pc.out, "also write the predictions to this CSV file");
+  predict_cfg->add_flag("--force", pc.force, "replace an existing --out file");
+
+  auto* predict_psi = predict->add_subcommand(
+      "arm-pressures", "the actuator pressures for goal curvatures, without motion capture");
+  predict_psi->footer(
+      "u = P_qs(kappa, t) + P_load for every segment, as the softarm runner's pressure "
+      "controllers compute it: the quasistatic model of --actuators plus the load networks of "
+      "--load-dir (written by `statebench train arm-load`; the shipped ones are in "
+      "models/weights). A positive u goes to the segment's lift actuator 2s, a negative one as "
+      "|u| to the opposite actuator 2s+1, clamped into [0, --max-psi]. The commands are the goals "
+      "of a rig's pressure loop.");
+  PredictArmPressuresArgs pp;
+  predict_psi->add_option("--actuators", pp.actuators, "the actuator table (characterisation.csv)")
+      ->required();
+  predict_psi->add_option("--configuration", pp.configuration, "the arm, e.g. 80-65-50")
+      ->required();
+  predict_psi
+      ->add_option("--curvatures", pp.curvatures,
+                   "one goal: a curvature (1/m) per segment, base first, comma-separated")
+      ->delimiter(',');
+  predict_psi->add_option("--goals", pp.goals_file,
+                          "CSV file, a goal a row, columns curvature_per_m_0, curvature_per_m_1, "
+                          "... (others ignored)");
+  predict_psi
+      ->add_option("--method", pp.method,
+                   "quasistatic, quasistatic+load (the seed's network) or quasistatic+posed-load")
+      ->capture_default_str();
+  predict_psi->add_option("--load-dir", pp.load_dir,
+                          "folder of arm_load_<w>mm.pt or arm_posed_load_<w>mm.pt");
+  predict_psi->add_option("--max-psi", pp.max_psi, "the actuators' safe range is [0, this]")
+      ->capture_default_str();
+  predict_psi->add_option("--out", pp.out, "also write the commands to this CSV file");
+  predict_psi->add_flag("--force", pp.force, "replace an existing --out file");
+
   auto* run =
       app.add_subcommand("run", "run scenarios: simulate or read, estimate, evaluate, gate");
   RunOptions ro;
@@ -369,8 +418,8 @@ int run_cli(int argc, char** argv) {
       if (!near.empty()) msg += "; did you mean '" + near + "'?";
       std::cerr
           << msg
-          << "\n(commands: validate, eval, convert, generate, merge, train, run; run with --help "
-             "for usage)\n";
+          << "\n(commands: validate, eval, convert, generate, merge, train, predict, run; run "
+             "with --help for usage)\n";
       return 2;
     }
   }
@@ -400,6 +449,8 @@ int run_cli(int argc, char** argv) {
     if (train_clf->parsed()) return train_arm_classifier_command(tc);
     if (train_load->parsed()) return train_arm_load_command(tl);
     if (train_sonar->parsed()) return train_sonar_scorer_command(ts);
+    if (predict_cfg->parsed()) return predict_arm_configuration_command(pc);
+    if (predict_psi->parsed()) return predict_arm_pressures_command(pp);
     if (generate->parsed()) {
       go.scenario = go_scenario;
       go.out = go_out;

@@ -108,22 +108,6 @@ std::vector<fs::path> all_files(const LogFolders& f) {
   return out;
 }
 
-// The quasistatic model of DIR/characterisation.csv; a table the model rejects names the file.
-est::softarm::QuasistaticModel read_quasistatic_model(const fs::path& data) {
-  const fs::path file = data / kArmCharacterisationFile;
-  if (!fs::is_regular_file(file)) {
-    throw InputError::in_file(file.string(),
-                              "no such file; expected the actuator's "
-                              "characterisation table (docs/arm-log.md)");
-  }
-  const ActuatorCharacterisation table = io::read_actuator_table(file);
-  try {
-    return est::softarm::QuasistaticModel(est::softarm::ActuatorCurves(table));
-  } catch (const InputError& e) {
-    throw InputError::in_file(file.string(), e.what());
-  }
-}
-
 }  // namespace
 
 int train_arm_classifier_command(const TrainArmClassifierArgs& a) {
@@ -216,7 +200,8 @@ double TrainArmLoadArgs::effective_steady_window_s() const {
 
 int train_arm_load_command(const TrainArmLoadArgs& a) {
   const fs::path data = a.data;
-  const est::softarm::QuasistaticModel qs = read_quasistatic_model(data);
+  const est::softarm::QuasistaticModel qs = read_quasistatic_model(
+      data / kArmCharacterisationFile, "the actuator's characterisation table (docs/arm-log.md)");
   const LogFolders sweeps = read_log_folders(data, kArmTrainingDir);
   std::vector<ArmConfiguration> configurations;
   std::vector<ArmLog> logs;

@@ -5,6 +5,8 @@
 #include <stdexcept>
 
 #include "core/error.hpp"
+#include "core/io/actuator_table.hpp"
+#include "estimators/softarm/actuator_curves.hpp"
 #include "estimators/softarm/bracketed_root.hpp"
 
 namespace sb::tools {
@@ -106,6 +108,19 @@ double signed_qs_psi(const est::softarm::QuasistaticModel& qs, double curvature_
 
 double load_pressure_psi(const est::softarm::QuasistaticModel& qs, const LoadTuple& t) {
   return t.pressure_psi - signed_qs_psi(qs, t.curvature_per_m, t.width_mm * 1e-3);
+}
+
+est::softarm::QuasistaticModel read_quasistatic_model(const std::filesystem::path& table,
+                                                      const std::string& what) {
+  if (!std::filesystem::is_regular_file(table)) {
+    throw InputError::in_file(table.string(), "no such file; expected " + what);
+  }
+  const ActuatorCharacterisation curves = io::read_actuator_table(table);
+  try {
+    return est::softarm::QuasistaticModel(est::softarm::ActuatorCurves(curves));
+  } catch (const InputError& e) {
+    throw InputError::in_file(table.string(), e.what());
+  }
 }
 
 std::string load_network_file(est::LoadModelInputs inputs, int width_mm) {

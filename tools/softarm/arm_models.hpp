@@ -10,6 +10,7 @@
 // needs no model.
 #pragma once
 
+#include <filesystem>
 #include <map>
 #include <optional>
 #include <string>
@@ -85,6 +86,12 @@ std::vector<LoadTuple> load_tuples(const std::vector<ArmLog>& logs,
 double load_pressure_psi(const est::softarm::QuasistaticModel& qs, const LoadTuple& t);
 double signed_qs_psi(const est::softarm::QuasistaticModel& qs, double curvature_per_m,
                      double width_m);
+// The quasistatic model of an actuator table on disk (core/io/actuator_table.hpp). Throws
+// InputError naming the file when it is missing ("no such file; expected <what>"), does not read,
+// or holds forces the model rejects (est::softarm::ActuatorCurves).
+est::softarm::QuasistaticModel read_quasistatic_model(const std::filesystem::path& table,
+                                                      const std::string& what);
+
 // A load network's weights file name (arm_load_<width>mm.pt, arm_posed_load_<width>mm.pt) and the
 // prefix of its random substreams, as the runner and `statebench train arm-load` both use them.
 std::string load_network_file(est::LoadModelInputs inputs, int width_mm);
