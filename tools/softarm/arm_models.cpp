@@ -112,6 +112,9 @@ double load_pressure_psi(const est::softarm::QuasistaticModel& qs, const LoadTup
 
 est::softarm::QuasistaticModel read_quasistatic_model(const std::filesystem::path& table,
                                                       const std::string& what) {
+  if (std::filesystem::is_directory(table)) {
+    throw InputError::in_file(table.string(), "is a folder; expected " + what);
+  }
   if (!std::filesystem::is_regular_file(table)) {
     throw InputError::in_file(table.string(), "no such file; expected " + what);
   }
