@@ -103,6 +103,14 @@ TEST_F(ArmPredict, TheShippedClassifierNamesTheArmOfEveryGeneratedSweep) {
   EXPECT_NE(r.out.find("9 of the 9 logs of a known configuration are classified as it"),
             std::string::npos)
       << r.out;
+  EXPECT_EQ(r.err.find("means little"), std::string::npos) << r.err;
+  // A training sweep is no calibration sweep: it is classified, and named as such.
+  const auto training = test::run_command(exe() + " predict arm-configuration --weights " +
+                                          q(weights_dir() / "arm_classifier_lstm.pt") + " " +
+                                          q(data() / "training" / "80-65-50" / "sweep_0000.csv"));
+  ASSERT_EQ(training.exit_code, 0) << training.err;
+  EXPECT_NE(training.err.find("sweep_0000.csv: another actuator reaches"), std::string::npos)
+      << training.err;
 
   // One row a sweep, in sorted order, each classified as the arm it was simulated on, with
   // probabilities that sum to 1.

@@ -138,6 +138,32 @@ std::vector<Goal> read_goals(const fs::path& file, int segments) {
   return goals;
 }
 
+// A calibration sweep ramps the base's lift actuator to the relief and vents it while every other
+// actuator stays vented (sim::calibration_sweep, the seed's single-shot calibration). The
+// classifier knows nothing else, so a log that is something else is named: its prediction means
+// little.
+void warn_unless_calibration_sweep(const ArmLog& log, const fs::path& file) {
+  constexpr double kRampedToPsi = 10.0;  // the relief is at 12 psi
+  constexpr double kVentedBelowPsi = 1.0;
+  double base = 0.0, others = 0.0;
+  for (const ArmSample& s : log.samples) {
+    base = std::max(base, s.pressure_psi[0]);
+    for (std::size_t i = 1; i < s.pressure_psi.size(); ++i)
+      others = std::max(others, s.pressure_psi[i]);
+  }
+  if (base < kRampedToPsi) {
+    spdlog::warn(
+        "{}: the base's lift actuator peaks at {:.2f} psi; a calibration sweep ramps it to the "
+        "relief (12 psi), so this prediction means little",
+        file.string(), base);
+  } else if (others > kVentedBelowPsi) {
+    spdlog::warn(
+        "{}: another actuator reaches {:.2f} psi; in a calibration sweep only the base's lift "
+        "actuator is pressurised, so this prediction means little",
+        file.string(), others);
+  }
+}
+
 }  // namespace
 
 int predict_arm_configuration_command(const PredictArmConfigurationArgs& a) {
@@ -150,6 +176,7 @@ int predict_arm_configuration_command(const PredictArmConfigurationArgs& a) {
   std::vector<std::string> logged;
   for (const fs::path& f : files) {
     const ArmLog log = io::read_arm_log(f);
+    warn_unless_calibration_sweep(log, f);
     sweeps.push_back(est::sweep_features(log, clf.features(), f.string()));
     logged.push_back(log.configuration);
   }
