@@ -104,6 +104,8 @@ TEST_F(ArmPredict, TheShippedClassifierNamesTheArmOfEveryGeneratedSweep) {
             std::string::npos)
       << r.out;
   EXPECT_EQ(r.err.find("means little"), std::string::npos) << r.err;
+  EXPECT_NE(r.out.find("  80-65-35         100.00 %   100.00 %      3"), std::string::npos)
+      << r.out;
   // A training sweep is no calibration sweep: it is classified, and named as such.
   const auto training = test::run_command(exe() + " predict arm-configuration --weights " +
                                           q(weights_dir() / "arm_classifier_lstm.pt") + " " +

@@ -14,6 +14,7 @@
 #include "core/io/arm_log.hpp"
 #include "core/io/csv.hpp"
 #include "core/io/parse_util.hpp"
+#include "core/metrics/classification.hpp"
 #include "core/types/arm_configuration.hpp"
 #include "estimators/softarm/config_classifier.hpp"
 #include "estimators/softarm/controllers.hpp"
@@ -58,6 +59,14 @@ std::vector<fs::path> log_files(const std::vector<std::string>& args) {
   }
   if (out.empty()) throw UsageError("predict arm-configuration needs arm logs");
   return out;
+}
+
+// "n/a" for an undefined score (a class never predicted or never logged).
+std::string percent(double x) {
+  if (!std::isfinite(x)) return "n/a";
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.2f %%", 100.0 * x);
+  return buf;
 }
 
 std::string fixed(double x, int digits) {
@@ -211,6 +220,22 @@ int predict_arm_configuration_command(const PredictArmConfigurationArgs& a) {
   if (labelled > 0) {
     std::printf("%zu of the %zu logs of a known configuration are classified as it\n", right,
                 labelled);
+    // Experiment 1's scores over those logs: precision and recall per configuration.
+    std::vector<int> truth, predicted;
+    for (std::size_t i = 0; i < files.size(); ++i) {
+      const auto it = std::find(classes.begin(), classes.end(), logged[i]);
+      if (it == classes.end()) continue;
+      truth.push_back(static_cast<int>(it - classes.begin()));
+      predicted.push_back(predictions[i].class_index);
+    }
+    const auto scores = metrics::class_scores(
+        metrics::confusion_matrix(truth, predicted, static_cast<int>(classes.size())));
+    std::printf("  %-14s %10s %10s %6s\n", "configuration", "precision", "recall", "logs");
+    for (std::size_t k = 0; k < classes.size(); ++k) {
+      std::printf("  %-14s %10s %10s %6zu\n", classes[k].c_str(),
+                  percent(scores[k].precision).c_str(), percent(scores[k].recall).c_str(),
+                  scores[k].support);
+    }
   } else {
     std::printf("no log names one of the classifier's configurations\n");
   }

@@ -21,8 +21,10 @@ struct PredictArmConfigurationArgs {
 // Reads the classifier, then every log (folders: their *.csv files, recursively, in sorted
 // order), and prints per log the most probable configuration, the class probabilities and the
 // configuration the log names; then how many of the logs whose configuration is one of the
-// classes are classified as that configuration. With --out, writes the same as CSV (columns log,
-// logged, predicted, p_<class>...) atomically. Throws UsageError when --out exists without
+// classes are classified as that configuration, and precision and recall per configuration over
+// those logs. A log that does not look like a calibration sweep is warned about. With --out, writes
+// the same as CSV (columns log, logged, predicted, p_<class>...) atomically. Throws UsageError when
+// --out exists without
 // --force or no log is found; InputError naming the file (and line) for a weights file or log
 // that does not read, or a sweep the classifier cannot take. Returns 0.
 int predict_arm_configuration_command(const PredictArmConfigurationArgs& args);
