@@ -61,14 +61,6 @@ std::vector<fs::path> log_files(const std::vector<std::string>& args) {
   return out;
 }
 
-// "n/a" for an undefined score (a class never predicted or never logged).
-std::string percent(double x) {
-  if (!std::isfinite(x)) return "n/a";
-  char buf[32];
-  std::snprintf(buf, sizeof(buf), "%.2f %%", 100.0 * x);
-  return buf;
-}
-
 std::string fixed(double x, int digits) {
   char buf[48];
   std::snprintf(buf, sizeof(buf), "%.*f", digits, x);

@@ -95,13 +95,6 @@ LogFolders read_log_folders(const fs::path& data, const char* kind) {
   return out;
 }
 
-std::string percent(double x) {
-  if (!std::isfinite(x)) return "n/a";
-  char buf[32];
-  std::snprintf(buf, sizeof(buf), "%.2f %%", 100.0 * x);
-  return buf;
-}
-
 std::vector<fs::path> all_files(const LogFolders& f) {
   std::vector<fs::path> out;
   for (const auto& v : f.files) out.insert(out.end(), v.begin(), v.end());

@@ -4,6 +4,8 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 
 #include "core/error.hpp"
 #include "tools/generate/manifest.hpp"
@@ -23,6 +25,13 @@ std::string data_hash(const fs::path& data, const std::vector<fs::path>& files) 
   std::string list;
   for (const auto& l : lines) list += l;
   return sha256_hex(list);
+}
+
+std::string percent(double score) {
+  if (!std::isfinite(score)) return "n/a";
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.2f %%", 100.0 * score);
+  return buf;
 }
 
 void refuse_overwrite(const fs::path& file, const std::string& what, bool force) {

@@ -1,5 +1,5 @@
-// What the `statebench train` commands share: the data hash stored in the weights, the refusal to
-// overwrite, and the per-epoch progress.
+// What the `statebench train` and `predict` commands share: the data hash stored in the weights,
+// the refusal to overwrite, the per-epoch progress and the printing of scores.
 #pragma once
 
 #include <filesystem>
@@ -16,6 +16,10 @@ namespace sb::tools {
 // ("<path relative to DATA> <SHA-256 of the file>\n" per file, sorted).
 std::string data_hash(const std::filesystem::path& data,
                       const std::vector<std::filesystem::path>& files);
+
+// A score in [0, 1] as "97.33 %"; "n/a" for an undefined one (NaN: a class never predicted or
+// never present).
+std::string percent(double score);
 
 // Throws UsageError when `file` exists and force is false; `what` names it ("--out FILE").
 void refuse_overwrite(const std::filesystem::path& file, const std::string& what, bool force);
