@@ -85,15 +85,22 @@ std::optional<DeclaredImage> jpeg_header(std::string_view b) {
 
 }  // namespace
 
-std::optional<DeclaredImage> declared_image(std::string_view bytes) {
+const char* image_format(std::string_view bytes) {
   if (bytes.size() >= 8 && bytes.substr(0, 8) == std::string_view("\x89PNG\r\n\x1a\n", 8)) {
-    return png_header(bytes);
+    return "PNG";
   }
   if (bytes.size() >= 3 && static_cast<unsigned char>(bytes[0]) == 0xff &&
-      static_cast<unsigned char>(bytes[1]) == 0xd8) {
-    return jpeg_header(bytes);
+      static_cast<unsigned char>(bytes[1]) == 0xd8 &&
+      static_cast<unsigned char>(bytes[2]) == 0xff) {
+    return "JPEG";
   }
-  return std::nullopt;
+  return nullptr;
+}
+
+std::optional<DeclaredImage> declared_image(std::string_view bytes) {
+  const char* format = image_format(bytes);
+  if (format == nullptr) return std::nullopt;
+  return format[0] == 'P' ? png_header(bytes) : jpeg_header(bytes);
 }
 
 void check_declared_image(std::string_view bytes, const std::string& name,

@@ -22,6 +22,10 @@ struct DeclaredImage {
   std::uint64_t max_pixels = 0;
 };
 
+// "PNG" or "JPEG" when bytes start with that format's signature (PNG's 8 bytes, JPEG's start of
+// image FF D8 FF), nullptr otherwise.
+const char* image_format(std::string_view bytes);
+
 // The PNG or JPEG header of bytes; nullopt for anything else, or a header too short to hold the
 // size (the decoder then reports the file as undecodable).
 std::optional<DeclaredImage> declared_image(std::string_view bytes);

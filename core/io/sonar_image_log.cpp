@@ -170,6 +170,14 @@ SonarPing::Image load_image(const std::filesystem::path& path, const std::string
     throw InputError(where + ": image " + detail::quoted(name) + " does not exist");
   }
   const std::string bytes = read_file(path);
+  // Only PNG and JPEG reach OpenCV. imdecode picks a decoder by signature, and some of the others
+  // abort on malformed input instead of failing (GDCM's DICOM reader, by assert(): found by
+  // fuzz_sonar_image_log).
+  if (detail::image_format(bytes) == nullptr) {
+    throw InputError(where + ": image " + detail::quoted(name) +
+                     " cannot be decoded: byte 0 starts neither PNG's signature nor JPEG's "
+                     "start of image; expected a PNG or JPEG file");
+  }
   detail::check_declared_image(bytes, name, where);
   if (bytes.empty() || bytes.size() > static_cast<std::size_t>(INT_MAX)) {
     throw InputError(where + ": image " + detail::quoted(name) + " holds " +

@@ -94,6 +94,17 @@ const std::vector<Regression>& regressions() {
       {"fuzz_sonar_image_log", "crash-jpeg-40000x40000",
        ":2: image 'frame_000000.png': byte 76: the JPEG header declares 40000 x 40000 pixels",
        read_as_image_log, image_log_index},
+      // 133 bytes that are no PNG but hold DICOM's "DICM" at byte 128: cv::imdecode handed them
+      // to GDCM, whose reader aborted the program on a failed assert() (found by
+      // fuzz_sonar_image_log in a CI run). Only PNG and JPEG signatures reach OpenCV now.
+      {"fuzz_sonar_image_log", "crash-02e9a4af61a9f11b169008eb5199db811f4f0c1c",
+       ":2: image 'frame_000000.png' cannot be decoded: byte 0 starts neither PNG's signature",
+       read_as_image_log, image_log_index},
+      // The same bytes behind a PNG signature: OpenCV's PNG decoder takes them (it is tried
+      // before GDCM's) and fails cleanly.
+      {"fuzz_sonar_image_log", "png-signature-then-dicm",
+       ":2: image 'frame_000000.png' cannot be decoded; expected a PNG or JPEG file",
+       read_as_image_log, image_log_index},
   };
   return list;
 }
