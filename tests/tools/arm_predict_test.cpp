@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -202,6 +203,54 @@ TEST_F(ArmPredict, BadLogsAndWeightsStopTheClassifierNamingTheFile) {
       test::run_command(exe() + " predict arm-configuration" + clf + " " + q(dir() / "empty"));
   EXPECT_EQ(r5.exit_code, 2);
   EXPECT_NE(r5.err.find("holds no .csv arm logs"), std::string::npos) << r5.err;
+}
+
+// softarm.classification.logs: Experiment 1 scores the classifier on recorded sweeps, the
+// scenario's way to gate a classifier on a rig's logs.
+TEST_F(ArmPredict, AClassificationScenarioScoresTheClassifierOnRecordedLogs) {
+  ASSERT_EQ(generated_->exit_code, 0) << generated_->err;
+  const auto scenario = [&](const fs::path& logs) {
+    return "name: recorded-logs\nrunner: softarm\nseed: 3\nsoftarm:\n  experiment: "
+           "classification\n  classification:\n    weights: " +
+           (weights_dir() / "arm_classifier_lstm.pt").string() +
+           "\n    validation_sweeps: 1\n    logs: " + logs.string() +
+           "\nevaluate:\n  gates:\n    - {metric: "
+           "classification.lstm.recorded_logs.mean_recall, min: 0.97}\n";
+  };
+  io::write_file_atomic(dir() / "recorded.yaml", scenario(data() / "validation"));
+  const fs::path runs = dir() / "runs";
+  const auto r =
+      test::run_command(exe() + " -q run " + q(dir() / "recorded.yaml") + " --out " + q(runs));
+  ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
+  fs::path metrics;
+  for (const auto& e : fs::recursive_directory_iterator(runs))
+    if (e.path().filename() == "metrics.json") metrics = e.path();
+  ASSERT_FALSE(metrics.empty());
+  const auto m = nlohmann::json::parse(io::read_file(metrics))["classification"]["lstm"];
+  const auto& logs = m["recorded_logs"];
+  EXPECT_EQ(logs["logs"], 6);
+  EXPECT_EQ(logs["mean_precision"], 1.0);
+  EXPECT_EQ(logs["mean_recall"], 1.0);
+  EXPECT_EQ(logs["confusion"], (nlohmann::json{{2, 0, 0}, {0, 2, 0}, {0, 0, 2}}));
+  EXPECT_EQ(m["validation_sweeps"], 3);  // the simulated ones, scored apart
+
+  // A folder of another configuration than the scenario's is an error naming it.
+  const fs::path bad = dir() / "recorded_bad";
+  fs::create_directories(bad / "80-65-36");
+  io::write_file_atomic(dir() / "recorded_bad.yaml", scenario(bad));
+  std::string log = io::read_file(data() / "validation" / "80-65-50" / "sweep_0000.csv");
+  for (std::size_t at = log.find(",80-65-50,"); at != std::string::npos;
+       at = log.find(",80-65-50,", at))
+    log.replace(at, 10, ",80-65-36,");
+  io::write_file_atomic(bad / "80-65-36" / "sweep_0000.csv", log);
+  const auto e =
+      test::run_command(exe() + " -q run " + q(dir() / "recorded_bad.yaml") + " --out " + q(runs));
+  EXPECT_EQ(e.exit_code, 2);
+  EXPECT_NE(e.err.find((bad / "80-65-36").string() +
+                       ": logs of configuration 80-65-36, which softarm.configurations does not "
+                       "name"),
+            std::string::npos)
+      << e.err;
 }
 
 tools::ArmLab default_lab() {

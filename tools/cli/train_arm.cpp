@@ -28,6 +28,7 @@
 #include "tools/cli/train_common.hpp"
 #include "tools/generate/arm_dataset.hpp"
 #include "tools/generate/manifest.hpp"
+#include "tools/softarm/arm_log_folders.hpp"
 #include "tools/softarm/arm_models.hpp"
 
 namespace sb::tools {
@@ -36,70 +37,16 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// DATA/<kind>/<C>/*.csv, as statebench generate writes them.
+ArmLogFolders read_dataset_logs(const fs::path& data, const char* kind) {
+  return read_arm_log_folders(data / kind, std::string(kind) +
+                                               "/<configuration>/*.csv arm logs "
+                                               "(docs/arm-log.md), as statebench generate "
+                                               "writes them");
+}
+
 // The runner holds out a validation_fraction of 0.2 as every 5th tuple (control_experiments).
 constexpr std::size_t kLoadValidationEvery = 5;
-
-// The logs of DIR/<kind>/<C>/*.csv, configurations in sorted order.
-struct LogFolders {
-  std::vector<std::string> configurations;
-  std::vector<std::vector<ArmLog>> logs;     // per configuration, in file-name order
-  std::vector<std::vector<fs::path>> files;  // the same, their paths
-};
-
-std::vector<fs::path> sorted_entries(const fs::path& dir, bool folders) {
-  std::vector<fs::path> out;
-  for (const auto& e : fs::directory_iterator(dir)) {
-    if (folders ? e.is_directory() : (e.is_regular_file() && e.path().extension() == ".csv")) {
-      out.push_back(e.path());
-    }
-  }
-  std::sort(out.begin(), out.end());
-  return out;
-}
-
-LogFolders read_log_folders(const fs::path& data, const char* kind) {
-  const fs::path dir = data / kind;
-  if (!fs::is_directory(dir)) {
-    throw InputError::in_file(dir.string(),
-                              std::string("no such folder; expected ") + kind +
-                                  "/<configuration>/*.csv arm logs (docs/arm-log.md), as "
-                                  "statebench generate writes them");
-  }
-  LogFolders out;
-  for (const fs::path& folder : sorted_entries(dir, true)) {
-    const std::string name = folder.filename().string();
-    parse_arm_configuration(name, folder.string() + ": folder name");
-    const std::vector<fs::path> files = sorted_entries(folder, false);
-    if (files.empty()) {
-      throw InputError::in_file(folder.string(),
-                                "holds no .csv arm logs; expected at least one log of " + name);
-    }
-    std::vector<ArmLog> logs;
-    for (const fs::path& f : files) {
-      ArmLog log = io::read_arm_log(f);
-      if (log.configuration != name) {
-        throw InputError::in_file(f.string(), "a log of configuration " + log.configuration +
-                                                  " in the folder of configuration " + name +
-                                                  "; expected only logs of " + name + " there");
-      }
-      logs.push_back(std::move(log));
-    }
-    out.configurations.push_back(name);
-    out.logs.push_back(std::move(logs));
-    out.files.push_back(files);
-  }
-  if (out.configurations.empty()) {
-    throw InputError::in_file(dir.string(), "holds no configuration folders; expected " +
-                                                std::string(kind) + "/<configuration>/*.csv");
-  }
-  return out;
-}
-
-std::vector<fs::path> all_files(const LogFolders& f) {
-  std::vector<fs::path> out;
-  for (const auto& v : f.files) out.insert(out.end(), v.begin(), v.end());
-  return out;
-}
 
 }  // namespace
 
@@ -107,8 +54,8 @@ int train_arm_classifier_command(const TrainArmClassifierArgs& a) {
   refuse_overwrite(a.out, "--out " + a.out, a.force);
   const est::ClassifierKind kind = est::parse_classifier_kind(a.kind, "--kind");
   const fs::path data = a.data;
-  const LogFolders recorded = read_log_folders(data, kArmCalibrationDir);
-  const LogFolders checking = read_log_folders(data, kArmValidationDir);
+  const ArmLogFolders recorded = read_dataset_logs(data, kArmCalibrationDir);
+  const ArmLogFolders checking = read_dataset_logs(data, kArmValidationDir);
   const std::vector<std::string>& names = recorded.configurations;
   if (names.size() < 2) {
     throw InputError::in_file(
@@ -195,7 +142,7 @@ int train_arm_load_command(const TrainArmLoadArgs& a) {
   const fs::path data = a.data;
   const est::softarm::QuasistaticModel qs = read_quasistatic_model(
       data / kArmCharacterisationFile, "the actuator's characterisation table (docs/arm-log.md)");
-  const LogFolders sweeps = read_log_folders(data, kArmTrainingDir);
+  const ArmLogFolders sweeps = read_dataset_logs(data, kArmTrainingDir);
   std::vector<ArmConfiguration> configurations;
   std::vector<ArmLog> logs;
   for (std::size_t k = 0; k < sweeps.configurations.size(); ++k) {

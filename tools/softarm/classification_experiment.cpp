@@ -8,7 +8,9 @@
 #include "core/metrics/classification.hpp"
 #include "core/report/format.hpp"
 #include "estimators/softarm/sweep_augment.hpp"
+#include "estimators/softarm/sweep_features.hpp"
 #include "tools/softarm/arm_experiments.hpp"
+#include "tools/softarm/arm_log_folders.hpp"
 
 namespace sb::tools {
 
@@ -33,6 +35,10 @@ void add_arm_experiment_schema(scenario::Section& a) {
       .range(1, 100000);
   c.add_string_list("classifiers", {"lstm", "fc"}, {"lstm", "fc"}, "networks to train and compare");
   c.add_path("weights", "", "a trained classifier to evaluate instead of training one");
+  c.add_path("logs", "",
+             "a folder of recorded calibration sweeps, <configuration>/*.csv arm logs "
+             "(docs/arm-log.md): Experiment 1 also scores every classifier on them, as on the "
+             "validation sweeps");
   c.add_int("epochs", 500, "upper bound of training epochs").range(1, 100000);
   c.add_int("patience", 60, "early stopping: epochs without a better validation loss")
       .range(1, 10000);
@@ -200,6 +206,31 @@ est::ConfigClassifier run_classification_experiment(const ArmLab& lab, const sce
   est::SweepFeatureOptions features;
   features.curvature_scale_per_m = c.at("curvature_scale_per_m").as_double();
 
+  // Recorded logs to score on, read before anything is simulated or trained so that a bad folder
+  // stops the run at once.
+  const std::string logs_dir = report ? c.at("logs").as_string() : std::string();
+  ArmLogFolders logs;
+  std::vector<int> labels;
+  std::size_t count = 0;
+  if (!logs_dir.empty()) {
+    logs = read_arm_log_folders(logs_dir,
+                                "<configuration>/*.csv calibration sweeps (docs/arm-log.md)");
+    for (std::size_t k = 0; k < logs.configurations.size(); ++k) {
+      const auto it = std::find(names.begin(), names.end(), logs.configurations[k]);
+      if (it == names.end()) {
+        std::string known;
+        for (const auto& n : names) known += (known.empty() ? "" : ", ") + n;
+        throw InputError::in_file(
+            (std::filesystem::path(logs_dir) / logs.configurations[k]).string(),
+            "logs of configuration " + logs.configurations[k] +
+                ", which softarm.configurations does not name (" + known + ")");
+      }
+      for (std::size_t i = 0; i < logs.logs[k].size(); ++i)
+        labels.push_back(static_cast<int>(it - names.begin()));
+      count += logs.logs[k].size();
+    }
+  }
+
   // The sets of segments: the lab's own (arm seed s), then s + 1, s + 2, ...; the held-out sets
   // after the training sets.
   std::vector<ArmLab> sets;
@@ -314,6 +345,32 @@ est::ConfigClassifier run_classification_experiment(const ArmLab& lab, const sce
       t.add_row(scores_row(kind, s));
       spdlog::info("{} on held-out segments: precision {:.2f} %, recall {:.2f} % on {} sweeps",
                    kind, 100 * s.mean_precision, 100 * s.mean_recall, held_out.sweeps.size());
+    }
+    ctx.tables.push_back(t);
+  }
+  if (!logs_dir.empty()) {
+    report::Table t = scores_table("Configuration classification on the recorded logs", names);
+    ctx.notes.push_back("The recorded logs are the " + std::to_string(count) +
+                        " calibration sweeps of " + logs_dir +
+                        " (softarm.classification.logs), each labelled by its folder.");
+    for (const est::ConfigClassifier& clf : classifiers) {
+      // Each classifier resamples the logs with its own feature options.
+      est::LabelledSweeps recorded;
+      recorded.labels = labels;
+      for (std::size_t k = 0; k < logs.configurations.size(); ++k) {
+        for (std::size_t i = 0; i < logs.logs[k].size(); ++i) {
+          recorded.sweeps.push_back(
+              est::sweep_features(logs.logs[k][i], clf.features(), logs.files[k][i].string()));
+        }
+      }
+      const std::string kind = est::classifier_kind_name(clf.architecture().kind);
+      const Scores s = score(clf, recorded, names);
+      nlohmann::json m = s.json;
+      m["logs"] = count;
+      ctx.metrics["classification"][kind]["recorded_logs"] = m;
+      t.add_row(scores_row(kind, s));
+      spdlog::info("{} on the recorded logs: precision {:.2f} %, recall {:.2f} % on {} logs", kind,
+                   100 * s.mean_precision, 100 * s.mean_recall, count);
     }
     ctx.tables.push_back(t);
   }
