@@ -253,6 +253,20 @@ TEST_F(ArmPredict, AClassificationScenarioScoresTheClassifierOnRecordedLogs) {
       << e.err;
 }
 
+// The committed fixture is a log on disk as a rig would write it (tests/data/softarm/README.md).
+TEST(ArmPredictFixture, TheCommittedCalibrationSweepIsClassifiedAsItsArm) {
+  const auto r =
+      test::run_command(exe() + " -q predict arm-configuration --weights " +
+                        q(weights_dir() / "arm_classifier_lstm.pt") + " " +
+                        q(test::source_dir() / "tests" / "data" / "softarm" / "calibration"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("1 of the 1 logs of a known configuration are classified as it"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("sweep_0000.csv  80-65-50"), std::string::npos) << r.out;
+  EXPECT_TRUE(r.err.empty()) << r.err;  // a calibration sweep: no warning
+}
+
 tools::ArmLab default_lab() {
   scenario::Section root;
   tools::add_arm_lab_schema(root.add_section("softarm", "the lab"));
