@@ -74,12 +74,6 @@ class ArmPredict : public ::testing::Test {
 fs::path* ArmPredict::dir_ = nullptr;
 test::CommandResult* ArmPredict::generated_ = nullptr;
 
-std::string shortest(double x) {
-  std::string s;
-  io::detail::append_shortest(s, x);
-  return s;
-}
-
 // The command_psi_<i> columns of row `row` of a commands file.
 std::vector<double> commands_of(const fs::path& file, std::size_t row = 0) {
   const io::CsvTable t = io::read_csv(file);
@@ -296,7 +290,7 @@ TEST_F(ArmPredict, ThePosedNetworksCommandsHoldTheLabsArmAtTheGoal) {
       tools::drive_to_pressures(*sim, {7.0, 0.0, 8.0, 0.0, 5.0, 0.0}, lab.drive);
   const std::vector<double> goal = held.curvature_per_m;
   std::string list;
-  for (double k : goal) list += (list.empty() ? "" : ",") + shortest(k);
+  for (double k : goal) list += (list.empty() ? "" : ",") + io::detail::to_text(k);
 
   const fs::path posed = dir() / "posed.csv", qs = dir() / "qs.csv";
   const auto rp =

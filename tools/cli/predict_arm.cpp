@@ -30,12 +30,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string shortest(double x) {
-  std::string s;
-  io::detail::append_shortest(s, x);
-  return s;
-}
-
 // The files named, and the *.csv files under the folders named (recursively, sorted).
 std::vector<fs::path> log_files(const std::vector<std::string>& args) {
   std::vector<fs::path> out;
@@ -206,7 +200,7 @@ int predict_arm_configuration_command(const PredictArmConfigurationArgs& a) {
                 : logged[i] == p.configuration ? ""
                                                : " (differs)");
     std::vector<std::string> row{files[i].string(), logged[i], p.configuration};
-    for (double x : p.probabilities) row.push_back(shortest(x));
+    for (double x : p.probabilities) row.push_back(io::detail::to_text(x));
     rows.push_back(std::move(row));
   }
   if (labelled > 0) {
@@ -313,8 +307,10 @@ int predict_arm_pressures_command(const PredictArmPressuresArgs& a) {
   std::size_t clamped = 0;
   for (std::size_t gi = 0; gi < goals.size(); ++gi) {
     const Goal& g = goals[gi];
-    const std::vector<double> commands =
-        models.actuator_goals_psi(method, config, g.curvature_per_m, range);
+    // ArmModels::actuator_goals_psi in two steps, to show each segment's pressure.
+    const std::vector<double> u_psi =
+        models.segment_pressures_psi(method, config, g.curvature_per_m);
+    const std::vector<double> commands = actuator_goals_from_pressures(u_psi, range);
     std::printf("goal %zu (%s)\n", gi, g.where.c_str());
     std::printf("  %-8s %-6s %-10s %12s %10s %12s %9s %14s\n", "segment", "width", "load state",
                 "kappa (1/m)", "P_qs (psi)", "P_load (psi)", "actuator", "command (psi)");
@@ -325,8 +321,7 @@ int predict_arm_pressures_command(const PredictArmPressuresArgs& a) {
       const int w = config.segment_width_mm[i];
       const std::string state = arm_load_state(config, s);
       const double k = g.curvature_per_m[i];
-      // The same pose actuator_goals_psi gives the posed network: every segment at its goal.
-      const double u = models.pressure_psi(method, w, state, k, segment_pose(g.curvature_per_m, s));
+      const double u = u_psi[i];
       const double qs = signed_qs_psi(*models.qs, k, config.width_m(s));
       const std::size_t act = static_cast<std::size_t>(2 * s + (u >= 0.0 ? 0 : 1));
       // Beyond the quasistatic model's reach its pressure stops at 12 psi (the actuator table's
@@ -339,29 +334,30 @@ int predict_arm_pressures_command(const PredictArmPressuresArgs& a) {
         spdlog::warn(
             "{}: segment {} ({} mm): {} 1/m is beyond what 12 psi bends an unloaded segment to "
             "({:.3f} 1/m); commanded {:.3f} psi",
-            g.where, s, w, shortest(k), reach, commands[act]);
+            g.where, s, w, io::detail::to_text(k), reach, commands[act]);
       } else if (clamp) {
         ++clamped;
         spdlog::warn(
             "{}: segment {} ({} mm) needs {:.2f} psi for {} 1/m by {}; commanded {} psi, the "
             "most the actuators take",
-            g.where, s, w, std::fabs(u), shortest(k), a.method, shortest(a.max_psi));
+            g.where, s, w, std::fabs(u), io::detail::to_text(k), a.method,
+            io::detail::to_text(a.max_psi));
       }
       std::printf("  %-8d %-6s %-10s %12s %10s %12s %9s %14s%s\n", s,
                   (std::to_string(w) + " mm").c_str(), state.c_str(), fixed(k, 3).c_str(),
                   signed_fixed(qs, 3).c_str(), loaded ? signed_fixed(u - qs, 3).c_str() : "-",
                   (std::to_string(act) + (u >= 0.0 ? " lift" : " down")).c_str(),
                   fixed(commands[act], 3).c_str(), clamp ? "  (clamped)" : "");
-      row.push_back(shortest(k));
-      qs_col.push_back(shortest(qs));
-      load_col.push_back(shortest(u - qs));
+      row.push_back(io::detail::to_text(k));
+      qs_col.push_back(io::detail::to_text(qs));
+      load_col.push_back(io::detail::to_text(u - qs));
     }
     std::string line;
     for (double c : commands) line += (line.empty() ? "" : " ") + fixed(c, 3);
     std::printf("  commands (psi, actuators 0..%d): %s\n", 2 * segments - 1, line.c_str());
     row.insert(row.end(), qs_col.begin(), qs_col.end());
     row.insert(row.end(), load_col.begin(), load_col.end());
-    for (double c : commands) row.push_back(shortest(c));
+    for (double c : commands) row.push_back(io::detail::to_text(c));
     rows.push_back(std::move(row));
   }
   if (clamped > 0) {

@@ -212,22 +212,38 @@ std::vector<double> ArmModels::expected_curvatures_per_m(
   return k;
 }
 
+std::vector<double> ArmModels::segment_pressures_psi(
+    ArmMethod method, const ArmConfiguration& configuration,
+    const std::vector<double>& goal_curvature_per_m, const std::vector<bool>& active) const {
+  const std::vector<double> pose =
+      expected_curvatures_per_m(method, configuration, goal_curvature_per_m, active);
+  std::vector<double> u(static_cast<std::size_t>(configuration.segment_count()), 0.0);
+  for (int s = 0; s < configuration.segment_count(); ++s) {
+    const auto i = static_cast<std::size_t>(s);
+    if (!active.empty() && !active[i]) continue;
+    u[i] = pressure_psi(method, configuration.segment_width_mm[i], arm_load_state(configuration, s),
+                        goal_curvature_per_m[i], segment_pose(pose, s));
+  }
+  return u;
+}
+
 std::vector<double> ArmModels::actuator_goals_psi(ArmMethod method,
                                                   const ArmConfiguration& configuration,
                                                   const std::vector<double>& goal_curvature_per_m,
                                                   const est::softarm::PressureControlOptions& o,
                                                   const std::vector<bool>& active) const {
-  const std::vector<double> pose =
-      expected_curvatures_per_m(method, configuration, goal_curvature_per_m, active);
-  std::vector<double> goals(static_cast<std::size_t>(2 * configuration.segment_count()), 0.0);
-  for (int s = 0; s < configuration.segment_count(); ++s) {
-    const auto i = static_cast<std::size_t>(s);
+  return actuator_goals_from_pressures(
+      segment_pressures_psi(method, configuration, goal_curvature_per_m, active), o, active);
+}
+
+std::vector<double> actuator_goals_from_pressures(const std::vector<double>& segment_pressure_psi,
+                                                  const est::softarm::PressureControlOptions& o,
+                                                  const std::vector<bool>& active) {
+  std::vector<double> goals(2 * segment_pressure_psi.size(), 0.0);
+  for (std::size_t i = 0; i < segment_pressure_psi.size(); ++i) {
     if (!active.empty() && !active[i]) continue;
-    const double u =
-        pressure_psi(method, configuration.segment_width_mm[i], arm_load_state(configuration, s),
-                     goal_curvature_per_m[i], segment_pose(pose, s));
-    const std::size_t a = static_cast<std::size_t>(2 * s + (u >= 0.0 ? 0 : 1));
-    goals[a] = est::softarm::clamp_goal_psi(std::fabs(u), o);
+    const double u = segment_pressure_psi[i];
+    goals[2 * i + (u >= 0.0 ? 0 : 1)] = est::softarm::clamp_goal_psi(std::fabs(u), o);
   }
   return goals;
 }

@@ -116,11 +116,17 @@ struct ArmModels {
   // this width or load state is missing.
   double pressure_psi(ArmMethod method, int width_mm, const std::string& load_state,
                       double curvature_per_m, const SegmentPose& pose = {}) const;
+  // The model's signed pressure per segment for per-segment curvature goals (not clamped): u >= 0
+  // for the lift actuator, u < 0 as |u| for the opposite one; 0 for a segment whose `active`
+  // entry is false. A posed network reads the pose from expected_curvatures_per_m.
+  std::vector<double> segment_pressures_psi(ArmMethod method, const ArmConfiguration& configuration,
+                                            const std::vector<double>& goal_curvature_per_m,
+                                            const std::vector<bool>& active = {}) const;
   // Per-actuator goals (psi) for per-segment curvature goals, clamped into the safe range: a
   // positive model pressure on the lift actuator, a negative one (a goal below what the vented
   // segment reaches) as its magnitude on the opposite actuator. `active` (empty: every segment)
-  // names the segments with goals; the others are vented (both goals 0). A posed network reads
-  // the pose from expected_curvatures_per_m.
+  // names the segments with goals; the others are vented (both goals 0). The pressures are
+  // segment_pressures_psi's, placed by actuator_goals_from_pressures.
   std::vector<double> actuator_goals_psi(ArmMethod method, const ArmConfiguration& configuration,
                                          const std::vector<double>& goal_curvature_per_m,
                                          const est::softarm::PressureControlOptions& o,
@@ -135,6 +141,13 @@ struct ArmModels {
                                                 const std::vector<double>& goal_curvature_per_m,
                                                 const std::vector<bool>& active) const;
 };
+
+// Per-actuator goals from signed per-segment pressures (segment_pressures_psi): |u| on the
+// lift actuator 2s for u >= 0, on 2s + 1 otherwise, clamped into the safe range; the other
+// actuator 0. Segments whose `active` entry is false get 0 on both.
+std::vector<double> actuator_goals_from_pressures(const std::vector<double>& segment_pressure_psi,
+                                                  const est::softarm::PressureControlOptions& o,
+                                                  const std::vector<bool>& active = {});
 
 // Fits the curve and surface baselines from tuples (per width and load state; order 6).
 void fit_polynomial_baselines(const std::vector<LoadTuple>& tuples, ArmModels& models,
