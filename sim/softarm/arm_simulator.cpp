@@ -7,6 +7,9 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/error.hpp"
+#include "core/io/parse_util.hpp"
+
 namespace sb::sim {
 
 void check_arm_sim_options(const ArmSimOptions& o) {
@@ -215,7 +218,9 @@ void ArmSimulator::settle() {
   const mjModel* m = model_.get();
   mjData* d = data_.get();
   const int nv = m->nv;
-  const auto residual = [&](const Eigen::VectorXd& q, Eigen::VectorXd& r) {
+  // The generalised forces at rest in q with the weight scaled by `gravity` (at zero velocity
+  // MuJoCo's bias force is the weight's alone).
+  const auto residual = [&](const Eigen::VectorXd& q, double gravity, Eigen::VectorXd& r) {
     for (int i = 0; i < nv; ++i) {
       d->qpos[i] = q(i);
       d->qvel[i] = 0.0;
@@ -239,44 +244,76 @@ void ArmSimulator::settle() {
     mj_fwdVelocity(m, d);
     mj_fwdActuation(m, d);
     for (int i = 0; i < nv; ++i) {
-      r(i) = d->qfrc_passive[i] + d->qfrc_actuator[i] - d->qfrc_bias[i];
+      r(i) = d->qfrc_passive[i] + d->qfrc_actuator[i] - gravity * d->qfrc_bias[i];
     }
   };
-  Eigen::VectorXd q(nv), r(nv), r_trial(nv), q_trial(nv), r_step(nv);
-  for (int i = 0; i < nv; ++i) q(i) = d->qpos[i];
-  Eigen::MatrixXd jac(nv, nv);
-  residual(q, r);
   const double tolerance = 1e-10;
-  bool converged = r.lpNorm<Eigen::Infinity>() < tolerance;
-  for (int it = 0; it < 40 && !converged; ++it) {
-    const double h = 1e-7;
-    for (int j = 0; j < nv; ++j) {
-      q_trial = q;
-      q_trial(j) += h;
-      residual(q_trial, r_step);
-      jac.col(j) = (r_step - r) / h;
+  // Newton's method with a backtracking line search from q; true when it converged.
+  const auto newton = [&](Eigen::VectorXd& q, double gravity, Eigen::VectorXd& r) {
+    Eigen::VectorXd r_trial(nv), q_trial(nv), r_step(nv);
+    Eigen::MatrixXd jac(nv, nv);
+    residual(q, gravity, r);
+    bool converged = r.lpNorm<Eigen::Infinity>() < tolerance;
+    for (int it = 0; it < 40 && !converged; ++it) {
+      const double h = 1e-7;
+      for (int j = 0; j < nv; ++j) {
+        q_trial = q;
+        q_trial(j) += h;
+        residual(q_trial, gravity, r_step);
+        jac.col(j) = (r_step - r) / h;
+      }
+      const Eigen::VectorXd delta = jac.partialPivLu().solve(-r);
+      double alpha = 1.0;
+      bool accepted = false;
+      for (int ls = 0; ls < 30; ++ls, alpha *= 0.5) {
+        q_trial = q + alpha * delta;
+        residual(q_trial, gravity, r_trial);
+        if (r_trial.norm() < r.norm()) {
+          accepted = true;
+          break;
+        }
+      }
+      if (!accepted) break;
+      q = q_trial;
+      r = r_trial;
+      converged = r.lpNorm<Eigen::Infinity>() < tolerance;
     }
-    const Eigen::VectorXd delta = jac.partialPivLu().solve(-r);
-    double alpha = 1.0;
-    bool accepted = false;
-    for (int ls = 0; ls < 30; ++ls, alpha *= 0.5) {
-      q_trial = q + alpha * delta;
-      residual(q_trial, r_trial);
-      if (r_trial.norm() < r.norm()) {
-        accepted = true;
-        break;
+    return converged;
+  };
+  Eigen::VectorXd start(nv), q(nv), r(nv);
+  for (int i = 0; i < nv; ++i) start(i) = d->qpos[i];
+  q = start;
+  bool converged = newton(q, 1.0, r);
+  if (!converged) {
+    // A soft or long arm droops far from where it starts: follow the equilibrium as its weight
+    // grows from none, halving the increment where Newton's method does not converge.
+    q = start;
+    converged = newton(q, 0.0, r);
+    double gravity = 0.0;
+    double increment = 0.125;
+    while (converged && gravity < 1.0) {
+      const double next = std::min(1.0, gravity + increment);
+      Eigen::VectorXd trial = q;
+      if (newton(trial, next, r)) {
+        q = trial;
+        gravity = next;
+        increment = std::min(0.25, 2.0 * increment);
+      } else if (increment > 1.0 / 4096.0) {
+        increment *= 0.5;
+      } else {
+        converged = false;
       }
     }
-    if (!accepted) break;
-    q = q_trial;
-    r = r_trial;
-    converged = r.lpNorm<Eigen::Infinity>() < tolerance;
+    if (converged) converged = newton(q, 1.0, r);
   }
   if (!converged) {
-    throw MujocoError("ArmSimulator::settle: no static equilibrium found (residual " +
-                      std::to_string(r.lpNorm<Eigen::Infinity>()) + " N m)");
+    throw InputError(
+        arm_->spec().source + ": arm configuration '" + arm_->spec().configuration.name +
+        "': the arm finds no static equilibrium under its weight at its pressures (residual " +
+        io::detail::to_text(r.lpNorm<Eigen::Infinity>()) +
+        " N m); its segments may be too soft or too long to carry it");
   }
-  residual(q, r);
+  residual(q, 1.0, r);
   for (int i = 0; i < nv; ++i) {
     d->qvel[i] = 0.0;
     d->qacc[i] = 0.0;

@@ -120,8 +120,10 @@ class ArmSimulator {
   double time_s() const;
 
   // Places the arm at the static equilibrium of the current pressures (Newton's method on the
-  // generalised forces; no time passes, velocities and friction deflections are reset). Throws
-  // MujocoError when it does not converge.
+  // generalised forces from the present state, then, where that does not converge, a
+  // continuation in the weight from none; no time passes, velocities and friction deflections are
+  // reset). Throws sb::InputError naming the arm's spec when neither converges: the arm cannot
+  // hold itself up.
   void settle();
 
   // The latest readings: noisy, quantised pressures (psi), the latest mocap frame's markers and

@@ -6,6 +6,7 @@
 
 #include "core/error.hpp"
 #include "core/geometry/se3.hpp"
+#include "core/io/parse_util.hpp"
 #include "core/scenario/schema.hpp"
 #include "core/scenario/value.hpp"
 
@@ -79,7 +80,7 @@ const Section& segment_schema() {
     s.add_required_int("width_mm", "distance between the actuator axes").range(5, 500);
     s.add_optional_float("length_m", "m", "segment length").range(0.01, 2.0);
     Section& p = s.add_section("plates", "radial support plates");
-    p.add_int("count", 6, "plates, both end plates included").range(2, 50);
+    p.add_int("count", 6, "plates, both end plates included").range(3, 50);
     p.add_optional_float("mass_kg", "kg", "mass of one plate").range(0.0, 1.0);
     return s;
   }();
@@ -156,7 +157,15 @@ Value load_checked(const std::filesystem::path& path, const Section& schema,
   return scenario::validate(scenario::load_yaml_file(path), schema);
 }
 
-ActuatorSpec read_actuator(const std::filesystem::path& path) {
+// "file:line:column" of a value, for messages that compare values of two files.
+std::string location_of(const Value& v) {
+  const auto& o = v.origin();
+  return o.file + ":" + std::to_string(o.line) +
+         (o.column > 0 ? ":" + std::to_string(o.column) : "");
+}
+
+// `max_psi_at` receives where the pressure limit is written.
+ActuatorSpec read_actuator(const std::filesystem::path& path, std::string& max_psi_at) {
   const Value v = load_checked(path, actuator_schema(), "actuator");
   ActuatorSpec a;
   a.name = v.at("name").as_string();
@@ -175,15 +184,18 @@ ActuatorSpec read_actuator(const std::filesystem::path& path) {
   a.sheath_mass_kg = need(sh, "mass_kg");
   a.end_fittings_mass_kg = need(sh, "end_fittings_mass_kg");
   a.max_pressure_psi = need(v.at("pressure"), "max_psi");
+  max_psi_at = location_of(v.at("pressure").at("max_psi"));
   if (!(a.inflated_diameter_m >= a.inner_diameter_m)) {
     throw error_at(sh.at("inflated_diameter_m"),
                    "'inflated_diameter_m' must be at least the tube's inner diameter (" +
-                       std::to_string(a.inner_diameter_m) + " m)");
+                       io::detail::to_text(a.inner_diameter_m) + " m)");
   }
   return a;
 }
 
-SegmentSpec read_segment(const std::filesystem::path& path) {
+// `count_at` receives where the plate count is written ("file:line:column"), for messages that
+// compare segments.
+SegmentSpec read_segment(const std::filesystem::path& path, std::string& count_at) {
   const Value v = load_checked(path, segment_schema(), "segment");
   SegmentSpec s;
   s.source = path.string();
@@ -191,12 +203,14 @@ SegmentSpec read_segment(const std::filesystem::path& path) {
   s.length_m = need(v, "length_m");
   const Value& p = v.at("plates");
   s.plate_count = static_cast<int>(p.at("count").as_int());
+  count_at = location_of(p.at("count"));
   s.plate_mass_kg = need(p, "mass_kg");
   return s;
 }
 
+// `relief_full_at` receives where the relief valves' hard bound is written.
 void read_pneumatics(const std::filesystem::path& path, PneumaticsSpec& pn,
-                     PressureSensorSpec& sensor) {
+                     PressureSensorSpec& sensor, std::string& relief_full_at) {
   const Value v = load_checked(path, pneumatics_schema(), "pneumatics");
   const Value& air = v.at("air");
   pn.temperature_k = need(air, "temperature_k");
@@ -208,9 +222,10 @@ void read_pneumatics(const std::filesystem::path& path, PneumaticsSpec& pn,
   const Value& relief = v.at("relief");
   pn.relief_crack_psi = need(relief, "crack_psi");
   pn.relief_full_psi = need(relief, "full_psi");
+  relief_full_at = location_of(relief.at("full_psi"));
   if (!(pn.relief_full_psi > pn.relief_crack_psi)) {
     throw error_at(relief.at("full_psi"), "'full_psi' must exceed 'crack_psi' (" +
-                                              std::to_string(pn.relief_crack_psi) + " psi)");
+                                              io::detail::to_text(pn.relief_crack_psi) + " psi)");
   }
   const Value& valves = v.at("valves");
   pn.inflate_orifice_m = need(valves, "inflate_orifice_m");
@@ -293,25 +308,25 @@ ArmSpec load_arm_spec(const std::filesystem::path& models_dir, const std::string
 
   // The listed configurations must themselves be valid tapered arms.
   for (const auto& item : v.at("configurations").items()) {
-    const std::string at =
-        item.origin().file + ":" + std::to_string(item.origin().line) +
-        (item.origin().column > 0 ? ":" + std::to_string(item.origin().column) : "");
-    parse_arm_configuration(item.as_string(), at);
+    parse_arm_configuration(item.as_string(), location_of(item));
     spec.known_configurations.push_back(item.as_string());
   }
 
   std::map<int, SegmentSpec> types;
+  std::map<int, std::string> count_at;  // by width
   const Value& list = v.at("segment_types");
   if (list.items().empty()) throw error_at(list, "'segment_types' must list at least one file");
   for (const auto& item : list.items()) {
     const std::filesystem::path file = path.parent_path() / item.as_string();
-    SegmentSpec s = read_segment(file);
+    std::string at;
+    SegmentSpec s = read_segment(file, at);
     if (types.count(s.width_mm) != 0) {
       throw error_at(item, "segment type '" + item.as_string() + "' has width " +
                                std::to_string(s.width_mm) + " mm, as " +
                                types.at(s.width_mm).source + " does; each width once");
     }
     types.emplace(s.width_mm, s);
+    count_at.emplace(s.width_mm, at);
   }
 
   spec.configuration = parse_arm_configuration(configuration, where);
@@ -328,14 +343,30 @@ ArmSpec load_arm_spec(const std::filesystem::path& models_dir, const std::string
     }
     spec.segments.push_back(it->second);
   }
+  // The motion capture and the arm-log format (docs/arm-log.md) place the same number of plates
+  // on every segment.
+  const SegmentSpec& base = spec.segments.front();
+  for (const SegmentSpec& seg : spec.segments) {
+    if (seg.plate_count != base.plate_count) {
+      throw InputError(
+          count_at.at(seg.width_mm) + ": the " + std::to_string(seg.width_mm) + " mm segment has " +
+          std::to_string(seg.plate_count) + " plates, the base's " + std::to_string(base.width_mm) +
+          " mm segment " + std::to_string(base.plate_count) + " (" + count_at.at(base.width_mm) +
+          "); the segments of arm configuration '" + configuration + "' need the same plate count");
+    }
+  }
 
-  spec.actuator = read_actuator(v.at("actuator").as_string());
-  read_pneumatics(v.at("pneumatics").as_string(), spec.pneumatics, spec.pressure_sensor);
+  std::string max_psi_at;
+  std::string relief_full_at;
+  spec.actuator = read_actuator(v.at("actuator").as_string(), max_psi_at);
+  read_pneumatics(v.at("pneumatics").as_string(), spec.pneumatics, spec.pressure_sensor,
+                  relief_full_at);
   if (!(spec.pneumatics.relief_full_psi <= spec.actuator.max_pressure_psi + 1e-12)) {
-    throw InputError(v.at("pneumatics").as_string() + ": relief 'full_psi' (" +
-                     std::to_string(spec.pneumatics.relief_full_psi) +
+    throw InputError(relief_full_at + ": relief 'full_psi' (" +
+                     io::detail::to_text(spec.pneumatics.relief_full_psi) +
                      " psi) exceeds the actuator's max_psi (" +
-                     std::to_string(spec.actuator.max_pressure_psi) + " psi)");
+                     io::detail::to_text(spec.actuator.max_pressure_psi) + " psi, " + max_psi_at +
+                     ")");
   }
   spec.mocap = read_mocap(v.at("mocap").as_string());
 

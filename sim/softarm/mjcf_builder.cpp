@@ -1,6 +1,7 @@
 #include "sim/softarm/mjcf_builder.hpp"
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
@@ -53,8 +54,15 @@ void add_actuator_rods(const ArmSpec& spec, int segment, double x0, double x1,
   const double m = spec.actuator.mass_kg() * len / seg.length_m;
   const double ro = 0.5 * spec.actuator.outer_diameter_m();
   const double ri = 0.5 * spec.actuator.inner_diameter_m;
-  const Eigen::Vector3d own(m * (ro * ro + ri * ri) / 2.0, m * len * len / 12.0,
-                            m * len * len / 12.0);
+  // About the tube's axis (x) a hollow cylinder; about the hinge axis (y) a thin rod: as in
+  // Euler-Bernoulli bending, the cross-sections carry no rotary inertia of their own. The arm
+  // moves in its plane, so only the mass and the inertia about y enter its dynamics. About z the
+  // rod's inertia is raised to the axial one where that is larger (pieces shorter than
+  // sqrt(6 (ro^2 + ri^2))), so that the body's inertia stays physical (A + B >= C, which MuJoCo
+  // checks) for short links and the half-link pieces at the segments' ends.
+  const double axial = m * (ro * ro + ri * ri) / 2.0;
+  const double rod = m * len * len / 12.0;
+  const Eigen::Vector3d own(axial, rod, std::max(rod, axial));
   const double half_t = 0.5 * seg.width_m();
   parts.push_back({m, {0.5 * (x0 + x1), 0.0, -half_t}, own});
   parts.push_back({m, {0.5 * (x0 + x1), 0.0, half_t}, own});

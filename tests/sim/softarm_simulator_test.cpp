@@ -236,6 +236,37 @@ TEST(SoftarmSimulator, SettleFindsARestingState) {
   for (std::size_t s = 0; s < 3; ++s) EXPECT_NEAR(after[s], before[s], 1e-5);
 }
 
+// An arm far too soft for its weight (E = 5 and 3 kPa, 75 and 125 times softer than ours) hangs
+// down from its base; Newton's method from the straight arm finds no rest, the continuation in the
+// weight does, and the state found is at rest.
+TEST(SoftarmSimulator, AnArmTooSoftForItsWeightSettlesHangingDown) {
+  for (const double modulus_pa : {5e3, 3e3}) {
+    ArmSpec spec = arm("80-65-50");
+    spec.actuator.youngs_modulus_pa = modulus_pa;
+    ArmSimulator sim(spec, exact(), RandomStream(1));
+    const Eigen::Vector3d tip = sim.tip_position_m();
+    EXPECT_LT(tip.z(), -0.65) << modulus_pa;  // the arm is 0.72 m long
+    const std::vector<double> before = sim.true_curvature_per_m();
+    sim.advance(0.2);
+    const std::vector<double> after = sim.true_curvature_per_m();
+    for (std::size_t s = 0; s < 3; ++s) EXPECT_NEAR(after[s], before[s], 1e-4) << modulus_pa;
+  }
+}
+
+// Links shorter than the actuator tubes are thick (a 10 mm segment of 10 links, or a 106 mm tube
+// on the 24 mm links) still make a physical inertia that MuJoCo accepts.
+TEST(SoftarmSimulator, LinksShorterThanTheTubeIsThickBuild) {
+  ArmSpec short_segment = arm("80-65-50");
+  short_segment.segments[0].length_m = 0.01;
+  ArmSpec thick_tube = arm("80-65-50");
+  thick_tube.actuator.wall_thickness_m = 0.05;
+  for (const ArmSpec& spec : {short_segment, thick_tube}) {
+    ArmSimulator sim(spec, exact(), RandomStream(1));
+    sim.advance(0.05);
+    for (const double k : sim.true_curvature_per_m()) EXPECT_TRUE(std::isfinite(k));
+  }
+}
+
 TEST(SoftarmSimulator, AdvanceKeepsTimeOnTheStepGridAndChecksSizes) {
   ArmSimOptions o;
   o.links_per_segment = 3;

@@ -141,5 +141,27 @@ TEST(SoftarmSpec, BadKeysAndValuesNameFileAndLine) {
   }
 }
 
+TEST(SoftarmSpec, SegmentsOfOneArmWithOtherPlateCountsAreRejectedAtBothLines) {
+  const std::string e = load_error(models_with("segment_65mm.yaml", "count: 6", "count: 5"));
+  EXPECT_EQ(location(e, "segment_65mm.yaml"), "segment_65mm.yaml:8") << e;
+  EXPECT_LT(e.find("segment_65mm.yaml"), e.find("segment_80mm.yaml")) << e;  // it starts there
+  EXPECT_EQ(location(e, "segment_80mm.yaml"), "segment_80mm.yaml:8") << e;
+  EXPECT_NE(e.find("the 65 mm segment has 5 plates, the base's 80 mm segment 6"), std::string::npos)
+      << e;
+  // The circle fit of a segment's curvature needs three plates.
+  const std::string two = load_error(models_with("segment_80mm.yaml", "count: 6", "count: 2"));
+  EXPECT_EQ(location(two, "segment_80mm.yaml"), "segment_80mm.yaml:8") << two;
+  EXPECT_NE(two.find("out of range [3, 50]"), std::string::npos) << two;
+}
+
+TEST(SoftarmSpec, AReliefAboveTheActuatorsLimitNamesBothValues) {
+  const std::string e = load_error(models_with("actuator.yaml", "max_psi: 12.0", "max_psi: 10"));
+  EXPECT_NE(e.find("relief 'full_psi' (12 psi) exceeds the actuator's max_psi (10 psi, "),
+            std::string::npos)
+      << e;
+  EXPECT_EQ(location(e, "pneumatics.yaml"), "pneumatics.yaml:20") << e;
+  EXPECT_EQ(location(e, "actuator.yaml"), "actuator.yaml:42") << e;
+}
+
 }  // namespace
 }  // namespace sb::sim

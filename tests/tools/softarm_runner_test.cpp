@@ -199,5 +199,63 @@ TEST(SoftarmRunner, BadConfigurationsAreRejectedWithTheirLine) {
   EXPECT_NE(r.err.find("method.yaml:5"), std::string::npos) << r.err;
 }
 
+// What makes a scenario impossible is named before anything is simulated: a classifier to train
+// on one configuration, or weights whose classes are not the scenario's configurations.
+TEST(SoftarmRunner, ClassifiersThatCannotServeTheScenarioAreRejectedAtValidation) {
+  const auto dir = test::scratch_dir("softarm-classes");
+  std::ofstream(dir / "one.yaml") << "name: one\nrunner: softarm\nsoftarm:\n"
+                                     "  experiment: classification\n"
+                                     "  configurations: [80-65-50]\n";
+  auto r = test::run_command(exe() + " validate " + q(dir / "one.yaml"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("one.yaml:5"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("needs at least two in softarm.configurations"), std::string::npos)
+      << r.err;
+  const auto weights = test::source_dir() / "models" / "weights" / "arm_classifier_lstm.pt";
+  std::ofstream(dir / "two.yaml") << "name: two\nrunner: softarm\nsoftarm:\n"
+                                     "  configurations: [80-65-50, 80-50-35]\n"
+                                     "  classification: {weights: "
+                                  << q(weights) << "}\n";
+  r = test::run_command(exe() + " validate " + q(dir / "two.yaml"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("arm_classifier_lstm.pt: the classifier's classes (80-65-50, 80-65-35, "
+                       "80-50-35) do not match softarm.configurations of the scenario "
+                       "(80-65-50, 80-50-35)"),
+            std::string::npos)
+      << r.err;
+}
+
+// An arm that cannot be swept (pressure sensors of 0.1 psi full scale never read a lift actuator
+// above the 0.2 psi the load data needs) stops with the segment named, exit 2, not an internal
+// error.
+TEST(SoftarmRunner, TrainingSweepsWithoutSamplesOfASegmentAreAnError) {
+  const auto dir = test::scratch_dir("softarm-unswept");
+  std::filesystem::create_directories(dir / "models" / "arms");
+  for (const auto& e : std::filesystem::directory_iterator(test::source_dir() / "models" / "arms"))
+    std::filesystem::copy_file(e.path(), dir / "models" / "arms" / e.path().filename());
+  {
+    const auto path = dir / "models" / "arms" / "pneumatics.yaml";
+    std::string text = io::read_file(path);
+    const std::string from = "range_psi: 15.0";
+    ASSERT_NE(text.find(from), std::string::npos);
+    text.replace(text.find(from), from.size(), "range_psi: 0.1");
+    io::write_file_atomic(path, text);
+  }
+  std::ofstream(dir / "unswept.yaml") << "name: unswept\nrunner: softarm\nsoftarm:\n"
+                                         "  experiment: load-model\n"
+                                         "  configurations: [80-65-50]\n"
+                                         "  simulation: {links_per_segment: 4}\n"
+                                         "  load_model: {training_sweeps: 1}\n";
+  const auto r = test::run_command("STATEBENCH_MODELS=" + q(dir / "models") + " " + exe() +
+                                   " run " + q(dir / "unswept.yaml") + " --out " +
+                                   q(dir / "runs"));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("unswept.yaml:7"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("give no sample of its 80 mm segment (load state 65-50)"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(r.err.find("internal error"), std::string::npos) << r.err;
+}
+
 }  // namespace
 }  // namespace sb

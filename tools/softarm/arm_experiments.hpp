@@ -27,6 +27,11 @@ void add_arm_experiment_schema(scenario::Section& softarm);
 // nominal actuator's characterisation.
 void record_built_segments(const ArmLab& lab, RunContext& ctx);
 
+// The classifier of classification.weights; throws sb::InputError naming the file when its
+// classes are not `names` (the scenario's configurations), in order.
+est::ConfigClassifier read_scenario_classifier(const scenario::Value& c,
+                                               const std::vector<std::string>& names);
+
 // Experiment 1. Returns the classifier of the first kind listed (trained, or read from
 // classification.weights), for the end-effector experiment.
 est::ConfigClassifier run_classification_experiment(const ArmLab& lab, const scenario::Value& c,

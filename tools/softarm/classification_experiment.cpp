@@ -193,6 +193,25 @@ std::vector<report::Cell> scores_row(const std::string& kind, const Scores& s) {
 
 }  // namespace
 
+est::ConfigClassifier read_scenario_classifier(const scenario::Value& c,
+                                               const std::vector<std::string>& names) {
+  const std::string weights = c.at("weights").as_string();
+  est::ConfigClassifier classifier = est::ConfigClassifier::load(weights);
+  if (classifier.class_names() != names) {
+    const auto joined = [](const std::vector<std::string>& v) {
+      std::string out;
+      for (const auto& x : v) out += (out.empty() ? "" : ", ") + x;
+      return out;
+    };
+    throw InputError::in_file(weights, "the classifier's classes (" +
+                                           joined(classifier.class_names()) +
+                                           ") do not match softarm.configurations of the "
+                                           "scenario (" +
+                                           joined(names) + "), in order");
+  }
+  return classifier;
+}
+
 est::ConfigClassifier run_classification_experiment(const ArmLab& lab, const scenario::Value& c,
                                                     RunContext& ctx, bool report) {
   std::vector<std::string> names;
@@ -241,21 +260,20 @@ est::ConfigClassifier run_classification_experiment(const ArmLab& lab, const sce
   for (std::size_t j = 0; j < n_sets + n_held_out; ++j)
     (j < n_sets ? set_seeds : held_out_seeds).push_back(set(j).arm_seed);
 
+  // The shipped classifier is read, and checked against the scenario, before anything is
+  // simulated.
+  std::vector<est::ConfigClassifier> classifiers;
+  std::vector<est::ConfigTrainResult> results;
+  if (!weights.empty()) {
+    classifiers.push_back(read_scenario_classifier(c, names));
+    results.emplace_back();
+  }
+
   est::LabelledSweeps validation;
   for (std::size_t j = 0; j < n_sets; ++j)
     add_sweeps(set(j), lab, names, "validation", n_val, features, validation);
 
-  std::vector<est::ConfigClassifier> classifiers;
-  std::vector<est::ConfigTrainResult> results;
-  if (!weights.empty()) {
-    classifiers.push_back(est::ConfigClassifier::load(weights));
-    results.emplace_back();
-    if (classifiers.back().class_names() != names) {
-      throw InputError::in_file(weights,
-                                "the classifier's classes do not match "
-                                "softarm.configurations of the scenario");
-    }
-  } else {
+  if (weights.empty()) {
     // Algorithm 1 stitches the sweeps of one set of segments and one configuration only.
     est::LabelledSweeps train;
     RandomStream aug = ctx.rng.substream("softarm/augment");

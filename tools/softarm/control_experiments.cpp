@@ -9,6 +9,7 @@
 #include <map>
 
 #include "core/error.hpp"
+#include "core/io/parse_util.hpp"
 #include "core/metrics/summary.hpp"
 #include "core/report/figure.hpp"
 #include "core/report/format.hpp"
@@ -176,6 +177,33 @@ ArmModels build_arm_models(const ArmLab& lab, const scenario::Value& l, RunConte
   };
   log_count(tuples, "load data");
   if (posed) log_count(posed_tuples, "posed load data");
+  // Every segment of every configuration needs samples: the load models fit them and the goal
+  // ranges come from them. A segment whose lift actuator never reads above min_psi (sensors
+  // offset by more than the sweeps' pressures, a pump that cannot fill the actuators) has none.
+  const auto require = [&](const std::vector<LoadTuple>& v, const std::string& which) {
+    std::map<Key, std::size_t> count;
+    for (const auto& t : v) count[{t.width_mm, t.load_state}]++;
+    for (const auto& c : lab.configurations) {
+      for (int s = 0; s < c.segment_count(); ++s) {
+        const Key key{c.segment_width_mm[static_cast<std::size_t>(s)], arm_load_state(c, s)};
+        if (count[key] > 0) continue;
+        const auto& o = l.at("training_sweeps").origin();
+        throw InputError::at_line(
+            o.file, o.line, o.column,
+            "the training sweeps of " + c.name + " (" + std::to_string(n) +
+                " a configuration) give no " + which + " of its " + std::to_string(key.first) +
+                " mm segment (load state " + key.second +
+                ") with the lift actuator reading above " +
+                io::detail::to_text(every_sample.min_psi) +
+                " psi; the load models need some. More sweeps, or pressure sensors and "
+                "pneumatics that let the arm be swept (pneumatics.yaml beside " +
+                lab.spec(c.name).source + ")");
+      }
+    }
+  };
+  require(swept, "sample");
+  require(tuples, "steady sample");
+  if (posed) require(posed_tuples, "steady sample");
   // At most tuples_per_load_state per (width, load state), evenly spaced over the sweeps.
   const auto keep = static_cast<std::size_t>(l.at("tuples_per_load_state").as_int());
   const auto thin = [keep](std::vector<LoadTuple>& v) {
@@ -537,6 +565,10 @@ void run_end_effector_experiment(const ArmLab& lab, const ArmModels& models,
         if (b > 0.0) {
           mine["over_curvature_control"] = a / b;
           cell += " (" + report::format_number(a / b, report::NumberFormat::kFixed, 2) + "x)";
+        } else {
+          // No ratio to an error of zero (curvature control ended on the goal state itself): the
+          // metric is there, undefined, and a gate on it fails as undefined.
+          mine["over_curvature_control"] = nullptr;
         }
         return cell;
       };
