@@ -199,24 +199,31 @@ TEST(SoftarmRunner, BadConfigurationsAreRejectedWithTheirLine) {
   EXPECT_NE(r.err.find("method.yaml:5"), std::string::npos) << r.err;
 }
 
-// What makes a scenario impossible is named before anything is simulated: a classifier to train
-// on one configuration, or weights whose classes are not the scenario's configurations.
-TEST(SoftarmRunner, ClassifiersThatCannotServeTheScenarioAreRejectedAtValidation) {
+// What makes a run impossible is named before anything is simulated: a classifier to train on
+// one configuration, or weights whose classes are not the scenario's configurations. Generating
+// the scenario's data trains nothing and is not refused.
+TEST(SoftarmRunner, ClassifiersThatCannotServeTheRunAreRejectedBeforeSimulating) {
   const auto dir = test::scratch_dir("softarm-classes");
   std::ofstream(dir / "one.yaml") << "name: one\nrunner: softarm\nsoftarm:\n"
                                      "  experiment: classification\n"
-                                     "  configurations: [80-65-50]\n";
-  auto r = test::run_command(exe() + " validate " + q(dir / "one.yaml"));
+                                     "  configurations: [80-65-50]\n"
+                                     "  simulation: {links_per_segment: 4}\n"
+                                     "  classification: {recorded_sweeps: 1, train_sweeps: 1, "
+                                     "validation_sweeps: 1}\n";
+  auto r = test::run_command(exe() + " run " + q(dir / "one.yaml") + " --out " + q(dir / "runs"));
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("one.yaml:5"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("needs at least two in softarm.configurations"), std::string::npos)
-      << r.err;
+  EXPECT_NE(r.err.find("needs at least two in softarm.configurations"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(only_subfolder(dir / "runs") / "one"));
+  r = test::run_command(exe() + " generate " + q(dir / "one.yaml") + " --out " + q(dir / "data"));
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(std::filesystem::exists(dir / "data" / "validation" / "80-65-50"));
   const auto weights = test::source_dir() / "models" / "weights" / "arm_classifier_lstm.pt";
   std::ofstream(dir / "two.yaml") << "name: two\nrunner: softarm\nsoftarm:\n"
                                      "  configurations: [80-65-50, 80-50-35]\n"
                                      "  classification: {weights: "
                                   << q(weights) << "}\n";
-  r = test::run_command(exe() + " validate " + q(dir / "two.yaml"));
+  r = test::run_command(exe() + " run " + q(dir / "two.yaml") + " --out " + q(dir / "runs2"));
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("arm_classifier_lstm.pt: the classifier's classes (80-65-50, 80-65-35, "
                        "80-50-35) do not match softarm.configurations of the scenario "
@@ -247,12 +254,10 @@ TEST(SoftarmRunner, TrainingSweepsWithoutSamplesOfASegmentAreAnError) {
                                          "  simulation: {links_per_segment: 4}\n"
                                          "  load_model: {training_sweeps: 1}\n";
   const auto r = test::run_command("STATEBENCH_MODELS=" + q(dir / "models") + " " + exe() +
-                                   " run " + q(dir / "unswept.yaml") + " --out " +
-                                   q(dir / "runs"));
+                                   " run " + q(dir / "unswept.yaml") + " --out " + q(dir / "runs"));
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_NE(r.err.find("unswept.yaml:7"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("give no sample of its 80 mm segment (load state 65-50)"),
-            std::string::npos)
+  EXPECT_NE(r.err.find("give no sample of its 80 mm segment (load state 65-50)"), std::string::npos)
       << r.err;
   EXPECT_EQ(r.err.find("internal error"), std::string::npos) << r.err;
 }

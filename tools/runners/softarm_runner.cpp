@@ -17,22 +17,8 @@ void SoftarmRunner::add_schema(scenario::Section& top) const {
 void SoftarmRunner::check(const scenario::Value& resolved) const {
   const scenario::Value& a = resolved.at("softarm");
   // Loads every configuration's spec: a bad configuration or spec file stops validation.
-  const ArmLab lab = make_arm_lab(a, RandomStream(0));
+  make_arm_lab(a, RandomStream(0));
   const std::string experiment = a.at("experiment").as_string();
-  const scenario::Value& c = a.at("classification");
-  if (experiment != "load-model") {
-    std::vector<std::string> names;
-    for (const auto& cfg : lab.configurations) names.push_back(cfg.name);
-    if (!c.at("weights").as_string().empty()) {
-      read_scenario_classifier(c, names);
-    } else if (names.size() < 2 && !c.at("classifiers").items().empty()) {
-      const auto& o = a.at("configurations").origin();
-      throw InputError::at_line(o.file, o.line, o.column,
-                                "a configuration classifier tells configurations apart and needs "
-                                "at least two in softarm.configurations to train; give "
-                                "classification.weights to use a trained one");
-    }
-  }
   if (experiment == "end-effector" && a.at("classification").at("weights").as_string().empty() &&
       a.at("classification").at("classifiers").items().empty()) {
     const auto& o = a.at("classification").origin();
@@ -49,9 +35,33 @@ void SoftarmRunner::check(const scenario::Value& resolved) const {
   }
 }
 
+namespace {
+
+// The classifier a run uses or trains must serve its configurations; checked before anything is
+// simulated. Not part of check(): `statebench generate` reads the same scenario and trains
+// nothing.
+void check_classifier(const ArmLab& lab, const scenario::Value& a) {
+  if (a.at("experiment").as_string() == "load-model") return;
+  const scenario::Value& c = a.at("classification");
+  std::vector<std::string> names;
+  for (const auto& cfg : lab.configurations) names.push_back(cfg.name);
+  if (!c.at("weights").as_string().empty()) {
+    read_scenario_classifier(c, names);
+  } else if (names.size() < 2 && !c.at("classifiers").items().empty()) {
+    const auto& o = a.at("configurations").origin();
+    throw InputError::at_line(o.file, o.line, o.column,
+                              "a configuration classifier tells configurations apart and needs "
+                              "at least two in softarm.configurations to train; give "
+                              "classification.weights to use a trained one");
+  }
+}
+
+}  // namespace
+
 void SoftarmRunner::run(RunContext& ctx) const {
   const scenario::Value& a = ctx.scenario.at("softarm");
   const ArmLab lab = make_arm_lab(a, ctx.rng);
+  check_classifier(lab, a);
   record_built_segments(lab, ctx);
   const std::string experiment = a.at("experiment").as_string();
   if (experiment == "classification") {

@@ -551,8 +551,8 @@ void run_end_effector_experiment(const ArmLab& lab, const ArmModels& models,
       for (double x : cmd) max_commanded = std::max(max_commanded, x);
       if (&c == &lab.configurations.front())
         arm_figure.push_back(side_view(arm_method_name(m), first[0].centre_line_m));
-      spdlog::info("end-effector {} {}: {:.2f} ± {:.2f} cm (max {:.2f})", c.name,
-                   arm_method_name(m), s.mean, s.std, s.max);
+      spdlog::info("end-effector {} {}: {} cm (max {:.2f})", c.name, arm_method_name(m), pm(s, 2),
+                   s.max);
     }
     if (against_cc) {
       nlohmann::json& by_method = ctx.metrics["end_effector"][c.name];
