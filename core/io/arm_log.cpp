@@ -1,5 +1,6 @@
 #include "core/io/arm_log.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
@@ -118,10 +119,28 @@ class LogReader {
     layout_.time = t_.column("time_s");
     layout_.configuration = t_.column("configuration");
     const std::string& name = t_.rows[0][layout_.configuration];
-    const ArmConfiguration config = parse_arm_configuration(name, where(0, layout_.configuration));
-    const std::size_t segments = static_cast<std::size_t>(config.segment_count());
-    const std::string why = "configuration " + name + " (line " + std::to_string(t_.row_lines[0]) +
-                            ") has " + std::to_string(segments) + " segments";
+    std::size_t segments = 0;
+    std::string why;
+    if (name == kUnknownArmConfiguration) {
+      // An arm not yet identified: its curvature columns give the number of segments.
+      for (const Role& r : roles_)
+        if (r.kind == Kind::curvature) segments = std::max(segments, r.index + 1);
+      if (segments == 0) {
+        throw InputError::at_line(t_.source, t_.header_line, 0,
+                                  "missing column 'curvature_per_m_0': the configuration is "
+                                  "'unknown' (line " +
+                                      std::to_string(t_.row_lines[0]) +
+                                      "), so the curvature columns give the segments");
+      }
+      why = "the curvature columns of the unknown configuration (line " +
+            std::to_string(t_.row_lines[0]) + ") give " + std::to_string(segments) + " segments";
+    } else {
+      const ArmConfiguration config =
+          parse_arm_configuration(name, where(0, layout_.configuration));
+      segments = static_cast<std::size_t>(config.segment_count());
+      why = "configuration " + name + " (line " + std::to_string(t_.row_lines[0]) + ") has " +
+            std::to_string(segments) + " segments";
+    }
     layout_.command = family(Kind::command, 2 * segments, "actuators", why);
     layout_.pressure = family(Kind::pressure, 2 * segments, "actuators", why);
     layout_.curvature = family(Kind::curvature, segments, "segments", why);
@@ -329,11 +348,18 @@ class LogReader {
 
 void check_log(const std::string& file, const ArmLog& log) {
   const auto fail = [&](const std::string& why) { return InputError::in_file(file, why); };
-  const ArmConfiguration config = parse_arm_configuration(log.configuration, file);
-  if (config.segment_count() != log.segment_count) {
-    throw fail("segment_count " + std::to_string(log.segment_count) + " does not match " +
-               "configuration " + log.configuration + " (" +
-               std::to_string(config.segment_count()) + " segments)");
+  if (log.configuration == kUnknownArmConfiguration) {
+    if (log.segment_count < 1) {
+      throw fail("segment_count " + std::to_string(log.segment_count) +
+                 " of a log of the unknown configuration; expected at least 1");
+    }
+  } else {
+    const ArmConfiguration config = parse_arm_configuration(log.configuration, file);
+    if (config.segment_count() != log.segment_count) {
+      throw fail("segment_count " + std::to_string(log.segment_count) + " does not match " +
+                 "configuration " + log.configuration + " (" +
+                 std::to_string(config.segment_count()) + " segments)");
+    }
   }
   if (log.markers_per_plate < 0) {
     throw fail("markers_per_plate " + std::to_string(log.markers_per_plate) +

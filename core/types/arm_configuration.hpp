@@ -9,7 +9,7 @@
 namespace sb {
 
 struct ArmConfiguration {
-  std::string name;                 // "80-65-50": widths in mm, base first
+  std::string name;  // "80-65-50": widths in mm, base first
   std::vector<int> segment_width_mm;
 
   int segment_count() const { return static_cast<int>(segment_width_mm.size()); }
@@ -17,6 +17,11 @@ struct ArmConfiguration {
     return segment_width_mm[static_cast<std::size_t>(segment)] * 1e-3;
   }
 };
+
+// The configuration an arm log gives for an arm not yet identified: a rig's calibration sweep,
+// recorded to find out which arm is mounted (docs/arm-log.md). It is no configuration: nothing
+// parses it, and only the configuration classifier reads such a log.
+inline constexpr const char* kUnknownArmConfiguration = "unknown";
 
 // Parses "80-65-50". Throws InputError naming `where` (a file:line prefix or a description) when
 // the text is not widths in mm joined by '-', a width is not positive, or a segment is wider than

@@ -7,6 +7,7 @@
 #include <limits>
 #include <map>
 
+#include "core/types/arm_configuration.hpp"
 #include "tests/core/io_test_support.hpp"
 #include "tests/support/test_paths.hpp"
 
@@ -230,6 +231,45 @@ TEST(ArmLog, ConfigurationThatChangesOrDoesNotParseIsRejected) {
   const std::string wider = reject("config_wider", std::string(kHeader) + "0,50-65,1,0,1,0,0\n");
   EXPECT_NE(wider.find(at("config_wider", "2:2: arm configuration '50-65'")), std::string::npos)
       << wider;
+}
+
+// A rig's calibration sweep of an arm not yet identified: configuration 'unknown', the segments
+// counted from the curvature columns. It reads and writes back byte for byte; without curvature
+// columns, or with a gap in them, it is rejected at the header.
+TEST(ArmLog, AnUnknownConfigurationTakesItsSegmentsFromTheCurvatureColumns) {
+  const auto dir = sb::test::scratch_dir("arm_log_unknown");
+  sb::ArmLog log = sample_log(12, 1);
+  log.configuration = sb::kUnknownArmConfiguration;
+  for (auto& s : log.samples) s.configuration = log.configuration;
+  sb::io::write_arm_log(dir / "a.csv", log);
+  const sb::ArmLog back = sb::io::read_arm_log(dir / "a.csv");
+  EXPECT_EQ(back.configuration, "unknown");
+  EXPECT_EQ(back.segment_count, 3);
+  expect_logs_equal(log, back);
+  sb::io::write_arm_log(dir / "b.csv", back);
+  EXPECT_EQ(slurp(dir / "a.csv"), slurp(dir / "b.csv"));
+
+  const std::string none = reject("unknown_none", "time_s,configuration\n0,unknown\n");
+  EXPECT_NE(none.find(at("unknown_none",
+                         "1: missing column 'curvature_per_m_0': the "
+                         "configuration is 'unknown' (line 2)")),
+            std::string::npos)
+      << none;
+  const std::string gap =
+      reject("unknown_gap",
+             "time_s,configuration,command_psi_0,command_psi_1,command_psi_2,command_psi_3,"
+             "pressure_psi_0,pressure_psi_1,pressure_psi_2,pressure_psi_3,curvature_per_m_1\n"
+             "0,unknown,0,0,0,0,0,0,0,0,0\n");
+  EXPECT_NE(gap.find("missing column 'curvature_per_m_0': the curvature columns of the unknown "
+                     "configuration (line 2) give 2 segments"),
+            std::string::npos)
+      << gap;
+  log.segment_count = 0;
+  EXPECT_NE(input_error_of([&] {
+              sb::io::write_arm_log(dir / "c.csv", log);
+            }).find("segment_count 0 of a log of the unknown configuration"),
+            std::string::npos);
+  EXPECT_FALSE(std::filesystem::exists(dir / "c.csv"));
 }
 
 TEST(ArmLog, MarkerColumnsMustBeCompleteAndConsistent) {

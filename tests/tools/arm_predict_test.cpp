@@ -261,6 +261,43 @@ TEST(ArmPredictFixture, TheCommittedCalibrationSweepIsClassifiedAsItsArm) {
   EXPECT_TRUE(r.err.empty()) << r.err;  // a calibration sweep: no warning
 }
 
+// The same sweep as a rig records it before it knows the arm: configuration 'unknown'. It is
+// classified as before and counted as no known configuration; a trainer refuses it.
+TEST(ArmPredictFixture, ASweepOfAnUnknownArmIsClassified) {
+  const auto dir = test::scratch_dir("arm-predict-unknown");
+  const auto fixture =
+      test::source_dir() / "tests" / "data" / "softarm" / "calibration" / "80-65-50";
+  std::string text = io::read_file(fixture / "sweep_0000.csv");
+  std::size_t n = 0;
+  for (std::size_t at = text.find(",80-65-50,"); at != std::string::npos;
+       at = text.find(",80-65-50,", at)) {
+    text.replace(at, 10, ",unknown,");
+    ++n;
+  }
+  ASSERT_GT(n, 100u);
+  std::filesystem::create_directories(dir / "rig");
+  io::write_file_atomic(dir / "rig" / "sweep.csv", text);
+  const auto r = test::run_command(exe() + " -q predict arm-configuration --weights " +
+                                   q(weights_dir() / "arm_classifier_lstm.pt") + " " +
+                                   q(dir / "rig" / "sweep.csv"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("sweep.csv  80-65-50"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("not a class"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("no log names one of the classifier's configurations"), std::string::npos)
+      << r.out;
+  // As a training log it is refused, named.
+  std::filesystem::create_directories(dir / "data" / "calibration" / "80-65-50");
+  io::write_file_atomic(dir / "data" / "calibration" / "80-65-50" / "sweep.csv", text);
+  const auto t = test::run_command(exe() + " -q train arm-classifier --data " + q(dir / "data") +
+                                   " --out " + q(dir / "c.pt"));
+  EXPECT_EQ(t.exit_code, 2);
+  EXPECT_NE(t.err.find("sweep.csv: a log of the unknown configuration in the folder of "
+                       "configuration 80-65-50"),
+            std::string::npos)
+      << t.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "c.pt"));
+}
+
 tools::ArmLab default_lab() {
   scenario::Section root;
   tools::add_arm_lab_schema(root.add_section("softarm", "the lab"));

@@ -196,9 +196,10 @@ int predict_arm_configuration_command(const PredictArmConfigurationArgs& a) {
                 p.configuration.c_str());
     for (double x : p.probabilities) std::printf("  %11s", fixed(x, 4).c_str());
     std::printf("  %s%s\n", logged[i].c_str(),
-                !known                         ? " (not a class)"
-                : logged[i] == p.configuration ? ""
-                                               : " (differs)");
+                logged[i] == kUnknownArmConfiguration ? ""
+                : !known                              ? " (not a class)"
+                : logged[i] == p.configuration        ? ""
+                                                      : " (differs)");
     std::vector<std::string> row{files[i].string(), logged[i], p.configuration};
     for (double x : p.probabilities) row.push_back(io::detail::to_text(x));
     rows.push_back(std::move(row));

@@ -41,6 +41,13 @@ ArmLogFolders read_arm_log_folders(const fs::path& dir, const std::string& expec
     std::vector<ArmLog> logs;
     for (const fs::path& f : files) {
       ArmLog log = io::read_arm_log(f);
+      if (log.configuration == kUnknownArmConfiguration) {
+        throw InputError::in_file(f.string(),
+                                  "a log of the unknown configuration in the folder of "
+                                  "configuration " +
+                                      name + "; expected only logs of " + name +
+                                      " there, naming it");
+      }
       if (log.configuration != name) {
         throw InputError::in_file(f.string(), "a log of configuration " + log.configuration +
                                                   " in the folder of configuration " + name +

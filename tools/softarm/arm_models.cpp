@@ -70,6 +70,10 @@ std::vector<LoadTuple> load_tuples(const std::vector<ArmLog>& logs, const LoadTu
   constexpr double kStampSlack_s = 1e-6;  // stamps are written with finite precision
   std::vector<LoadTuple> out;
   for (const ArmLog& log : logs) {
+    if (log.configuration == kUnknownArmConfiguration) {
+      throw InputError(
+          "arm log of the unknown configuration: load data needs the configuration of the arm");
+    }
     const ArmConfiguration c = parse_arm_configuration(log.configuration, "arm log");
     std::vector<std::string> states;
     for (int s = 0; s < c.segment_count(); ++s) states.push_back(arm_load_state(c, s));
