@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <stdexcept>
 
 #include "core/error.hpp"
 #include "core/geometry/se3.hpp"
@@ -289,6 +290,15 @@ double ActuatorSpec::tube_flexural_rigidity_n_m2() const {
   const double ro = 0.5 * outer_diameter_m();
   const double ri = 0.5 * inner_diameter_m;
   return youngs_modulus_pa * kPi * (ro * ro * ro * ro - ri * ri * ri * ri) / 4.0;
+}
+
+const scenario::Section& arm_spec_schema(const std::string& kind) {
+  if (kind == "arm") return arm_schema();
+  if (kind == "actuator") return actuator_schema();
+  if (kind == "segment") return segment_schema();
+  if (kind == "pneumatics") return pneumatics_schema();
+  if (kind == "mocap") return mocap_schema();
+  throw std::invalid_argument("arm_spec_schema: no spec file kind '" + kind + "'");
 }
 
 std::vector<std::string> arm_configuration_names(const std::filesystem::path& models_dir) {

@@ -14,6 +14,10 @@
 
 #include "core/types/arm_configuration.hpp"
 
+namespace sb::scenario {
+class Section;
+}
+
 namespace sb::sim {
 
 // One extending actuator: an elastomer tube in a braided sleeve (models/arms/actuator.yaml).
@@ -140,5 +144,10 @@ ArmSpec load_arm_spec(const std::filesystem::path& models_dir, const std::string
 
 // The configurations listed in models_dir/arms/arm.yaml, in file order.
 std::vector<std::string> arm_configuration_names(const std::filesystem::path& models_dir);
+
+// The schema the loader checks a spec file of one kind against ("arm", "actuator", "segment",
+// "pneumatics" or "mocap"), with every key's range; for tools and tests that walk the values.
+// Throws std::invalid_argument for another kind.
+const scenario::Section& arm_spec_schema(const std::string& kind);
 
 }  // namespace sb::sim
