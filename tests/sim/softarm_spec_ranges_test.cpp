@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <regex>
 #include <set>
@@ -141,6 +142,7 @@ TEST(SoftarmSpecRanges, EveryValueAtEitherEndOfItsRangeBuildsAnArmOrIsRejectedBy
   };
   EXPECT_EQ(rejected, expected);
   EXPECT_GE(built, 70);
+  std::printf("%d arms built, %zu values rejected\n", built, rejected.size());
 }
 
 }  // namespace
