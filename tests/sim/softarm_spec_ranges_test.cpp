@@ -7,7 +7,6 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
-#include <regex>
 #include <set>
 #include <sstream>
 #include <string>
@@ -21,8 +20,6 @@
 
 namespace sb::sim {
 namespace {
-
-std::filesystem::path models_dir() { return test::source_dir() / "models"; }
 
 std::string read_text(const std::filesystem::path& path) {
   std::stringstream text;
@@ -53,19 +50,25 @@ std::string text_of(double v, bool integer) {
 // The outcome of the arm 80-65-50 built from models/arms with `key` of `file` set to `value`:
 // "ok", or "rejected: <message>"; a failure of any other kind fails the test.
 std::string outcome(const std::string& file, const std::string& key, const std::string& value) {
-  const auto dir = test::scratch_dir("softarm-spec-ranges");
-  std::filesystem::create_directories(dir / "arms");
-  for (const auto& entry : std::filesystem::directory_iterator(models_dir() / "arms")) {
-    std::filesystem::copy_file(entry.path(), dir / "arms" / entry.path().filename(),
-                               std::filesystem::copy_options::overwrite_existing);
-  }
+  const auto dir = test::copy_of_arm_specs("softarm-spec-ranges");
   const auto path = dir / "arms" / file;
-  const std::string text = read_text(path);
-  const std::regex line("^(\\s*" + key + ":\\s*)[^\\s#]+", std::regex::multiline);
-  std::smatch m;
-  if (!std::regex_search(text, m, line)) return "absent";
-  std::ofstream(path, std::ios::trunc)
-      << m.prefix().str() << m[1].str() << value << m.suffix().str();
+  // The first line "<indent>key: value": the value up to a space or a comment goes.
+  std::istringstream lines(read_text(path));
+  std::string text, line;
+  bool found = false;
+  while (std::getline(lines, line)) {
+    const std::size_t start = line.find_first_not_of(' ');
+    if (!found && start != std::string::npos &&
+        line.compare(start, key.size() + 1, key + ":") == 0) {
+      const std::size_t v = line.find_first_not_of(' ', start + key.size() + 1);
+      const std::size_t end = line.find_first_of(" #", v);
+      line = line.substr(0, v) + value + (end == std::string::npos ? "" : line.substr(end));
+      found = true;
+    }
+    text += line + "\n";
+  }
+  if (!found) return "absent";
+  std::ofstream(path, std::ios::trunc) << text;
   try {
     const ArmSpec spec = load_arm_spec(dir, "80-65-50", "test");
     ArmSimulator sim(spec, ArmSimOptions{}, RandomStream(5));

@@ -74,11 +74,7 @@ TEST(SoftarmSpec, ConfigurationErrorsNameWhereTheConfigurationCameFrom) {
 // A copy of models/arms in a scratch folder with one file's text replaced.
 std::filesystem::path models_with(const std::string& file, const std::string& from,
                                   const std::string& to) {
-  const auto dir = test::scratch_dir("softarm-spec");
-  std::filesystem::create_directories(dir / "arms");
-  for (const auto& entry : std::filesystem::directory_iterator(models_dir() / "arms")) {
-    std::filesystem::copy_file(entry.path(), dir / "arms" / entry.path().filename());
-  }
+  const auto dir = test::copy_of_arm_specs("softarm-spec");
   const auto path = dir / "arms" / file;
   std::stringstream text;
   text << std::ifstream(path).rdbuf();

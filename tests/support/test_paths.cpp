@@ -44,6 +44,14 @@ std::filesystem::path scratch_dir(const std::string& name) {
   return dir;
 }
 
+std::filesystem::path copy_of_arm_specs(const std::string& name) {
+  const auto dir = scratch_dir(name);
+  std::filesystem::create_directories(dir / "arms");
+  for (const auto& entry : std::filesystem::directory_iterator(source_dir() / "models" / "arms"))
+    std::filesystem::copy_file(entry.path(), dir / "arms" / entry.path().filename());
+  return dir;
+}
+
 namespace {
 std::string slurp(const std::filesystem::path& p) {
   std::ifstream in(p, std::ios::binary);

@@ -16,6 +16,9 @@ std::filesystem::path real_data_dir();
 std::filesystem::path statebench_exe();
 // A fresh empty folder for one test; every such folder is removed when the test program exits.
 std::filesystem::path scratch_dir(const std::string& name);
+// scratch_dir(name) holding a copy of the repository's arm specs in arms/: a models folder for
+// sim::load_arm_spec and STATEBENCH_MODELS, for a test to change the copy.
+std::filesystem::path copy_of_arm_specs(const std::string& name);
 
 // Every regular file under dir (paths relative to it, with '/') and its bytes: two folders hold
 // the same bytes exactly when their trees compare equal.

@@ -236,12 +236,10 @@ TEST(SoftarmRunner, ClassifiersThatCannotServeTheRunAreRejectedBeforeSimulating)
 // above the 0.2 psi the load data needs) stops with the segment named, exit 2, not an internal
 // error.
 TEST(SoftarmRunner, TrainingSweepsWithoutSamplesOfASegmentAreAnError) {
-  const auto dir = test::scratch_dir("softarm-unswept");
-  std::filesystem::create_directories(dir / "models" / "arms");
-  for (const auto& e : std::filesystem::directory_iterator(test::source_dir() / "models" / "arms"))
-    std::filesystem::copy_file(e.path(), dir / "models" / "arms" / e.path().filename());
+  const auto models = test::copy_of_arm_specs("softarm-unswept");
+  const auto dir = test::scratch_dir("softarm-unswept-run");
   {
-    const auto path = dir / "models" / "arms" / "pneumatics.yaml";
+    const auto path = models / "arms" / "pneumatics.yaml";
     std::string text = io::read_file(path);
     const std::string from = "range_psi: 15.0";
     ASSERT_NE(text.find(from), std::string::npos);
@@ -253,8 +251,8 @@ TEST(SoftarmRunner, TrainingSweepsWithoutSamplesOfASegmentAreAnError) {
                                          "  configurations: [80-65-50]\n"
                                          "  simulation: {links_per_segment: 4}\n"
                                          "  load_model: {training_sweeps: 1}\n";
-  const auto r = test::run_command("STATEBENCH_MODELS=" + q(dir / "models") + " " + exe() +
-                                   " run " + q(dir / "unswept.yaml") + " --out " + q(dir / "runs"));
+  const auto r = test::run_command("STATEBENCH_MODELS=" + q(models) + " " + exe() + " run " +
+                                   q(dir / "unswept.yaml") + " --out " + q(dir / "runs"));
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_NE(r.err.find("unswept.yaml:7"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("give no sample of its 80 mm segment (load state 65-50)"), std::string::npos)
