@@ -158,13 +158,6 @@ Value load_checked(const std::filesystem::path& path, const Section& schema,
   return scenario::validate(scenario::load_yaml_file(path), schema);
 }
 
-// "file:line:column" of a value, for messages that compare values of two files.
-std::string location_of(const Value& v) {
-  const auto& o = v.origin();
-  return o.file + ":" + std::to_string(o.line) +
-         (o.column > 0 ? ":" + std::to_string(o.column) : "");
-}
-
 // `max_psi_at` receives where the pressure limit is written.
 ActuatorSpec read_actuator(const std::filesystem::path& path, std::string& max_psi_at) {
   const Value v = load_checked(path, actuator_schema(), "actuator");
@@ -185,7 +178,7 @@ ActuatorSpec read_actuator(const std::filesystem::path& path, std::string& max_p
   a.sheath_mass_kg = need(sh, "mass_kg");
   a.end_fittings_mass_kg = need(sh, "end_fittings_mass_kg");
   a.max_pressure_psi = need(v.at("pressure"), "max_psi");
-  max_psi_at = location_of(v.at("pressure").at("max_psi"));
+  max_psi_at = v.at("pressure").at("max_psi").where();
   if (!(a.inflated_diameter_m >= a.inner_diameter_m)) {
     throw error_at(sh.at("inflated_diameter_m"),
                    "'inflated_diameter_m' must be at least the tube's inner diameter (" +
@@ -204,7 +197,7 @@ SegmentSpec read_segment(const std::filesystem::path& path, std::string& count_a
   s.length_m = need(v, "length_m");
   const Value& p = v.at("plates");
   s.plate_count = static_cast<int>(p.at("count").as_int());
-  count_at = location_of(p.at("count"));
+  count_at = p.at("count").where();
   s.plate_mass_kg = need(p, "mass_kg");
   return s;
 }
@@ -223,7 +216,7 @@ void read_pneumatics(const std::filesystem::path& path, PneumaticsSpec& pn,
   const Value& relief = v.at("relief");
   pn.relief_crack_psi = need(relief, "crack_psi");
   pn.relief_full_psi = need(relief, "full_psi");
-  relief_full_at = location_of(relief.at("full_psi"));
+  relief_full_at = relief.at("full_psi").where();
   if (!(pn.relief_full_psi > pn.relief_crack_psi)) {
     throw error_at(relief.at("full_psi"), "'full_psi' must exceed 'crack_psi' (" +
                                               io::detail::to_text(pn.relief_crack_psi) + " psi)");
@@ -318,7 +311,7 @@ ArmSpec load_arm_spec(const std::filesystem::path& models_dir, const std::string
 
   // The listed configurations must themselves be valid tapered arms.
   for (const auto& item : v.at("configurations").items()) {
-    parse_arm_configuration(item.as_string(), location_of(item));
+    parse_arm_configuration(item.as_string(), item.where());
     spec.known_configurations.push_back(item.as_string());
   }
 
