@@ -204,21 +204,59 @@ TEST_F(CliRun, BadScenarioStopsBeforeWritingAnything) {
   EXPECT_FALSE(std::filesystem::exists(dir / "runs"));
 }
 
-TEST_F(CliRun, UnknownGateMetricIsBadInput) {
+TEST_F(CliRun, UnknownGateMetricIsBadInputThatKeepsTheFinishedRun) {
   const auto dir = test::scratch_dir("cli-run-metric");
   std::ofstream(dir / "g.yaml") << "include: " << scenario("kitti07_identity.yaml").string()
                                 << "\nname: gate-typo\nevaluate:\n  gates:\n"
-                                << "    - metric: kitti.translaton_pct\n      max: 1\n";
+                                << "    - metric: kitti.translaton_pct\n      max: 1\n"
+                                << "    - metric: kitti.translation_pct\n      max: 1\n";
   const auto r =
       test::run_command(exe() + " run " + q(dir / "g.yaml") + " --out " + q(dir / "runs"));
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find("g.yaml:5:15: gate metric 'kitti.translaton_pct' is not a metric of this "
-                       "run; did you mean 'kitti.translation_pct'?"),
-            std::string::npos)
-      << r.err;
-  // The failed scenario leaves no folder of its own behind.
+  const std::string msg =
+      "g.yaml:5:15: gate metric 'kitti.translaton_pct' is not a metric of this run; did you mean "
+      "'kitti.translation_pct'?";
+  EXPECT_NE(r.err.find(msg), std::string::npos) << r.err;
+  // The run itself finished, so its outputs are kept: a typo in a gate costs no experiment. The
+  // other gate is still evaluated, and the bad one is an error, neither passed nor failed.
   const auto run_dir = only_subfolder(dir / "runs");
-  EXPECT_FALSE(std::filesystem::exists(run_dir / "gate-typo"));
+  const auto metrics = nlohmann::json::parse(io::read_file(run_dir / "gate-typo" / "metrics.json"));
+  ASSERT_EQ(metrics.at("gates").size(), 2u);
+  EXPECT_NE(metrics["gates"][0].at("error").get<std::string>().find(msg), std::string::npos);
+  EXPECT_FALSE(metrics["gates"][0].at("passed").get<bool>());
+  EXPECT_TRUE(metrics["gates"][1].at("passed").get<bool>());
+  EXPECT_FALSE(metrics["gates"][1].contains("error"));
+  EXPECT_NE(io::read_file(run_dir / "gate-typo" / "report.html").find("did you mean"),
+            std::string::npos);
+  EXPECT_NE(r.out.find("  error gate-typo: "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("  pass  gate-typo: kitti.translation_pct"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("report: "), std::string::npos) << r.out;
+  const std::string junit = io::read_file(run_dir / "junit.xml");
+  EXPECT_NE(junit.find("tests=\"2\" failures=\"0\" errors=\"1\""), std::string::npos) << junit;
+  EXPECT_NE(io::read_file(run_dir / "summary.md").find("| error  | 1/2"), std::string::npos);
+}
+
+TEST_F(CliRun, GatesThatCanNeverPassAreRejectedBeforeTheRun) {
+  const auto dir = test::scratch_dir("cli-run-gate-bounds");
+  const std::string base = "include: " + scenario("kitti07_identity.yaml").string() +
+                           "\nname: gate-bounds\nevaluate:\n  gates:\n" +
+                           "    - metric: kitti.translation_pct\n";
+  std::ofstream(dir / "inverted.yaml") << base << "      min: 2\n      max: 1\n";
+  std::ofstream(dir / "unbounded.yaml") << base;
+  const auto inverted =
+      test::run_command(exe() + " run " + q(dir / "inverted.yaml") + " --out " + q(dir / "runs"));
+  EXPECT_EQ(inverted.exit_code, 2);
+  EXPECT_NE(inverted.err.find("inverted.yaml:7:12: gate on 'kitti.translation_pct': 'max' 1 is "
+                              "below 'min' 2, so it can never pass"),
+            std::string::npos)
+      << inverted.err;
+  const auto unbounded = test::run_command(exe() + " validate " + q(dir / "unbounded.yaml"));
+  EXPECT_EQ(unbounded.exit_code, 2);
+  EXPECT_NE(unbounded.err.find("unbounded.yaml:5:7: gate on 'kitti.translation_pct' needs 'min', "
+                               "'max' or both"),
+            std::string::npos)
+      << unbounded.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "runs"));
 }
 
 TEST_F(CliRun, SameScenarioAndSeedGiveTheSameBytes) {

@@ -42,6 +42,7 @@ std::string GateResult::describe() const {
   } else {
     bounds = "(no bound)";
   }
+  if (!error.empty()) return metric + " = (not a metric of this run) " + bounds;
   return metric + " = " + (defined ? num(value) : std::string("undefined")) + " " + bounds;
 }
 
@@ -74,8 +75,27 @@ std::vector<std::string> metric_names(const nlohmann::json& metrics) {
   return names;
 }
 
+void check_gates(const scenario::Value& gates) {
+  for (const scenario::Value& g : gates.items()) {
+    const std::string metric = g.at("metric").as_string();
+    const scenario::Value* min = g.find("min");
+    const scenario::Value* max = g.find("max");
+    if (!min && !max) {
+      throw InputError::at_line(g.origin().file, g.origin().line, g.origin().column,
+                                "gate on '" + metric + "' needs 'min', 'max' or both");
+    }
+    if (min && max && min->as_double() > max->as_double()) {
+      throw InputError::at_line(max->origin().file, max->origin().line, max->origin().column,
+                                "gate on '" + metric + "': 'max' " + num(max->as_double()) +
+                                    " is below 'min' " + num(min->as_double()) +
+                                    ", so it can never pass");
+    }
+  }
+}
+
 std::vector<GateResult> evaluate_gates(const scenario::Value& gates,
                                        const nlohmann::json& metrics) {
+  check_gates(gates);
   std::vector<GateResult> results;
   for (const scenario::Value& g : gates.items()) {
     GateResult r;
@@ -83,17 +103,16 @@ std::vector<GateResult> evaluate_gates(const scenario::Value& gates,
     r.metric = metric.as_string();
     if (const auto* v = g.find("min")) r.min = v->as_double();
     if (const auto* v = g.find("max")) r.max = v->as_double();
-    if (!r.min && !r.max) {
-      throw InputError::at_line(g.origin().file, g.origin().line, g.origin().column,
-                                "gate on '" + r.metric + "' needs 'min', 'max' or both");
-    }
     const nlohmann::json* value = find_metric(metrics, r.metric);
     if (!value || !(value->is_number() || value->is_null())) {
       std::string msg = "gate metric '" + r.metric + "' is not a metric of this run";
       const std::string near = scenario::nearest(r.metric, metric_names(metrics));
       if (!near.empty()) msg += "; did you mean '" + near + "'?";
-      throw InputError::at_line(metric.origin().file, metric.origin().line, metric.origin().column,
-                                msg);
+      r.error = InputError::at_line(metric.origin().file, metric.origin().line,
+                                    metric.origin().column, msg)
+                    .what();
+      results.push_back(r);
+      continue;
     }
     r.defined = value->is_number();
     if (r.defined) {

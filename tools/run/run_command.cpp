@@ -24,6 +24,8 @@ struct ScenarioOutcome {
   std::string runner;
   std::string status;  // "pass", "FAIL", "error"
   std::string message;
+  // The runner finished, but a gate names no metric of the run: the outputs are kept.
+  bool kept = false;
   std::vector<GateResult> gates;
   double seconds = 0.0;
   std::filesystem::path dir;
@@ -69,6 +71,7 @@ nlohmann::json gates_json(const std::vector<GateResult>& gates) {
   for (const auto& g : gates) {
     nlohmann::json j = {{"metric", g.metric}, {"passed", g.passed}};
     j["value"] = g.defined ? nlohmann::json(g.value) : nlohmann::json(nullptr);
+    if (!g.error.empty()) j["error"] = g.error;
     if (g.min) j["min"] = *g.min;
     if (g.max) j["max"] = *g.max;
     out.push_back(j);
@@ -101,7 +104,8 @@ void write_scenario_outputs(const ScenarioFile& sc, const RunContext& ctx,
     for (const auto& n : ctx.notes) html.paragraph(n);
     std::vector<report::Gate> badges;
     for (const auto& g : gates) {
-      badges.push_back({g.metric, g.passed, g.describe().substr(g.metric.size() + 1)});
+      badges.push_back({g.metric, g.passed,
+                        g.error.empty() ? g.describe().substr(g.metric.size() + 1) : g.error});
     }
     if (!badges.empty()) html.gates(badges);
     for (const auto& t : ctx.tables) html.table(t);
@@ -126,10 +130,25 @@ ScenarioOutcome run_one(const ScenarioFile& sc, const std::filesystem::path& run
     RunContext ctx{sc.resolved, outcome.dir, RandomStream(sc.seed)};
     sc.runner->run(ctx);
     outcome.gates = evaluate_gates(*sc.resolved.find_path("evaluate.gates"), ctx.metrics);
+    // A gate that names no metric is found only now, after the run. Its outputs are whole, so
+    // they are kept: a typo in a gate does not cost an experiment. The scenario is still bad
+    // input (exit 2); its report and metrics.json carry the error on that gate.
+    for (const auto& g : outcome.gates) {
+      if (g.error.empty()) continue;
+      ctx.notes.push_back("This scenario's gates could not all be evaluated: " + g.error);
+      outcome.message += (outcome.message.empty() ? "" : "\n") + g.error;
+    }
     write_scenario_outputs(sc, ctx, outcome.gates);
     bool all = true;
     for (const auto& g : outcome.gates) all = all && g.passed;
     outcome.status = all ? "pass" : "FAIL";
+    if (!outcome.message.empty()) {
+      outcome.status = "error";
+      outcome.kept = true;
+      spdlog::error("{}", outcome.message);
+      spdlog::error("scenario {}: the run finished; its outputs are kept in {}", sc.name,
+                    outcome.dir.string());
+    }
   } catch (const InputError& e) {
     // No half-written scenario folder: what failed leaves nothing behind.
     std::filesystem::remove_all(outcome.dir);
@@ -139,7 +158,8 @@ ScenarioOutcome run_one(const ScenarioFile& sc, const std::filesystem::path& run
   }
   outcome.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   for (const auto& g : outcome.gates) {
-    if (!g.passed) spdlog::warn("scenario {}: gate failed: {}", sc.name, g.describe());
+    if (!g.passed && g.error.empty())
+      spdlog::warn("scenario {}: gate failed: {}", sc.name, g.describe());
   }
   return outcome;
 }
@@ -150,8 +170,9 @@ std::string junit_xml(const std::vector<ScenarioOutcome>& outcomes) {
   for (const auto& o : outcomes) {
     std::size_t f = 0;
     std::string cases;
-    if (o.status == "error") {
-      ++errors;
+    std::size_t e = 0;
+    if (o.status == "error" && !o.kept) {
+      ++e;
       cases += "    <testcase classname=\"" + report::html_escape(o.name) + "\" name=\"run\">\n";
       cases +=
           "      <error message=\"" + report::html_escape(o.message) + "\"/>\n    </testcase>\n";
@@ -159,21 +180,24 @@ std::string junit_xml(const std::vector<ScenarioOutcome>& outcomes) {
     for (const auto& g : o.gates) {
       cases += "    <testcase classname=\"" + report::html_escape(o.name) + "\" name=\"" +
                report::html_escape(g.metric) + "\">\n";
-      if (!g.passed) {
+      if (!g.error.empty()) {
+        ++e;
+        cases += "      <error message=\"" + report::html_escape(g.error) + "\"/>\n";
+      } else if (!g.passed) {
         ++f;
         cases += "      <failure message=\"" + report::html_escape(g.describe()) + "\"/>\n";
       }
       cases += "    </testcase>\n";
     }
-    const std::size_t n = o.gates.size() + (o.status == "error" ? 1 : 0);
+    const std::size_t n = o.gates.size() + (o.status == "error" && !o.kept ? 1 : 0);
     tests += n;
     failures += f;
+    errors += e;
     char time[32];
     std::snprintf(time, sizeof(time), "%.3f", o.seconds);
     body += "  <testsuite name=\"" + report::html_escape(o.name) + "\" tests=\"" +
             std::to_string(n) + "\" failures=\"" + std::to_string(f) + "\" errors=\"" +
-            std::to_string(o.status == "error" ? 1 : 0) + "\" time=\"" + time + "\">\n" + cases +
-            "  </testsuite>\n";
+            std::to_string(e) + "\" time=\"" + time + "\">\n" + cases + "  </testsuite>\n";
   }
   return "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites name=\"statebench\" tests=\"" +
          std::to_string(tests) + "\" failures=\"" + std::to_string(failures) + "\" errors=\"" +
@@ -191,8 +215,9 @@ report::Table summary_table(const std::vector<ScenarioOutcome>& outcomes,
     for (const auto& g : o.gates) passed += g.passed ? 1 : 0;
     t.add_row({o.name, o.runner, o.status,
                std::to_string(passed) + "/" + std::to_string(o.gates.size()), o.seconds,
-               o.status == "error" ? std::string("-")
-                                   : std::filesystem::relative(o.dir, run_dir).string()});
+               o.status == "error" && !o.kept
+                   ? std::string("-")
+                   : std::filesystem::relative(o.dir, run_dir).string()});
   }
   return t;
 }
@@ -224,13 +249,19 @@ int run_scenarios(const RunOptions& options) {
   std::cout << summary.to_markdown() << "\n";
   for (const auto& o : outcomes) {
     for (const auto& g : o.gates) {
-      std::cout << (g.passed ? "  pass  " : "  FAIL  ") << o.name << ": " << g.describe() << "\n";
+      if (!g.error.empty()) {
+        std::cout << "  error " << o.name << ": " << g.error << "\n";
+      } else {
+        std::cout << (g.passed ? "  pass  " : "  FAIL  ") << o.name << ": " << g.describe() << "\n";
+      }
     }
-    if (o.status == "error") std::cout << "  error " << o.name << ": " << o.message << "\n";
+    if (o.status == "error" && !o.kept) {
+      std::cout << "  error " << o.name << ": " << o.message << "\n";
+    }
   }
   std::cout << "run folder: " << run_dir.string() << "\n";
   for (const auto& o : outcomes) {
-    if (o.status != "error" && std::filesystem::exists(o.dir / "report.html")) {
+    if ((o.status != "error" || o.kept) && std::filesystem::exists(o.dir / "report.html")) {
       std::cout << "report: " << (o.dir / "report.html").string() << "\n";
     }
   }

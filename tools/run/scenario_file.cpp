@@ -4,6 +4,7 @@
 
 #include "core/error.hpp"
 #include "core/scenario/loader.hpp"
+#include "tools/run/gates.hpp"
 
 namespace sb::tools {
 
@@ -60,6 +61,7 @@ ScenarioFile load_scenario(const std::filesystem::path& path, std::optional<std:
   out.path = path;
   out.runner = runner;
   out.resolved = scenario::validate(doc.root, scenario_schema(*runner));
+  check_gates(*out.resolved.find_path("evaluate.gates"));
   runner->check(out.resolved);
   out.name = out.resolved.at("name").as_string();
   out.seed = static_cast<std::uint64_t>(out.resolved.at("seed").as_int());
