@@ -234,6 +234,30 @@ TEST_F(CliRun, UnknownGateMetricIsBadInputThatKeepsTheFinishedRun) {
   const std::string junit = io::read_file(run_dir / "junit.xml");
   EXPECT_NE(junit.find("tests=\"2\" failures=\"0\" errors=\"1\""), std::string::npos) << junit;
   EXPECT_NE(io::read_file(run_dir / "summary.md").find("| error  | 1/2"), std::string::npos);
+
+  // The corrected gates apply to the kept metrics.json without running the scenario again.
+  const auto metrics_file = run_dir / "gate-typo" / "metrics.json";
+  const std::string eval = exe() + " eval gates " + q(dir / "g.yaml") + " --metrics ";
+  const auto fixed = test::run_command(
+      eval + q(metrics_file) + " --set 'evaluate.gates=[{metric: kitti.translation_pct, max: 1}]'");
+  EXPECT_EQ(fixed.exit_code, 0) << fixed.err;
+  EXPECT_NE(fixed.out.find("  pass  gate-typo: kitti.translation_pct = 0 <= 1"), std::string::npos)
+      << fixed.out;
+  const auto failing = test::run_command(
+      eval + q(metrics_file) + " --set 'evaluate.gates=[{metric: kitti.translation_pct, min: 1}]'");
+  EXPECT_EQ(failing.exit_code, 1) << failing.err;
+  const auto still_typo = test::run_command(eval + q(metrics_file));
+  EXPECT_EQ(still_typo.exit_code, 2);
+  EXPECT_NE(still_typo.err.find(msg), std::string::npos) << still_typo.err;
+  std::ofstream(dir / "cut.json") << "{\"scenario\": {\"runner\": ";
+  const auto cut = test::run_command(eval + q(dir / "cut.json"));
+  EXPECT_EQ(cut.exit_code, 2);
+  EXPECT_NE(cut.err.find("cut.json: byte 25: not valid JSON"), std::string::npos) << cut.err;
+  std::ofstream(dir / "other.json") << "{\"scenario\": {\"runner\": \"softarm\"}}";
+  const auto other = test::run_command(eval + q(dir / "other.json"));
+  EXPECT_EQ(other.exit_code, 2);
+  EXPECT_NE(other.err.find("other.json: is of a run of runner 'softarm'"), std::string::npos)
+      << other.err;
 }
 
 TEST_F(CliRun, GatesThatCanNeverPassAreRejectedBeforeTheRun) {

@@ -120,7 +120,8 @@ int run_cli(int argc, char** argv) {
   std::vector<std::string> validate_sets;
   add_set_option(*validate, validate_sets);
 
-  auto* eval = app.add_subcommand("eval", "evaluate estimates against ground truth");
+  auto* eval = app.add_subcommand(
+      "eval", "evaluate estimates against ground truth, or a finished run against gates");
   eval->require_subcommand(1);
   auto* traj = eval->add_subcommand("traj", "APE, RPE and KITTI drift of a trajectory");
   EvalTrajArgs et;
@@ -146,6 +147,15 @@ int run_cli(int argc, char** argv) {
       ->capture_default_str();
   traj->add_option("--out", et.out, "where metrics.json goes")->capture_default_str();
   traj->add_flag("--force", et.force, "replace an existing --out file");
+  auto* gates = eval->add_subcommand(
+      "gates",
+      "apply a scenario's gates to the metrics.json of a finished run, without rerunning it");
+  std::string gates_scenario, gates_metrics;
+  std::vector<std::string> gates_sets;
+  gates->add_option("scenario", gates_scenario, "scenario file whose gates apply")->required();
+  gates->add_option("--metrics", gates_metrics, "metrics.json of a run of the scenario's runner")
+      ->required();
+  add_set_option(*gates, gates_sets);
 
   auto* convert = app.add_subcommand("convert", "convert a point cloud between file formats");
   ConvertOptions co;
@@ -444,6 +454,7 @@ int run_cli(int argc, char** argv) {
       return validate_files(validate_paths, validate_sets);
     }
     if (traj->parsed()) return eval_traj(et);
+    if (gates->parsed()) return eval_gates(gates_scenario, gates_metrics, gates_sets);
     if (convert->parsed()) return convert_cloud(co);
     if (train_dae->parsed()) return train_dae_command(td);
     if (train_clf->parsed()) return train_arm_classifier_command(tc);

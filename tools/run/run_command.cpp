@@ -274,4 +274,45 @@ int run_scenarios(const RunOptions& options) {
   return code;
 }
 
+int eval_gates(const std::filesystem::path& scenario, const std::filesystem::path& metrics_path,
+               const std::vector<std::string>& sets) {
+  const ScenarioFile sc = load_scenario(scenario, std::nullopt, sets);
+  nlohmann::json metrics;
+  const std::string text = io::read_file(metrics_path);
+  try {
+    metrics = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw InputError::at_byte(metrics_path.string(), e.byte, "not valid JSON");
+  }
+  const nlohmann::json* runner = find_metric(metrics, "scenario.runner");
+  if (!metrics.is_object() || !runner || !runner->is_string()) {
+    throw InputError::in_file(metrics_path.string(),
+                              "has no \"scenario\": {\"runner\": ...}; expected the "
+                              "metrics.json of a statebench run");
+  }
+  if (runner->get<std::string>() != sc.runner->name()) {
+    throw InputError::in_file(metrics_path.string(),
+                              "is of a run of runner '" + runner->get<std::string>() + "', " +
+                                  scenario.string() + " of runner '" + sc.runner->name() + "'");
+  }
+  const nlohmann::json* name = find_metric(metrics, "scenario.name");
+  if (name && name->is_string() && name->get<std::string>() != sc.name) {
+    spdlog::warn("{} is of scenario '{}', {} is '{}'", metrics_path.string(),
+                 name->get<std::string>(), scenario.string(), sc.name);
+  }
+  const auto gates = evaluate_gates(*sc.resolved.find_path("evaluate.gates"), metrics);
+  int code = 0;
+  for (const auto& g : gates) {
+    if (!g.error.empty()) {
+      std::cerr << "statebench: error: " << g.error << "\n";
+      code = 2;
+    } else {
+      std::cout << (g.passed ? "  pass  " : "  FAIL  ") << sc.name << ": " << g.describe() << "\n";
+      if (!g.passed && code == 0) code = 1;
+    }
+  }
+  if (gates.empty()) std::cout << sc.name << ": no gates\n";
+  return code;
+}
+
 }  // namespace sb::tools

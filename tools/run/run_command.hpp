@@ -26,4 +26,10 @@ struct RunOptions {
 // Exit code: 0 all gates passed, 1 a gate failed, 2 bad input or usage (message on stderr).
 int run_scenarios(const RunOptions& options);
 
+// `statebench eval gates SCENARIO --metrics FILE [--set KEY=VALUE]...`: applies the scenario's
+// gates to the metrics.json of a finished run of the same runner, without running it again (after
+// a gate that named no metric, say). Writes nothing; prints each gate. Exit code as run_scenarios.
+int eval_gates(const std::filesystem::path& scenario, const std::filesystem::path& metrics,
+               const std::vector<std::string>& sets);
+
 }  // namespace sb::tools
