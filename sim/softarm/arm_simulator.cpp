@@ -73,6 +73,8 @@ ArmSimulator::ArmSimulator(std::shared_ptr<const ArmModel> model, const ArmSimOp
     sensors_.emplace_back(spec.pressure_sensor,
                           inst.sensor_offset_psi[static_cast<std::size_t>(a)]);
   }
+  extension_.set_gas_springs(laws_,
+                             pneumatics_.atmosphere_pa() + pneumatics_.max_gauge_psi() * kPaPerPsi);
   dahl_ = options.hinge_friction && !options.mujoco_frictionloss;
   if (dahl_) {
     std::vector<double> sigma0;
@@ -150,7 +152,7 @@ void ArmSimulator::advance(double duration_s) {
   while (steps_ < target) step();
 }
 
-void ArmSimulator::apply_actuator_forces() {
+void ArmSimulator::apply_actuator_forces(bool bladders_follow) {
   const mjModel* m = model_.get();
   mjData* d = data_.get();
   const ArmLayout& layout = arm_->layout();
@@ -166,7 +168,13 @@ void ArmSimulator::apply_actuator_forces() {
     bending_strain_[i] = (length - rest) / rest;
     pressure[i] = pneumatics_.actuator_psi(a);
   }
-  extension_.solve(laws_, bending_strain_, pressure);
+  if (bladders_follow) {
+    // volume_m3_: the bladders as the pneumatics' step left them, at this step's start.
+    extension_.solve_with_bladders(laws_, bending_strain_, volume_m3_, pneumatics_.atmosphere_pa(),
+                                   pneumatics_.max_gauge_psi(), pressure);
+  } else {
+    extension_.solve(laws_, bending_strain_, pressure);
+  }
   for (int a = 0; a < m->nu; ++a) {
     const auto i = static_cast<std::size_t>(a);
     const double e = bending_strain_[i];
@@ -197,7 +205,7 @@ void ArmSimulator::step() {
     previous_strain_[i] = e;
   }
   pneumatics_.step(dt, options_.pneumatic_substeps, valves_, volume_m3_, volume_rate_m3_per_s_);
-  apply_actuator_forces();
+  apply_actuator_forces(true);
   if (dahl_) {
     friction_.step(d->qvel, dt, friction_torque_.data());
     for (int i = 0; i < m->nv; ++i) {

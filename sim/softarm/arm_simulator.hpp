@@ -136,6 +136,9 @@ class ArmSimulator {
   std::vector<double> true_curvature_per_m() const;
   // Per segment: the axial strain of its centre line (0 without axial_extension).
   std::vector<double> true_axial_strain() const { return extension_.axial_strain(); }
+  // Per segment: its bladders' gas stiffness over its tubes' at the relief's full pressure; at 1
+  // or more the axial balance follows the bladders' gas within a step (segment_extension.hpp).
+  double gas_spring_ratio(int segment) const { return extension_.gas_spring_ratio(segment); }
   // Per actuator: the bladder's gauge pressure, psi.
   std::vector<double> true_pressure_psi() const;
   // Per actuator: the strain of the actuator (its length over its rest length, minus 1), as of
@@ -155,8 +158,10 @@ class ArmSimulator {
 
  private:
   void step();
-  // Bending strains from the tendons, the axial balance, and the motors' ctrl.
-  void apply_actuator_forces();
+  // Bending strains from the tendons, the axial balance, and the motors' ctrl. bladders_follow:
+  // the bladders' pressures follow the axial strain within the step (the physics step; settle
+  // balances the arm at fixed pressures).
+  void apply_actuator_forces(bool bladders_follow = false);
   void sample_pressures();
   void capture_mocap();
   std::vector<Eigen::Vector3d> plate_points() const;

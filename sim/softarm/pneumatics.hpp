@@ -52,6 +52,9 @@ class Pneumatics {
   double actuator_psi(int actuator) const;
   double accumulator_psi(int actuator) const;
   double manifold_psi() const;
+  // The ambient pressure (Pa, absolute) and the relief's bound on every gauge pressure (psi).
+  double atmosphere_pa() const { return p_atm_; }
+  double max_gauge_psi() const { return spec_.relief_full_psi; }
 
  private:
   double orifice_flow(double area_m2, double p_from, double p_to) const;

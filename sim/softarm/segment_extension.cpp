@@ -9,11 +9,11 @@ namespace sb::sim {
 
 namespace {
 
-// The common strain c with F_a(e_a + c) + F_b(e_b + c) = 0: safeguarded Newton from `start` (the
-// sum of forces decreases strictly in c, from a push when both are compressed to a pull).
-double balance(const ActuatorLaw& la, double ea, double pa, const ActuatorLaw& lb, double eb,
-               double pb, double start) {
-  const auto g = [&](double c) { return la.force_n(ea + c, pa) + lb.force_n(eb + c, pb); };
+// The common strain c with g(c) = F_a(e_a + c) + F_b(e_b + c) = 0: safeguarded Newton from
+// `start` (the sum of forces decreases strictly in c, from a push when both are compressed to a
+// pull, also where the pressures fall as the bladders grow).
+template <typename G>
+double balance(const G& g, double start) {
   double lo = -0.6;
   double hi = 1.5;
   double c = std::clamp(start, lo, hi);
@@ -79,8 +79,65 @@ void SegmentExtension::solve(const std::vector<ActuatorLaw>& laws,
                              const std::vector<double>& pressure_psi) {
   if (!enabled_) return;
   for (std::size_t s = 0; s < c_.size(); ++s) {
-    c_[s] = balance(laws[2 * s], geometric_strain[2 * s], pressure_psi[2 * s], laws[2 * s + 1],
-                    geometric_strain[2 * s + 1], pressure_psi[2 * s + 1], c_[s]);
+    const ActuatorLaw& la = laws[2 * s];
+    const ActuatorLaw& lb = laws[2 * s + 1];
+    const double ea = geometric_strain[2 * s];
+    const double eb = geometric_strain[2 * s + 1];
+    const double pa = pressure_psi[2 * s];
+    const double pb = pressure_psi[2 * s + 1];
+    c_[s] =
+        balance([&](double c) { return la.force_n(ea + c, pa) + lb.force_n(eb + c, pb); }, c_[s]);
+  }
+}
+
+void SegmentExtension::set_gas_springs(const std::vector<ActuatorLaw>& laws, double max_abs_pa) {
+  gas_ratio_.assign(c_.size(), 0.0);
+  for (std::size_t s = 0; s < c_.size(); ++s) {
+    double gas = 0.0;
+    double tube = 0.0;
+    for (std::size_t a = 2 * s; a < 2 * s + 2; ++a) {
+      const double area = laws[a].effective_area_m2();
+      gas += max_abs_pa * area * area * laws[a].rest_length_m() / laws[a].volume_m3(0.0);
+      tube += laws[a].small_strain_stiffness_n();
+    }
+    gas_ratio_[s] = gas / tube;
+  }
+}
+
+void SegmentExtension::solve_with_bladders(const std::vector<ActuatorLaw>& laws,
+                                           const std::vector<double>& geometric_strain,
+                                           const std::vector<double>& reference_volume_m3,
+                                           double atmosphere_pa, double max_gauge_psi,
+                                           std::vector<double>& pressure_psi) {
+  if (!enabled_) return;
+  // The gauge pressure of actuator a at strain e: its gas, p_abs V_ref, in the volume V(e).
+  const auto gauge_psi = [&](std::size_t a, double e) {
+    const double gas = (pressure_psi[a] * kPaPerPsi + atmosphere_pa) * reference_volume_m3[a];
+    const double p = (gas / laws[a].volume_m3(e) - atmosphere_pa) / kPaPerPsi;
+    return std::clamp(p, 0.0, max_gauge_psi);
+  };
+  for (std::size_t s = 0; s < c_.size(); ++s) {
+    const std::size_t a = 2 * s;
+    const std::size_t b = 2 * s + 1;
+    const double ea = geometric_strain[a];
+    const double eb = geometric_strain[b];
+    if (gas_spring_ratio(static_cast<int>(s)) < 1.0) {
+      const double pa = pressure_psi[a];
+      const double pb = pressure_psi[b];
+      c_[s] = balance(
+          [&](double c) { return laws[a].force_n(ea + c, pa) + laws[b].force_n(eb + c, pb); },
+          c_[s]);
+      continue;
+    }
+    const auto g = [&](double c) {
+      return laws[a].force_n(ea + c, gauge_psi(a, ea + c)) +
+             laws[b].force_n(eb + c, gauge_psi(b, eb + c));
+    };
+    c_[s] = balance(g, c_[s]);
+    const double pa = gauge_psi(a, ea + c_[s]);
+    const double pb = gauge_psi(b, eb + c_[s]);
+    pressure_psi[a] = pa;
+    pressure_psi[b] = pb;
   }
 }
 

@@ -33,6 +33,28 @@ class SegmentExtension {
   // Solves c of every segment for the geometric strains (per actuator) and the gauge pressures.
   void solve(const std::vector<ActuatorLaw>& laws, const std::vector<double>& geometric_strain,
              const std::vector<double>& pressure_psi);
+  // The ratio, per segment, of its bladders' gas stiffness to its tubes' elastic stiffness in the
+  // axial balance, at rest strain and `max_abs_pa`: sum p A0^2 L / V0 over sum E A_w (isothermal
+  // gas, d(p A0 h)/de = -p A0^2 h^2 L / V). Segments with a ratio of 1 or more solve with their
+  // bladders (solve_with_bladders); the others keep the pressures of the step's start.
+  void set_gas_springs(const std::vector<ActuatorLaw>& laws, double max_abs_pa);
+  double gas_spring_ratio(int segment) const {
+    return gas_ratio_.empty() ? 0.0 : gas_ratio_[static_cast<std::size_t>(segment)];
+  }
+
+  // The same as solve, with the gas of each bladder of a segment whose gas_spring_ratio is 1 or
+  // more following c: a bladder at gauge pressure_psi[a] in the volume reference_volume_m3[a] is
+  // at (p + atmosphere) V_ref / V(e + c) - atmosphere at the strain e + c (isothermal, as
+  // Pneumatics), held in [0, max_gauge_psi]; pressure_psi receives those pressures at the solved
+  // c. Within a physics step the gas is a spring in series with the elastomer. Taking the
+  // pressures of the step's start instead (solve) exchanges c and the pressures one step late: a
+  // fixed-point iteration whose error changes by about -ratio each step, so it converges below a
+  // ratio of 1 (the shipped actuators: 0.85 at the relief's 12 psi) and diverges above it (tubes
+  // of some 100 kPa and softer, at full pressure).
+  void solve_with_bladders(const std::vector<ActuatorLaw>& laws,
+                           const std::vector<double>& geometric_strain,
+                           const std::vector<double>& reference_volume_m3, double atmosphere_pa,
+                           double max_gauge_psi, std::vector<double>& pressure_psi);
   // Writes the scaled body offsets, centres of mass and sites into `model`.
   void apply(mjModel_& model) const;
   // Forgets the previous solution (the next solve starts from c = 0).
@@ -49,7 +71,8 @@ class SegmentExtension {
  private:
   bool enabled_ = false;
   const ArmLayout* layout_ = nullptr;
-  std::vector<double> c_;  // per segment
+  std::vector<double> c_;          // per segment
+  std::vector<double> gas_ratio_;  // per segment; empty: none set
   // Nominal geometry: per body its offset split into the part scaled by the previous segment and
   // the part scaled by its own; its COM x; per site its body's segment and x.
   std::vector<double> offset_prev_m_;

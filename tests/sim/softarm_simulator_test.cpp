@@ -253,6 +253,59 @@ TEST(SoftarmSimulator, AnArmTooSoftForItsWeightSettlesHangingDown) {
   }
 }
 
+// Tubes soft enough that the bladders' gas is the stiffer spring in the axial balance: exchanging
+// the axial strain and the pressures one step late grew any disturbance about threefold a step,
+// and an arm of 20 or 28.6 kPa vented at rest swung off it within 0.1 s (its curvature by up to
+// 2 1/m in 0.5 s). Solved with the bladders, the arm holds its rest and inflates smoothly.
+TEST(SoftarmSimulator, SoftTubesHoldTheirRestWithTheGasInTheAxialBalance) {
+  // The shipped tubes stay below a ratio of 1, where the exchange converges.
+  ArmSimulator shipped(arm("80-65-50"), exact(), RandomStream(1));
+  for (int s = 0; s < 3; ++s) {
+    EXPECT_GT(shipped.gas_spring_ratio(s), 0.5);
+    EXPECT_LT(shipped.gas_spring_ratio(s), 1.0);
+  }
+  for (const double modulus_pa : {1e4, 2e4, 28610.0}) {
+    ArmSpec spec = arm("80-65-50");
+    spec.actuator.youngs_modulus_pa = modulus_pa;
+    ArmSimulator sim(spec, exact(), RandomStream(1));
+    for (int s = 0; s < 3; ++s) EXPECT_GT(sim.gas_spring_ratio(s), 10.0) << modulus_pa;
+    const std::vector<double> rest = sim.true_curvature_per_m();
+    sim.advance(1.0);
+    for (std::size_t s = 0; s < 3; ++s) {
+      EXPECT_NEAR(sim.true_curvature_per_m()[s], rest[s], 1e-6) << modulus_pa;
+    }
+    for (const double p : sim.true_pressure_psi()) EXPECT_LT(p, 1e-9) << modulus_pa;
+    // Inflating the base lifts it. Held, the soft arm swings about its new rest, slowly, and
+    // the swing decays.
+    std::vector<ValveCommand> valves(6, ValveCommand::kVent);
+    valves[0] = ValveCommand::kInflate;
+    sim.set_valves(valves);
+    sim.advance(1.0);
+    valves[0] = ValveCommand::kHold;
+    sim.set_valves(valves);
+    double swing[2] = {0.0, 0.0};
+    for (int window = 0; window < 2; ++window) {
+      double lo = 1e9;
+      double hi = -1e9;
+      for (int i = 0; i < 200; ++i) {
+        sim.advance(0.01);
+        const std::vector<double> k = sim.true_curvature_per_m();
+        for (const double x : k) ASSERT_TRUE(std::isfinite(x) && std::abs(x) < 10.0) << modulus_pa;
+        EXPECT_GT(k[0], rest[0] + 4.0) << modulus_pa;
+        lo = std::min(lo, k[0]);
+        hi = std::max(hi, k[0]);
+        for (const double p : sim.true_pressure_psi()) {
+          EXPECT_GE(p, 0.0);
+          EXPECT_LE(p, 12.0);
+        }
+      }
+      swing[window] = hi - lo;
+    }
+    EXPECT_LT(swing[1], 0.9 * swing[0]) << modulus_pa;
+    EXPECT_GT(sim.true_pressure_psi()[0], 0.5) << modulus_pa;
+  }
+}
+
 // Links shorter than the actuator tubes are thick (a 10 mm segment of 10 links, or a 106 mm tube
 // on the 24 mm links) still make a physical inertia that MuJoCo accepts.
 TEST(SoftarmSimulator, LinksShorterThanTheTubeIsThickBuild) {
