@@ -74,22 +74,6 @@ SegmentExtension::SegmentExtension(const ArmLayout& layout, const mjModel_& mode
   }
 }
 
-void SegmentExtension::solve(const std::vector<ActuatorLaw>& laws,
-                             const std::vector<double>& geometric_strain,
-                             const std::vector<double>& pressure_psi) {
-  if (!enabled_) return;
-  for (std::size_t s = 0; s < c_.size(); ++s) {
-    const ActuatorLaw& la = laws[2 * s];
-    const ActuatorLaw& lb = laws[2 * s + 1];
-    const double ea = geometric_strain[2 * s];
-    const double eb = geometric_strain[2 * s + 1];
-    const double pa = pressure_psi[2 * s];
-    const double pb = pressure_psi[2 * s + 1];
-    c_[s] =
-        balance([&](double c) { return la.force_n(ea + c, pa) + lb.force_n(eb + c, pb); }, c_[s]);
-  }
-}
-
 void SegmentExtension::set_gas_springs(const std::vector<ActuatorLaw>& laws, double max_abs_pa) {
   gas_ratio_.assign(c_.size(), 0.0);
   for (std::size_t s = 0; s < c_.size(); ++s) {
@@ -104,40 +88,54 @@ void SegmentExtension::set_gas_springs(const std::vector<ActuatorLaw>& laws, dou
   }
 }
 
+void SegmentExtension::solve(const std::vector<ActuatorLaw>& laws,
+                             const std::vector<double>& geometric_strain,
+                             const std::vector<double>& pressure_psi) {
+  solve_segments(laws, geometric_strain, pressure_psi, nullptr, 0.0, 0.0, nullptr);
+}
+
 void SegmentExtension::solve_with_bladders(const std::vector<ActuatorLaw>& laws,
                                            const std::vector<double>& geometric_strain,
                                            const std::vector<double>& reference_volume_m3,
                                            double atmosphere_pa, double max_gauge_psi,
                                            std::vector<double>& pressure_psi) {
+  solve_segments(laws, geometric_strain, pressure_psi, &reference_volume_m3, atmosphere_pa,
+                 max_gauge_psi, &pressure_psi);
+}
+
+void SegmentExtension::solve_segments(const std::vector<ActuatorLaw>& laws,
+                                      const std::vector<double>& geometric_strain,
+                                      const std::vector<double>& pressure_psi,
+                                      const std::vector<double>* reference_volume_m3,
+                                      double atmosphere_pa, double max_gauge_psi,
+                                      std::vector<double>* followed_psi) {
   if (!enabled_) return;
-  // The gauge pressure of actuator a at strain e: its gas, p_abs V_ref, in the volume V(e).
-  const auto gauge_psi = [&](std::size_t a, double e) {
-    const double gas = (pressure_psi[a] * kPaPerPsi + atmosphere_pa) * reference_volume_m3[a];
-    const double p = (gas / laws[a].volume_m3(e) - atmosphere_pa) / kPaPerPsi;
-    return std::clamp(p, 0.0, max_gauge_psi);
-  };
   for (std::size_t s = 0; s < c_.size(); ++s) {
     const std::size_t a = 2 * s;
     const std::size_t b = 2 * s + 1;
     const double ea = geometric_strain[a];
     const double eb = geometric_strain[b];
-    if (gas_spring_ratio(static_cast<int>(s)) < 1.0) {
-      const double pa = pressure_psi[a];
-      const double pb = pressure_psi[b];
-      c_[s] = balance(
-          [&](double c) { return laws[a].force_n(ea + c, pa) + laws[b].force_n(eb + c, pb); },
-          c_[s]);
-      continue;
-    }
-    const auto g = [&](double c) {
-      return laws[a].force_n(ea + c, gauge_psi(a, ea + c)) +
-             laws[b].force_n(eb + c, gauge_psi(b, eb + c));
+    const bool follow = reference_volume_m3 && gas_spring_ratio(static_cast<int>(s)) >= 1.0;
+    const double pa = pressure_psi[a];
+    const double pb = pressure_psi[b];
+    // The gauge pressure of actuator i at strain e: the step's start, or its gas, p_abs V_ref,
+    // in the volume V(e).
+    const auto gauge_psi = [&](std::size_t i, double p, double e) {
+      if (!follow) return p;
+      const double gas = (p * kPaPerPsi + atmosphere_pa) * (*reference_volume_m3)[i];
+      return std::clamp((gas / laws[i].volume_m3(e) - atmosphere_pa) / kPaPerPsi, 0.0,
+                        max_gauge_psi);
     };
-    c_[s] = balance(g, c_[s]);
-    const double pa = gauge_psi(a, ea + c_[s]);
-    const double pb = gauge_psi(b, eb + c_[s]);
-    pressure_psi[a] = pa;
-    pressure_psi[b] = pb;
+    c_[s] = balance(
+        [&](double c) {
+          return laws[a].force_n(ea + c, gauge_psi(a, pa, ea + c)) +
+                 laws[b].force_n(eb + c, gauge_psi(b, pb, eb + c));
+        },
+        c_[s]);
+    if (follow) {
+      (*followed_psi)[a] = gauge_psi(a, pa, ea + c_[s]);
+      (*followed_psi)[b] = gauge_psi(b, pb, eb + c_[s]);
+    }
   }
 }
 

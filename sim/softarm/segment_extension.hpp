@@ -69,6 +69,13 @@ class SegmentExtension {
   double tip_x_m() const;
 
  private:
+  // solve and solve_with_bladders; reference_volume_m3 null: the pressures are held.
+  void solve_segments(const std::vector<ActuatorLaw>& laws,
+                      const std::vector<double>& geometric_strain,
+                      const std::vector<double>& pressure_psi,
+                      const std::vector<double>* reference_volume_m3, double atmosphere_pa,
+                      double max_gauge_psi, std::vector<double>* followed_psi);
+
   bool enabled_ = false;
   const ArmLayout* layout_ = nullptr;
   std::vector<double> c_;          // per segment
