@@ -49,8 +49,8 @@ class SegmentExtension {
   // c. Within a physics step the gas is a spring in series with the elastomer. Taking the
   // pressures of the step's start instead (solve) exchanges c and the pressures one step late: a
   // fixed-point iteration whose error changes by about -ratio each step, so it converges below a
-  // ratio of 1 (the shipped actuators: 0.85 at the relief's 12 psi) and diverges above it (tubes
-  // of some 100 kPa and softer, at full pressure).
+  // ratio of 1 (the shipped actuators: 0.85 at the relief's 12 psi) and can diverge above it
+  // (the shipped geometry in tubes softer than about 320 kPa; arms of 10-29 kPa did).
   void solve_with_bladders(const std::vector<ActuatorLaw>& laws,
                            const std::vector<double>& geometric_strain,
                            const std::vector<double>& reference_volume_m3, double atmosphere_pa,
