@@ -95,7 +95,6 @@ void check_gates(const scenario::Value& gates) {
 
 std::vector<GateResult> evaluate_gates(const scenario::Value& gates,
                                        const nlohmann::json& metrics) {
-  check_gates(gates);
   std::vector<GateResult> results;
   for (const scenario::Value& g : gates.items()) {
     GateResult r;

@@ -36,8 +36,9 @@ std::vector<std::string> metric_names(const nlohmann::json& metrics);
 // lower bound is not above its upper one. Throws InputError at the gate's line.
 void check_gates(const scenario::Value& gates);
 
-// Evaluates the resolved (and checked) `evaluate.gates` list. A gate naming a metric the run does
-// not have gets `error` set, with the gate's line, so the run's outputs can still be written.
+// Evaluates the resolved `evaluate.gates` list, checked by check_gates (load_scenario does). A gate
+// naming a metric the run does not have gets `error` set, with the gate's line, so the run's
+// outputs can still be written.
 std::vector<GateResult> evaluate_gates(const scenario::Value& gates, const nlohmann::json& metrics);
 
 }  // namespace sb::tools

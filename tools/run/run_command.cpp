@@ -12,6 +12,7 @@
 #include "core/io/atomic_file.hpp"
 #include "core/report/html.hpp"
 #include "core/report/table.hpp"
+#include "tools/generate/manifest.hpp"
 #include "tools/run/gates.hpp"
 #include "tools/run/scenario_file.hpp"
 
@@ -64,6 +65,11 @@ std::string slug(const std::string& title) {
   }
   while (!out.empty() && out.back() == '-') out.pop_back();
   return out.empty() ? "table" : out;
+}
+
+// "  pass  NAME: metric = value bound" (or FAIL), as stdout lists the gates.
+std::string verdict_line(const std::string& scenario, const GateResult& g) {
+  return (g.passed ? "  pass  " : "  FAIL  ") + scenario + ": " + g.describe() + "\n";
 }
 
 nlohmann::json gates_json(const std::vector<GateResult>& gates) {
@@ -252,7 +258,7 @@ int run_scenarios(const RunOptions& options) {
       if (!g.error.empty()) {
         std::cout << "  error " << o.name << ": " << g.error << "\n";
       } else {
-        std::cout << (g.passed ? "  pass  " : "  FAIL  ") << o.name << ": " << g.describe() << "\n";
+        std::cout << verdict_line(o.name, g);
       }
     }
     if (o.status == "error" && !o.kept) {
@@ -277,13 +283,7 @@ int run_scenarios(const RunOptions& options) {
 int eval_gates(const std::filesystem::path& scenario, const std::filesystem::path& metrics_path,
                const std::vector<std::string>& sets) {
   const ScenarioFile sc = load_scenario(scenario, std::nullopt, sets);
-  nlohmann::json metrics;
-  const std::string text = io::read_file(metrics_path);
-  try {
-    metrics = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw InputError::at_byte(metrics_path.string(), e.byte, "not valid JSON");
-  }
+  const nlohmann::json metrics = read_json(metrics_path);
   const nlohmann::json* runner = find_metric(metrics, "scenario.runner");
   if (!metrics.is_object() || !runner || !runner->is_string()) {
     throw InputError::in_file(metrics_path.string(),
@@ -307,7 +307,7 @@ int eval_gates(const std::filesystem::path& scenario, const std::filesystem::pat
       std::cerr << "statebench: error: " << g.error << "\n";
       code = 2;
     } else {
-      std::cout << (g.passed ? "  pass  " : "  FAIL  ") << sc.name << ": " << g.describe() << "\n";
+      std::cout << verdict_line(sc.name, g);
       if (!g.passed && code == 0) code = 1;
     }
   }
