@@ -5,6 +5,7 @@
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "core/error.hpp"
@@ -139,6 +140,31 @@ void ArmSimulator::set_pump_speed(double fraction) {
                                 std::to_string(fraction));
   }
   pneumatics_.set_pump_speed(fraction);
+}
+
+void ArmSimulator::regulate_pressures(const std::vector<double>& gauge_psi, bool fill_bladders) {
+  const int n = actuator_count();
+  if (gauge_psi.empty()) {
+    for (int a = 0; a < n; ++a) pneumatics_.regulate(a, std::numeric_limits<double>::quiet_NaN());
+    return;
+  }
+  if (static_cast<int>(gauge_psi.size()) != n) {
+    throw std::invalid_argument("ArmSimulator::regulate_pressures: expected " + std::to_string(n) +
+                                " pressures, got " + std::to_string(gauge_psi.size()));
+  }
+  // Every pressure is checked before any is set, so that a refused vector changes nothing.
+  for (int a = 0; a < n; ++a) {
+    const double p = gauge_psi[static_cast<std::size_t>(a)];
+    if (!(p >= 0.0 && p <= pneumatics_.max_gauge_psi())) {
+      throw std::invalid_argument("ArmSimulator::regulate_pressures: actuator " +
+                                  std::to_string(a) + " at " + std::to_string(p) +
+                                  " psi is outside 0.." +
+                                  std::to_string(pneumatics_.max_gauge_psi()) + " psi");
+    }
+  }
+  for (int a = 0; a < n; ++a) {
+    pneumatics_.regulate(a, gauge_psi[static_cast<std::size_t>(a)], fill_bladders);
+  }
 }
 
 double ArmSimulator::time_s() const { return static_cast<double>(steps_) * options_.physics_dt_s; }

@@ -112,6 +112,13 @@ class ArmSimulator {
   void set_command_psi(const std::vector<double>& goal_psi);
   // Pump speed as a fraction of its full speed (the board's PWM), in [0, 1]; starts at 1.
   void set_pump_speed(double fraction);
+  // Holds each actuator's board-side pressure, where its sensor sits, at gauge_psi (one per
+  // actuator, each in [0, the relief's full pressure]; std::invalid_argument otherwise): an ideal
+  // pressure source in place of the pump and the valve, with the tube and the bladder behind it
+  // running as before. Replaying a log's recorded readings drives the arm this way. Stays until
+  // changed; an empty vector hands every actuator back to its valve. fill_bladders: the bladders
+  // take the same pressures at once (settle() then starts the arm at rest in them).
+  void regulate_pressures(const std::vector<double>& gauge_psi, bool fill_bladders = false);
 
   // Advances by duration_s (>= 0) in whole physics steps: the simulator runs every step that ends
   // within the total requested time (rounded to the nearest step), so repeated calls of any

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -41,7 +42,9 @@ Pneumatics::Pneumatics(const PneumaticsSpec& spec, int actuator_count)
       tube_resistance_(128.0 * kAirViscosity * spec.tube_length_m /
                        (geom::kPi * std::pow(spec.tube_bore_m, 4))),
       accumulator_pa_(static_cast<std::size_t>(actuator_count), spec.atmosphere_pa),
-      actuator_pa_(static_cast<std::size_t>(actuator_count), spec.atmosphere_pa) {
+      actuator_pa_(static_cast<std::size_t>(actuator_count), spec.atmosphere_pa),
+      regulated_pa_(static_cast<std::size_t>(actuator_count),
+                    std::numeric_limits<double>::quiet_NaN()) {
   // Manifold where pump flow (1 - g / stall) and relief flow (g - crack) / (full - crack) meet.
   const double stall = spec.pump_stall_psi;
   const double width = spec.relief_full_psi - spec.relief_crack_psi;
@@ -98,6 +101,16 @@ void Pneumatics::step(double dt_s, int substeps, const std::vector<ValveCommand>
       double& pact = actuator_pa_[a];
       const double v_now = volume_m3[a] + volume_rate_m3_per_s[a] * h * sub;
       const double v_next = std::max(1e-9, v_now + volume_rate_m3_per_s[a] * h);
+      if (!std::isnan(regulated_pa_[a])) {
+        // The source holds the port; only the tube and the bladder move. The transfer is limited
+        // as from the bladder into a volume without bound.
+        pacc = regulated_pa_[a];
+        const double dm_tube = -limited(h * tube_flow(pact, pacc), pact, v_now, pacc, 0.0, rt_);
+        const double dm_act =
+            dm_tube - limited(h * relief_flow(pact), pact, v_now, p_atm_, 0.0, rt_);
+        pact = std::clamp((pact * v_now + rt_ * dm_act) / v_next, p_atm_, p_max_);
+        continue;
+      }
       double dm_acc = 0.0;
       if (valves[a] == ValveCommand::kInflate) {
         const double dm = limited(h * orifice_flow(inflate_area_m2_, manifold_pa_, pacc),
@@ -118,6 +131,29 @@ void Pneumatics::step(double dt_s, int substeps, const std::vector<ValveCommand>
     }
     manifold_pa_ = std::clamp(manifold_pa_ + rt_ * dm_manifold / vm, p_atm_, p_max_);
   }
+}
+
+void Pneumatics::regulate(int actuator, double gauge_psi, bool fill) {
+  if (actuator < 0 || actuator >= actuator_count()) {
+    throw std::invalid_argument("Pneumatics::regulate: no actuator " + std::to_string(actuator));
+  }
+  const auto a = static_cast<std::size_t>(actuator);
+  if (std::isnan(gauge_psi)) {
+    regulated_pa_[a] = gauge_psi;
+    return;
+  }
+  if (!(gauge_psi >= 0.0 && gauge_psi <= spec_.relief_full_psi)) {
+    throw std::invalid_argument("Pneumatics::regulate: actuator " + std::to_string(actuator) +
+                                " at " + std::to_string(gauge_psi) + " psi is outside 0.." +
+                                std::to_string(spec_.relief_full_psi) + " psi");
+  }
+  regulated_pa_[a] = std::min(p_atm_ + gauge_psi * kPaPerPsi, p_max_);
+  accumulator_pa_[a] = regulated_pa_[a];
+  if (fill) actuator_pa_[a] = regulated_pa_[a];
+}
+
+bool Pneumatics::regulated(int actuator) const {
+  return !std::isnan(regulated_pa_.at(static_cast<std::size_t>(actuator)));
 }
 
 double Pneumatics::actuator_psi(int actuator) const {

@@ -22,6 +22,8 @@
 // pressures (so it never overshoots), and every pressure is held inside
 // [atmosphere, atmosphere + relief full_psi]: no gauge pressure leaves 0..12 psi under any valve
 // sequence.
+// A regulated actuator (regulate) has its accumulator held at a given pressure in place of its
+// valve and the pump: replaying a log drives the arm with the log's recorded readings this way.
 #pragma once
 
 #include <vector>
@@ -46,6 +48,14 @@ class Pneumatics {
 
   // Pump speed as a fraction of full speed (scales its flow), in [0, 1]; starts at 1.
   void set_pump_speed(double fraction) { pump_speed_ = fraction; }
+
+  // An ideal pressure source at an actuator's board port, where its sensor sits: the accumulator
+  // is held at gauge_psi (in [0, relief full_psi], std::invalid_argument otherwise) and the
+  // actuator's valve is ignored, while the tube and the bladder behind it run as before (the
+  // tube is fed by a source of unbounded volume). NaN hands the actuator back to its valve, its
+  // accumulator staying where it was. fill: the bladder takes the pressure at once as well.
+  void regulate(int actuator, double gauge_psi, bool fill = false);
+  bool regulated(int actuator) const;
 
   int actuator_count() const { return static_cast<int>(actuator_pa_.size()); }
   // Gauge pressures in psi.
@@ -74,6 +84,7 @@ class Pneumatics {
   double pump_speed_ = 1.0;
   std::vector<double> accumulator_pa_;
   std::vector<double> actuator_pa_;
+  std::vector<double> regulated_pa_;  // per actuator, absolute; NaN: the valve decides
 };
 
 // A pressure sensor of the board: the spec's transfer function (counts from 10 % to 90 % of

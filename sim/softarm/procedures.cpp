@@ -87,6 +87,67 @@ ArmLog calibration_sweep(ArmSimulator& sim, const SweepOptions& o) {
   return log;
 }
 
+PressureReplay replay_pressures(ArmSimulator& sim, const ArmLog& recorded,
+                                const ReplayOptions& options) {
+  if (recorded.samples.empty()) throw std::invalid_argument("replay_pressures: the log is empty");
+  if (recorded.configuration != sim.spec().configuration.name) {
+    throw std::invalid_argument("replay_pressures: a log of configuration " +
+                                recorded.configuration + " on an arm of " +
+                                sim.spec().configuration.name);
+  }
+  if (!(options.lead_s >= 0.0)) throw std::invalid_argument("replay_pressures: negative lead");
+  const auto actuators = static_cast<std::size_t>(sim.actuator_count());
+  for (const ArmSample& s : recorded.samples) {
+    if (s.pressure_psi.size() != actuators) {
+      throw std::invalid_argument(
+          "replay_pressures: a sample with " + std::to_string(s.pressure_psi.size()) +
+          " readings on an arm of " + std::to_string(actuators) + " actuators");
+    }
+  }
+  PressureReplay out;
+  out.log = empty_log(sim);
+  const double max_psi = sim.spec().pneumatics.relief_full_psi;
+  // The readings as the source can hold them.
+  std::vector<std::vector<double>> held(recorded.samples.size());
+  for (std::size_t i = 0; i < held.size(); ++i) {
+    held[i] = recorded.samples[i].pressure_psi;
+    for (double& p : held[i]) {
+      const double c = std::clamp(p, 0.0, max_psi);
+      if (c != p) {
+        ++out.clamped_readings;
+        out.max_clamp_psi = std::max(out.max_clamp_psi, std::abs(c - p));
+      }
+      p = c;
+    }
+  }
+  sim.regulate_pressures(held[0], true);
+  sim.settle();
+  sim.advance(options.lead_s);
+  const double dt = sim.options().physics_dt_s;
+  const double start = sim.time_s();
+  const double t0 = recorded.samples[0].stamp_s;
+  std::vector<double> psi(actuators);
+  for (std::size_t i = 0; i < held.size(); ++i) {
+    const double t_i = recorded.samples[i].stamp_s - t0;
+    while (sim.time_s() - start + 0.5 * dt <= t_i) {
+      // The readings at the end of the next step, between samples i - 1 and i.
+      const double t = sim.time_s() - start + dt;
+      const double t_prev = recorded.samples[i - 1].stamp_s - t0;
+      const double w = std::clamp((t - t_prev) / (t_i - t_prev), 0.0, 1.0);
+      for (std::size_t a = 0; a < actuators; ++a)
+        psi[a] = held[i - 1][a] + w * (held[i][a] - held[i - 1][a]);
+      sim.regulate_pressures(psi);
+      sim.advance(dt);
+    }
+    ArmSample s = sim.sample();
+    s.stamp_s = recorded.samples[i].stamp_s;
+    s.command_psi = recorded.samples[i].command_psi;
+    out.log.samples.push_back(std::move(s));
+  }
+  sim.regulate_pressures({});
+  return out;
+}
+
 std::vector<ArmLog> calibration_sweeps(const std::shared_ptr<const ArmModel>& arm,
                                        const ArmSimOptions& sim_options, int count,
                                        const SweepBatchOptions& options,

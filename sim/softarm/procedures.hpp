@@ -89,6 +89,34 @@ struct TrainingSweepOptions {
 // std::invalid_argument for bad options.
 ArmLog training_sweep(ArmSimulator& sim, const TrainingSweepOptions& options, RandomStream stream);
 
+struct ReplayOptions {
+  // The arm is settled in the log's first readings and held in them this long before the log's
+  // first sample, so that its readings and its mocap frame are fresh from the start, s.
+  // Default 0.1.
+  double lead_s = 0.1;
+};
+
+struct PressureReplay {
+  // The simulated run, one sample at each of the recorded log's times, with the recorded stamps
+  // and commands and the simulator's readings, curvatures and markers.
+  ArmLog log;
+  // Readings outside 0 .. the relief's full pressure (a vented line's noise about 0, or a rig's
+  // sensor offset), moved to the nearer end before they drove the arm, and the farthest move.
+  std::size_t clamped_readings = 0;
+  double max_clamp_psi = 0.0;
+};
+
+// Drives the arm with a recorded log's pressure readings: every actuator's board-side pressure
+// (ArmSimulator::regulate_pressures) follows the log's reading, linearly between its samples,
+// from the arm settled at the first readings; the tubes, bladders and arm respond as they would
+// to the pump and valves. What the simulator then reads and fits is recorded at the log's times
+// (to the nearest physics step). The comparison of a rig's log with its replay is the simulator's
+// error on that rig, apart from the pneumatics. Afterwards every actuator is back on its valve.
+// Throws std::invalid_argument for an empty log, another configuration than the simulator's,
+// samples of another actuator count, or a negative lead.
+PressureReplay replay_pressures(ArmSimulator& sim, const ArmLog& recorded,
+                                const ReplayOptions& options = {});
+
 struct CharacterisationOptions {
   // Pressure grid, psi, ascending from 0. Default 0, 1, ..., 12.
   std::vector<double> pressure_psi = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12};

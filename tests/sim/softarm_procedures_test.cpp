@@ -171,5 +171,67 @@ TEST(SoftarmTrainingSweep, TheOtherSegmentsHoldRandomPressuresWhenAsked) {
   EXPECT_THROW(training_sweep(sim, t, RandomStream(3)), std::invalid_argument);
 }
 
+// Root mean square of recorded minus replayed curvature of segment s over the log.
+double curvature_rms(const ArmLog& a, const ArmLog& b, int s) {
+  double sum = 0.0;
+  for (std::size_t i = 0; i < a.samples.size(); ++i) {
+    const double d = a.samples[i].curvature_per_m[static_cast<std::size_t>(s)] -
+                     b.samples[i].curvature_per_m[static_cast<std::size_t>(s)];
+    sum += d * d;
+  }
+  return std::sqrt(sum / static_cast<double>(a.samples.size()));
+}
+
+TEST(SoftarmPressureReplay, ASweepReplayedOnItsOwnArmFollowsItAndOnAnotherArmDoesNot) {
+  ArmSimOptions o;
+  o.links_per_segment = 5;
+  const ArmSpec spec = arm("80-65-50");
+  const auto built =
+      std::make_shared<const ArmModel>(spec, o, draw_instance(spec, 5, RandomStream(5)));
+  const auto other =
+      std::make_shared<const ArmModel>(spec, o, draw_instance(spec, 5, RandomStream(6)));
+  ArmSimulator rig(built, o, RandomStream(21));
+  const ArmLog recorded = calibration_sweep(rig, SweepOptions{});
+
+  ArmSimulator same(built, o, RandomStream(22));
+  const PressureReplay replay = replay_pressures(same, recorded);
+  ASSERT_EQ(replay.log.samples.size(), recorded.samples.size());
+  EXPECT_EQ(replay.log.configuration, "80-65-50");
+  double pressure_sq = 0.0;
+  for (std::size_t i = 0; i < recorded.samples.size(); ++i) {
+    ASSERT_EQ(replay.log.samples[i].stamp_s, recorded.samples[i].stamp_s);
+    ASSERT_EQ(replay.log.samples[i].command_psi, recorded.samples[i].command_psi);
+    const double d = replay.log.samples[i].pressure_psi[0] - recorded.samples[i].pressure_psi[0];
+    pressure_sq += d * d;
+  }
+  // Two runs of one arm differ by their sensor noise only: each mocap frame's circle fit scatters
+  // by a few hundredths of 1/m, each reading by the sensor's noise and quantisation.
+  EXPECT_LT(std::sqrt(pressure_sq / static_cast<double>(recorded.samples.size())), 0.03);
+  EXPECT_NEAR(replay.log.samples[0].pressure_psi[0], recorded.samples[0].pressure_psi[0], 0.05);
+  for (int s = 0; s < 3; ++s) EXPECT_LT(curvature_rms(recorded, replay.log, s), 0.05) << s;
+  // Vented lines read about 0 either way: those readings are held at 0.
+  EXPECT_GT(replay.clamped_readings, 0u);
+  EXPECT_LT(replay.max_clamp_psi, 0.1);
+  // Afterwards the valves decide again: venting, the base's bladder empties.
+  same.advance(1.0);
+  EXPECT_LT(same.true_pressure_psi()[0], 0.2);
+
+  // Another set of segments under the same pressures bends otherwise: its base segment, the one
+  // the sweep inflates, is several times as far off.
+  ArmSimulator elsewhere(other, o, RandomStream(22));
+  const PressureReplay foreign = replay_pressures(elsewhere, recorded);
+  EXPECT_GT(curvature_rms(recorded, foreign.log, 0), 0.09);
+  EXPECT_GT(curvature_rms(recorded, foreign.log, 0), 2.5 * curvature_rms(recorded, replay.log, 0));
+
+  ArmLog empty = recorded;
+  empty.samples.clear();
+  EXPECT_THROW(replay_pressures(same, empty), std::invalid_argument);
+  ArmSimulator tip(arm("80-65-35"), o, RandomStream(3));
+  EXPECT_THROW(replay_pressures(tip, recorded), std::invalid_argument);
+  ReplayOptions bad;
+  bad.lead_s = -1.0;
+  EXPECT_THROW(replay_pressures(same, recorded, bad), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace sb::sim

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <limits>
 
 #include "sim/softarm/arm_simulator.hpp"
 #include "tests/support/test_paths.hpp"
@@ -116,6 +117,39 @@ TEST(SoftarmPneumatics, NoVolumeLeavesZeroToTwelvePsiEvenWhenCompressed) {
     }
     ASSERT_LE(pn.manifold_psi(), 12.0);
   }
+}
+
+TEST(SoftarmPneumatics, ARegulatedPortHoldsItsPressureAndFillsTheBladderThroughTheTube) {
+  const ArmSpec spec = arm("80-65-50");
+  Pneumatics pn(spec.pneumatics, 2);
+  const std::vector<double> volume = {20e-6, 20e-6};
+  const std::vector<double> rate = {0.0, 0.0};
+  // Actuator 0 regulated at 8 psi with its valve venting; actuator 1 inflates through its valve.
+  const std::vector<ValveCommand> v = {ValveCommand::kVent, ValveCommand::kInflate};
+  pn.regulate(0, 8.0);
+  EXPECT_TRUE(pn.regulated(0));
+  EXPECT_FALSE(pn.regulated(1));
+  double previous = pn.actuator_psi(0);
+  for (int i = 0; i < 3000; ++i) {
+    pn.step(1e-3, 4, v, volume, rate);
+    ASSERT_DOUBLE_EQ(pn.accumulator_psi(0), 8.0);
+    ASSERT_GE(pn.actuator_psi(0), previous);  // the bladder fills without overshoot
+    ASSERT_LE(pn.actuator_psi(0), 8.0);
+    previous = pn.actuator_psi(0);
+  }
+  EXPECT_NEAR(pn.actuator_psi(0), 8.0, 1e-3);
+  EXPECT_GT(pn.actuator_psi(1), 11.0);  // the other actuator's valve still works
+  // Released, the valve vents the line again.
+  pn.regulate(0, std::numeric_limits<double>::quiet_NaN());
+  EXPECT_FALSE(pn.regulated(0));
+  for (int i = 0; i < 3000; ++i) pn.step(1e-3, 4, v, volume, rate);
+  EXPECT_LT(pn.actuator_psi(0), 0.1);
+  // fill sets the bladder at once; pressures outside the relief's range are refused.
+  pn.regulate(1, 3.0, true);
+  EXPECT_DOUBLE_EQ(pn.actuator_psi(1), 3.0);
+  EXPECT_THROW(pn.regulate(1, -0.1), std::invalid_argument);
+  EXPECT_THROW(pn.regulate(1, 12.5), std::invalid_argument);
+  EXPECT_THROW(pn.regulate(2, 1.0), std::invalid_argument);
 }
 
 TEST(SoftarmPressureSensor, QuantisedFourteenBitReadings) {

@@ -7,9 +7,11 @@ namespace sb::tools {
 
 void SoftarmRunner::add_schema(scenario::Section& top) const {
   scenario::Section& a = top.add_section("softarm", "staged soft-arm experiments");
-  a.add_choice("experiment", {"classification", "load-model", "end-effector"}, "end-effector",
+  a.add_choice("experiment", {"classification", "load-model", "end-effector", "replay"},
+               "end-effector",
                "classification: Experiment 1; load-model: Experiment 2; end-effector: "
-               "Experiment 3 (calibrate, classify, drive whole arms)");
+               "Experiment 3 (calibrate, classify, drive whole arms); replay: recorded arm logs "
+               "(replay.logs) driven into the simulated arms by their pressure readings");
   add_arm_lab_schema(a);
   add_arm_experiment_schema(a);
 }
@@ -19,6 +21,12 @@ void SoftarmRunner::check(const scenario::Value& resolved) const {
   // Loads every configuration's spec: a bad configuration or spec file stops validation.
   make_arm_lab(a, RandomStream(0));
   const std::string experiment = a.at("experiment").as_string();
+  if (experiment == "replay" && a.at("replay").at("logs").as_string().empty()) {
+    const auto& o = a.at("experiment").origin();
+    throw InputError::at_line(o.file, o.line, o.column,
+                              "the replay experiment needs replay.logs, a folder of "
+                              "<configuration>/*.csv arm logs");
+  }
   if (experiment == "end-effector" && a.at("classification").at("weights").as_string().empty() &&
       a.at("classification").at("classifiers").items().empty()) {
     const auto& o = a.at("classification").origin();
@@ -41,7 +49,8 @@ namespace {
 // simulated. Not part of check(): `statebench generate` reads the same scenario and trains
 // nothing.
 void check_classifier(const ArmLab& lab, const scenario::Value& a) {
-  if (a.at("experiment").as_string() == "load-model") return;
+  const std::string experiment = a.at("experiment").as_string();
+  if (experiment == "load-model" || experiment == "replay") return;
   const scenario::Value& c = a.at("classification");
   std::vector<std::string> names;
   for (const auto& cfg : lab.configurations) names.push_back(cfg.name);
@@ -66,6 +75,10 @@ void SoftarmRunner::run(RunContext& ctx) const {
   const std::string experiment = a.at("experiment").as_string();
   if (experiment == "classification") {
     run_classification_experiment(lab, a.at("classification"), ctx);
+    return;
+  }
+  if (experiment == "replay") {
+    run_replay_experiment(lab, a.at("replay"), ctx);
     return;
   }
   // The posed load networks are built when the experiment compares them.

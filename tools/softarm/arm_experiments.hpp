@@ -3,6 +3,7 @@
 //   classification  Experiment 1: which configuration from one calibration sweep, LSTM vs FC
 //   load-model      Experiment 2: each loaded segment driven to curvature goals by every method
 //   end-effector    Experiment 3: calibrate, classify, drive whole arms to random states
+//   replay          recorded logs driven into the simulated arms by their pressure readings
 // and the short CI check that runs a few of each with shipped weights.
 #pragma once
 
@@ -18,8 +19,10 @@
 
 namespace sb::tools {
 
-// softarm.classification, softarm.load_model and softarm.end_effector.
+// softarm.classification, softarm.load_model, softarm.end_effector and softarm.replay.
 void add_arm_experiment_schema(scenario::Section& softarm);
+// softarm.replay (called by add_arm_experiment_schema).
+void add_arm_replay_schema(scenario::Section& softarm);
 
 // The lab's built segments (softarm.arm_seed): each width's drawn stiffness, rest curvature,
 // actuator areas and hinge friction, and the sensors' offsets, in metrics.json
@@ -50,5 +53,12 @@ void run_load_model_experiment(const ArmLab& lab, const ArmModels& models,
 void run_end_effector_experiment(const ArmLab& lab, const ArmModels& models,
                                  const est::ConfigClassifier& classifier,
                                  const scenario::Value& end_effector, RunContext& ctx);
+
+// Replays every log of replay.logs on the lab's arm of its configuration
+// (sim::replay_pressures) and compares the simulator's curvature with the log's: metrics
+// (replay.*), tables, a figure and, with replay.write_logs, the replayed logs in the run folder.
+// Throws InputError naming the folder or file for logs that do not read or are of a
+// configuration the scenario does not list.
+void run_replay_experiment(const ArmLab& lab, const scenario::Value& replay, RunContext& ctx);
 
 }  // namespace sb::tools

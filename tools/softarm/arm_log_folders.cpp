@@ -65,6 +65,23 @@ ArmLogFolders read_arm_log_folders(const fs::path& dir, const std::string& expec
   return out;
 }
 
+std::vector<std::size_t> listed_configurations(const ArmLogFolders& folders, const fs::path& dir,
+                                               const std::vector<std::string>& names) {
+  std::vector<std::size_t> out;
+  for (const std::string& configuration : folders.configurations) {
+    const auto it = std::find(names.begin(), names.end(), configuration);
+    if (it == names.end()) {
+      std::string known;
+      for (const auto& n : names) known += (known.empty() ? "" : ", ") + n;
+      throw InputError::in_file((dir / configuration).string(),
+                                "logs of configuration " + configuration +
+                                    ", which softarm.configurations does not name (" + known + ")");
+    }
+    out.push_back(static_cast<std::size_t>(it - names.begin()));
+  }
+  return out;
+}
+
 std::vector<fs::path> all_files(const ArmLogFolders& folders) {
   std::vector<fs::path> out;
   for (const auto& v : folders.files) out.insert(out.end(), v.begin(), v.end());

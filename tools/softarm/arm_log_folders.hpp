@@ -23,6 +23,12 @@ struct ArmLogFolders {
 // log that does not read or is of another configuration than its folder.
 ArmLogFolders read_arm_log_folders(const std::filesystem::path& dir, const std::string& expected);
 
+// The index in `names` (softarm.configurations) of each folder's configuration. Throws InputError
+// naming DIR/<configuration> for a folder of a configuration that `names` does not list.
+std::vector<std::size_t> listed_configurations(const ArmLogFolders& folders,
+                                               const std::filesystem::path& dir,
+                                               const std::vector<std::string>& names);
+
 // Every file of the folders, configurations in order.
 std::vector<std::filesystem::path> all_files(const ArmLogFolders& folders);
 

@@ -91,6 +91,7 @@ void add_arm_experiment_schema(scenario::Section& a) {
       .range(0.0, 12.0);
   e.add_string_list("methods", {"curvature-control", "quasistatic", "quasistatic+load"},
                     arm_method_names(), "control methods compared");
+  add_arm_replay_schema(a);
   a.add_bool("save_models", true, "write the trained networks and fits into the run folder");
 }
 
@@ -234,18 +235,10 @@ est::ConfigClassifier run_classification_experiment(const ArmLab& lab, const sce
   if (!logs_dir.empty()) {
     logs = read_arm_log_folders(logs_dir,
                                 "<configuration>/*.csv calibration sweeps (docs/arm-log.md)");
+    const std::vector<std::size_t> listed = listed_configurations(logs, logs_dir, names);
     for (std::size_t k = 0; k < logs.configurations.size(); ++k) {
-      const auto it = std::find(names.begin(), names.end(), logs.configurations[k]);
-      if (it == names.end()) {
-        std::string known;
-        for (const auto& n : names) known += (known.empty() ? "" : ", ") + n;
-        throw InputError::in_file(
-            (std::filesystem::path(logs_dir) / logs.configurations[k]).string(),
-            "logs of configuration " + logs.configurations[k] +
-                ", which softarm.configurations does not name (" + known + ")");
-      }
       for (std::size_t i = 0; i < logs.logs[k].size(); ++i)
-        labels.push_back(static_cast<int>(it - names.begin()));
+        labels.push_back(static_cast<int>(listed[k]));
       count += logs.logs[k].size();
     }
   }

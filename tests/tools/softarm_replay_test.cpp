@@ -1,0 +1,169 @@
+// The soft-arm replay experiment through the CLI: logs written by `statebench generate` replayed
+// on the lab that recorded them and on other segments, the committed fixture of an earlier arm
+// model, and the rejected inputs.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "core/io/arm_log.hpp"
+#include "core/io/atomic_file.hpp"
+#include "tests/support/test_paths.hpp"
+
+namespace sb {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string exe() { return "'" + test::statebench_exe().string() + "'"; }
+std::string q(const fs::path& p) { return "'" + p.string() + "'"; }
+
+fs::path only_subfolder(const fs::path& dir) {
+  std::vector<fs::path> found;
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.is_directory()) found.push_back(e.path());
+  EXPECT_EQ(found.size(), 1u) << dir;
+  return found.empty() ? dir : found.front();
+}
+
+// A lab of two configurations with 5 links a segment: `generate` records one calibration sweep
+// of each; the replay scenario runs on the same lab unless told otherwise.
+const char* kLab = R"(runner: softarm
+seed: 8
+softarm:
+  configurations: [80-65-50, 80-50-35]
+  simulation: {links_per_segment: 5}
+  classification: {recorded_sweeps: 1, validation_sweeps: 1}
+  load_model: {training_sweeps: 1}
+)";
+
+nlohmann::json replay_metrics(const fs::path& dir, const std::string& name,
+                              const std::string& sets) {
+  const auto out = dir / ("runs-" + name);
+  const auto r =
+      test::run_command(exe() + " run " + q(dir / "replay.yaml") + " --out " + q(out) + " " + sets);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  return nlohmann::json::parse(
+      io::read_file(only_subfolder(out) / "softarm-replay" / "metrics.json"))["replay"];
+}
+
+TEST(SoftarmReplay, LogsReplayedOnTheirOwnArmsDifferByTheirNoiseAndOnOtherSegmentsByMore) {
+  const auto dir = test::scratch_dir("softarm-replay");
+  std::ofstream(dir / "lab.yaml") << "name: softarm-lab\n" << kLab;
+  auto r = test::run_command(exe() + " -q generate " + q(dir / "lab.yaml") + " --out " +
+                             q(dir / "data"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::ofstream(dir / "replay.yaml") << "name: softarm-replay\n"
+                                     << kLab << "  experiment: replay\n  replay:\n    logs: "
+                                     << (dir / "data" / "calibration").string() << "\n";
+
+  const nlohmann::json same = replay_metrics(dir, "same", "");
+  EXPECT_EQ(same["logs"], 2);
+  EXPECT_EQ(same["clamped_readings"].get<int>() > 0, true);  // vented lines read about 0
+  EXPECT_LT(same["max_clamp_psi"].get<double>(), 0.1);
+  for (const char* c : {"80-65-50", "80-50-35"}) {
+    // Two recordings of one arm: the motion capture's noise, a few hundredths of 1/m, no bias.
+    EXPECT_LT(same[c]["curvature_rms_per_m"].get<double>(), 0.05) << c;
+    for (int s = 0; s < 3; ++s) {
+      const auto& seg = same[c]["segment_" + std::to_string(s)];
+      EXPECT_LT(std::abs(seg["curvature_bias_per_m"].get<double>()), 0.02) << c << " " << s;
+    }
+    // The replayed log is written beside the report, at the recorded times.
+    const fs::path written =
+        only_subfolder(dir / "runs-same") / "softarm-replay" / "replay" / c / "sweep_0000.csv";
+    const ArmLog replayed = io::read_arm_log(written);
+    const ArmLog recorded = io::read_arm_log(dir / "data" / "calibration" / c / "sweep_0000.csv");
+    ASSERT_EQ(replayed.samples.size(), recorded.samples.size()) << c;
+    EXPECT_EQ(replayed.samples.back().stamp_s, recorded.samples.back().stamp_s) << c;
+    EXPECT_EQ(replayed.samples[40].command_psi, recorded.samples[40].command_psi) << c;
+  }
+  EXPECT_TRUE(
+      fs::exists(only_subfolder(dir / "runs-same") / "softarm-replay" / "replay_curvature.png"));
+
+  // The same logs on another lab's segments: the base, which the sweep bends, is farther off.
+  const nlohmann::json other = replay_metrics(dir, "other", "--set softarm.arm_seed=2");
+  for (const char* c : {"80-65-50", "80-50-35"}) {
+    EXPECT_GT(other[c]["segment_0"]["curvature_rms_per_m"].get<double>(),
+              2.0 * same[c]["segment_0"]["curvature_rms_per_m"].get<double>())
+        << c;
+  }
+}
+
+TEST(SoftarmReplay, TheCommittedFixtureOfAnEarlierArmModelShowsItsGap) {
+  // tests/data/softarm was recorded by an earlier model of the arm (its README): replayed on
+  // today's, the base bends more and the tip rests higher than the log says.
+  const auto dir = test::scratch_dir("softarm-replay-fixture");
+  const auto r =
+      test::run_command(exe() + " run " + q(test::source_dir() / "scenarios/softarm/replay.yaml") +
+                        " --out " + q(dir / "runs"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json m = nlohmann::json::parse(io::read_file(
+      only_subfolder(dir / "runs") / "softarm-replay" / "metrics.json"))["replay"]["80-65-50"];
+  EXPECT_GT(m["curvature_rms_per_m"].get<double>(), 0.1);
+  EXPECT_GT(m["segment_0"]["curvature_bias_per_m"].get<double>(), 0.15);
+  EXPECT_GT(m["segment_2"]["curvature_bias_per_m"].get<double>(), 0.15);
+}
+
+TEST(SoftarmReplay, MissingLogsUnlistedConfigurationsAndBadLogsAreRejectedByName) {
+  const auto dir = test::scratch_dir("softarm-replay-bad");
+  const std::string base = std::string("name: softarm-replay\n") + kLab + "  experiment: replay\n";
+  std::ofstream(dir / "none.yaml") << base;
+  auto r = test::run_command(exe() + " validate " + q(dir / "none.yaml"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("none.yaml:9"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("needs replay.logs"), std::string::npos) << r.err;
+
+  // A folder of a configuration the lab does not stage.
+  fs::create_directories(dir / "logs" / "80-65-35");
+  fs::copy_file(test::source_dir() / "tests/data/softarm/calibration/80-65-50/sweep_0000.csv",
+                dir / "logs" / "80-65-35" / "sweep_0000.csv");
+  std::ofstream(dir / "replay.yaml")
+      << base << "  replay:\n    logs: " << (dir / "logs").string() << "\n";
+  r = test::run_command(exe() + " run " + q(dir / "replay.yaml") + " --out " + q(dir / "runs"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("a log of configuration 80-65-50 in the folder of configuration 80-65-35"),
+            std::string::npos)
+      << r.err;
+  fs::remove_all(dir / "logs");
+  fs::create_directories(dir / "logs" / "80-65-50");
+  // Times that do not increase, on line 4.
+  std::string text =
+      io::read_file(test::source_dir() / "tests/data/softarm/calibration/80-65-50/sweep_0000.csv");
+  std::vector<std::string> lines;
+  for (std::size_t at = 0, next; at < text.size(); at = next + 1) {
+    next = text.find('\n', at);
+    lines.push_back(text.substr(at, next - at));
+    if (next == std::string::npos) break;
+  }
+  std::swap(lines[2], lines[3]);
+  std::ofstream bad(dir / "logs" / "80-65-50" / "sweep_0000.csv");
+  for (const auto& l : lines) bad << l << "\n";
+  bad.close();
+  r = test::run_command(exe() + " run " + q(dir / "replay.yaml") + " --out " + q(dir / "runs"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("sweep_0000.csv:4:1"), std::string::npos) << r.err;
+
+  // A configuration the scenario does not list.
+  fs::remove_all(dir / "logs");
+  fs::create_directories(dir / "logs" / "80-65-35");
+  std::ofstream(dir / "logs" / "80-65-35" / "sweep_0000.csv")
+      << "time_s,configuration,command_psi_0,command_psi_1,command_psi_2,command_psi_3,"
+         "command_psi_4,command_psi_5,pressure_psi_0,pressure_psi_1,pressure_psi_2,"
+         "pressure_psi_3,pressure_psi_4,pressure_psi_5,curvature_per_m_0,curvature_per_m_1,"
+         "curvature_per_m_2\n0,80-65-35,0,0,0,0,0,0,0,0,0,0,0,0,-1,-0.6,-0.2\n";
+  r = test::run_command(exe() + " run " + q(dir / "replay.yaml") + " --out " + q(dir / "runs"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("80-65-35: logs of configuration 80-65-35, which softarm.configurations "
+                       "does not name (80-65-50, 80-50-35)"),
+            std::string::npos)
+      << r.err;
+  // No run was kept of the refused runs.
+  if (fs::exists(dir / "runs")) {
+    for (const auto& e : fs::directory_iterator(dir / "runs"))
+      EXPECT_FALSE(fs::exists(e.path() / "softarm-replay" / "metrics.json")) << e.path();
+  }
+}
+
+}  // namespace
+}  // namespace sb
