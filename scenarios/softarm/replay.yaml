@@ -1,6 +1,8 @@
 # Recorded arm logs replayed on the simulated lab: every actuator's board-side pressure follows
 # its log's readings, and the curvature the simulated motion capture then measures is compared
-# with the log's, sample by sample (docs/softarm.md, "Replaying recorded logs"). With a rig's logs,
+# with the log's, sample by sample (docs/softarm.md, "Replaying recorded logs");
+# --set softarm.replay.drive=commands has the lab's pressure loop drive the pump and valves to the
+# log's commands instead, so the board is compared as well. With a rig's logs,
 # --set softarm.replay.logs=DIR (DIR/<configuration>/*.csv, docs/arm-log.md), it measures how far
 # the simulated arm is from that rig; a gate such as
 #   {metric: replay.curvature_rms_per_m, max: 0.1}

@@ -87,24 +87,25 @@ ArmLog calibration_sweep(ArmSimulator& sim, const SweepOptions& o) {
   return log;
 }
 
-PressureReplay replay_pressures(ArmSimulator& sim, const ArmLog& recorded,
-                                const ReplayOptions& options) {
-  if (recorded.samples.empty()) throw std::invalid_argument("replay_pressures: the log is empty");
+LogReplay replay_log(ArmSimulator& sim, const ArmLog& recorded, const ReplayOptions& options) {
+  if (recorded.samples.empty()) throw std::invalid_argument("replay_log: the log is empty");
   if (recorded.configuration != sim.spec().configuration.name) {
-    throw std::invalid_argument("replay_pressures: a log of configuration " +
-                                recorded.configuration + " on an arm of " +
-                                sim.spec().configuration.name);
+    throw std::invalid_argument("replay_log: a log of configuration " + recorded.configuration +
+                                " on an arm of " + sim.spec().configuration.name);
   }
-  if (!(options.lead_s >= 0.0)) throw std::invalid_argument("replay_pressures: negative lead");
+  if (!(options.lead_s >= 0.0)) throw std::invalid_argument("replay_log: negative lead");
+  if (!(options.control_period_s > 0.0)) {
+    throw std::invalid_argument("replay_log: the control period must be > 0 s");
+  }
   const auto actuators = static_cast<std::size_t>(sim.actuator_count());
   for (const ArmSample& s : recorded.samples) {
     if (s.pressure_psi.size() != actuators) {
       throw std::invalid_argument(
-          "replay_pressures: a sample with " + std::to_string(s.pressure_psi.size()) +
+          "replay_log: a sample with " + std::to_string(s.pressure_psi.size()) +
           " readings on an arm of " + std::to_string(actuators) + " actuators");
     }
   }
-  PressureReplay out;
+  LogReplay out;
   out.log = empty_log(sim);
   const double max_psi = sim.spec().pneumatics.relief_full_psi;
   // The readings as the source can hold them.
@@ -120,23 +121,38 @@ PressureReplay replay_pressures(ArmSimulator& sim, const ArmLog& recorded,
       p = c;
     }
   }
+  const bool by_valves = static_cast<bool>(options.valves);
   sim.regulate_pressures(held[0], true);
   sim.settle();
+  if (by_valves) {
+    // The board keeps the settled pressures on closed valves until the first decision.
+    sim.regulate_pressures({});
+    sim.set_valves(std::vector<ValveCommand>(actuators, ValveCommand::kHold));
+  }
   sim.advance(options.lead_s);
   const double dt = sim.options().physics_dt_s;
   const double start = sim.time_s();
   const double t0 = recorded.samples[0].stamp_s;
   std::vector<double> psi(actuators);
+  double next_decision = 0.0;
   for (std::size_t i = 0; i < held.size(); ++i) {
     const double t_i = recorded.samples[i].stamp_s - t0;
     while (sim.time_s() - start + 0.5 * dt <= t_i) {
-      // The readings at the end of the next step, between samples i - 1 and i.
-      const double t = sim.time_s() - start + dt;
-      const double t_prev = recorded.samples[i - 1].stamp_s - t0;
-      const double w = std::clamp((t - t_prev) / (t_i - t_prev), 0.0, 1.0);
-      for (std::size_t a = 0; a < actuators; ++a)
-        psi[a] = held[i - 1][a] + w * (held[i][a] - held[i - 1][a]);
-      sim.regulate_pressures(psi);
+      const double now = sim.time_s() - start;
+      if (by_valves) {
+        // Sample i - 1 is the latest recorded one at or before now.
+        if (now + 0.5 * dt >= next_decision) {
+          sim.set_valves(options.valves(sim.sample(), i - 1));
+          next_decision += options.control_period_s;
+        }
+      } else {
+        // The readings at the end of the next step, between samples i - 1 and i.
+        const double t_prev = recorded.samples[i - 1].stamp_s - t0;
+        const double w = std::clamp((now + dt - t_prev) / (t_i - t_prev), 0.0, 1.0);
+        for (std::size_t a = 0; a < actuators; ++a)
+          psi[a] = held[i - 1][a] + w * (held[i][a] - held[i - 1][a]);
+        sim.regulate_pressures(psi);
+      }
       sim.advance(dt);
     }
     ArmSample s = sim.sample();

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -94,9 +95,15 @@ struct ReplayOptions {
   // first sample, so that its readings and its mocap frame are fresh from the start, s.
   // Default 0.1.
   double lead_s = 0.1;
+  // Empty: the log's readings drive the board-side pressures (below). Otherwise the pump and the
+  // valves drive the arm: every control_period_s from the log's first sample on, the valves are
+  // set to valves(the simulator's latest sample, the index of the latest recorded sample at or
+  // before that time), a controller fed the log's commands, say; during the lead they hold.
+  std::function<std::vector<ValveCommand>(const ArmSample&, std::size_t)> valves;
+  double control_period_s = 0.01;  // > 0; default 0.01 (the board's 100 Hz)
 };
 
-struct PressureReplay {
+struct LogReplay {
   // The simulated run, one sample at each of the recorded log's times, with the recorded stamps
   // and commands and the simulator's readings, curvatures and markers.
   ArmLog log;
@@ -106,16 +113,18 @@ struct PressureReplay {
   double max_clamp_psi = 0.0;
 };
 
-// Drives the arm with a recorded log's pressure readings: every actuator's board-side pressure
-// (ArmSimulator::regulate_pressures) follows the log's reading, linearly between its samples,
-// from the arm settled at the first readings; the tubes, bladders and arm respond as they would
-// to the pump and valves. What the simulator then reads and fits is recorded at the log's times
-// (to the nearest physics step). The comparison of a rig's log with its replay is the simulator's
-// error on that rig, apart from the pneumatics. Afterwards every actuator is back on its valve.
-// Throws std::invalid_argument for an empty log, another configuration than the simulator's,
-// samples of another actuator count, or a negative lead.
-PressureReplay replay_pressures(ArmSimulator& sim, const ArmLog& recorded,
-                                const ReplayOptions& options = {});
+// Replays a recorded log on the arm, from the arm settled at the log's first readings (the board
+// and bladders at those pressures). With options.valves empty, the log's pressure readings drive
+// it: every actuator's board-side pressure (ArmSimulator::regulate_pressures) follows the log's
+// reading, linearly between its samples, and the tubes, bladders and arm respond as they would to
+// the pump and valves; the comparison of a rig's log with its replay is then the simulator's error
+// on that rig, apart from the pneumatics. With options.valves, the valves it returns drive the
+// pump's air instead, and the comparison includes the board. What the simulator reads and fits
+// is recorded at the log's times (to the nearest physics step). Afterwards every actuator is on
+// its valve. Throws std::invalid_argument for an empty log, another configuration than the
+// simulator's, samples of another actuator count, a negative lead or a control period that is
+// not positive; what options.valves throws passes through.
+LogReplay replay_log(ArmSimulator& sim, const ArmLog& recorded, const ReplayOptions& options = {});
 
 struct CharacterisationOptions {
   // Pressure grid, psi, ascending from 0. Default 0, 1, ..., 12.

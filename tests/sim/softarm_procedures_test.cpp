@@ -182,7 +182,7 @@ double curvature_rms(const ArmLog& a, const ArmLog& b, int s) {
   return std::sqrt(sum / static_cast<double>(a.samples.size()));
 }
 
-TEST(SoftarmPressureReplay, ASweepReplayedOnItsOwnArmFollowsItAndOnAnotherArmDoesNot) {
+TEST(SoftarmLogReplay, ASweepReplayedOnItsOwnArmFollowsItAndOnAnotherArmDoesNot) {
   ArmSimOptions o;
   o.links_per_segment = 5;
   const ArmSpec spec = arm("80-65-50");
@@ -194,7 +194,7 @@ TEST(SoftarmPressureReplay, ASweepReplayedOnItsOwnArmFollowsItAndOnAnotherArmDoe
   const ArmLog recorded = calibration_sweep(rig, SweepOptions{});
 
   ArmSimulator same(built, o, RandomStream(22));
-  const PressureReplay replay = replay_pressures(same, recorded);
+  const LogReplay replay = replay_log(same, recorded);
   ASSERT_EQ(replay.log.samples.size(), recorded.samples.size());
   EXPECT_EQ(replay.log.configuration, "80-65-50");
   double pressure_sq = 0.0;
@@ -219,18 +219,42 @@ TEST(SoftarmPressureReplay, ASweepReplayedOnItsOwnArmFollowsItAndOnAnotherArmDoe
   // Another set of segments under the same pressures bends otherwise: its base segment, the one
   // the sweep inflates, is several times as far off.
   ArmSimulator elsewhere(other, o, RandomStream(22));
-  const PressureReplay foreign = replay_pressures(elsewhere, recorded);
+  const LogReplay foreign = replay_log(elsewhere, recorded);
   EXPECT_GT(curvature_rms(recorded, foreign.log, 0), 0.09);
   EXPECT_GT(curvature_rms(recorded, foreign.log, 0), 2.5 * curvature_rms(recorded, replay.log, 0));
 
+  // Driven by valves instead: inflating the base while the log commanded it, venting otherwise
+  // (the sweep's own valve sequence), decided every 10 ms on the latest recorded sample.
+  ArmSimulator valved(built, o, RandomStream(23));
+  ReplayOptions by_valves;
+  std::size_t calls = 0, latest_seen = 0;
+  bool in_order = true;
+  by_valves.valves = [&](const ArmSample& now, std::size_t latest) {
+    ++calls;
+    in_order = in_order && latest >= latest_seen && latest < recorded.samples.size();
+    latest_seen = latest;
+    std::vector<ValveCommand> v(6, ValveCommand::kVent);
+    if (recorded.samples[latest].command_psi[0] > 0.0) v[0] = ValveCommand::kInflate;
+    EXPECT_EQ(now.pressure_psi.size(), 6u);
+    return v;
+  };
+  const LogReplay valve_replay = replay_log(valved, recorded, by_valves);
+  const double duration = recorded.samples.back().stamp_s - recorded.samples.front().stamp_s;
+  EXPECT_NEAR(static_cast<double>(calls), duration / 0.01, 2.0);
+  EXPECT_TRUE(in_order);
+  EXPECT_EQ(latest_seen, recorded.samples.size() - 2);
+  EXPECT_LT(curvature_rms(recorded, valve_replay.log, 0), 0.07);
+  by_valves.control_period_s = 0.0;
+  EXPECT_THROW(replay_log(valved, recorded, by_valves), std::invalid_argument);
+
   ArmLog empty = recorded;
   empty.samples.clear();
-  EXPECT_THROW(replay_pressures(same, empty), std::invalid_argument);
+  EXPECT_THROW(replay_log(same, empty), std::invalid_argument);
   ArmSimulator tip(arm("80-65-35"), o, RandomStream(3));
-  EXPECT_THROW(replay_pressures(tip, recorded), std::invalid_argument);
+  EXPECT_THROW(replay_log(tip, recorded), std::invalid_argument);
   ReplayOptions bad;
   bad.lead_s = -1.0;
-  EXPECT_THROW(replay_pressures(same, recorded, bad), std::invalid_argument);
+  EXPECT_THROW(replay_log(same, recorded, bad), std::invalid_argument);
 }
 
 }  // namespace

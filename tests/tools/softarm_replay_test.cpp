@@ -81,6 +81,21 @@ TEST(SoftarmReplay, LogsReplayedOnTheirOwnArmsDifferByTheirNoiseAndOnOtherSegmen
   EXPECT_TRUE(
       fs::exists(only_subfolder(dir / "runs-same") / "softarm-replay" / "replay_curvature.png"));
 
+  // Driven by the commands through the lab's pressure loop, the board is replayed too: the base's
+  // lift line follows the sweep within a few tenths of a psi (its sweeps drew the pump's speed
+  // from 0.9 to 1, the replay runs it at full speed), the vented lines read the same.
+  const nlohmann::json valves =
+      replay_metrics(dir, "commands", "--set softarm.replay.drive=commands");
+  EXPECT_EQ(valves["drive"], "commands");
+  for (const char* c : {"80-65-50", "80-50-35"}) {
+    EXPECT_LT(valves[c]["curvature_rms_per_m"].get<double>(), 0.06) << c;
+    EXPECT_LT(valves[c]["actuator_0"]["pressure_rms_psi"].get<double>(), 0.5) << c;
+    EXPECT_GT(valves[c]["actuator_0"]["pressure_rms_psi"].get<double>(),
+              3.0 * same[c]["actuator_0"]["pressure_rms_psi"].get<double>())
+        << c;
+    EXPECT_LT(valves[c]["actuator_2"]["pressure_rms_psi"].get<double>(), 0.02) << c;
+  }
+
   // The same logs on another lab's segments: the base, which the sweep bends, is farther off.
   const nlohmann::json other = replay_metrics(dir, "other", "--set softarm.arm_seed=2");
   for (const char* c : {"80-65-50", "80-50-35"}) {
@@ -143,6 +158,27 @@ TEST(SoftarmReplay, MissingLogsUnlistedConfigurationsAndBadLogsAreRejectedByName
   r = test::run_command(exe() + " run " + q(dir / "replay.yaml") + " --out " + q(dir / "runs"));
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("sweep_0000.csv:4:1"), std::string::npos) << r.err;
+
+  // A command the pressure loop cannot take, with the commands drive: its line is named.
+  lines = {};
+  text =
+      io::read_file(test::source_dir() / "tests/data/softarm/calibration/80-65-50/sweep_0000.csv");
+  for (std::size_t at = 0, next; at < text.size(); at = next + 1) {
+    next = text.find('\n', at);
+    lines.push_back(text.substr(at, next - at));
+    if (next == std::string::npos) break;
+  }
+  lines[6].replace(lines[6].find(",80-65-50,0,"), 12, ",80-65-50,13,");
+  std::ofstream over(dir / "logs" / "80-65-50" / "sweep_0000.csv");
+  for (const auto& l : lines) over << l << "\n";
+  over.close();
+  r = test::run_command(exe() + " run " + q(dir / "replay.yaml") + " --out " + q(dir / "runs") +
+                        " --set softarm.replay.drive=commands");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("sweep_0000.csv:7: command_psi_0 = 13 psi is outside the valve range 0 to "
+                       "12 psi"),
+            std::string::npos)
+      << r.err;
 
   // A configuration the scenario does not list.
   fs::remove_all(dir / "logs");

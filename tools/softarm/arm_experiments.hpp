@@ -55,7 +55,7 @@ void run_end_effector_experiment(const ArmLab& lab, const ArmModels& models,
                                  const scenario::Value& end_effector, RunContext& ctx);
 
 // Replays every log of replay.logs on the lab's arm of its configuration
-// (sim::replay_pressures) and compares the simulator's curvature with the log's: metrics
+// (sim::replay_log) and compares the simulator's curvature with the log's: metrics
 // (replay.*), tables, a figure and, with replay.write_logs, the replayed logs in the run folder.
 // Throws InputError naming the folder or file for logs that do not read or are of a
 // configuration the scenario does not list.

@@ -1,5 +1,5 @@
 // softarm.experiment: replay. Recorded arm logs driven into the lab's simulated arms by their own
-// pressure readings (sim::replay_pressures), and the curvature the simulator then measures
+// pressure readings (sim::replay_log), and the curvature the simulator then measures
 // compared with the log's, sample by sample: the simulator's error on the rig that recorded them.
 #include <spdlog/spdlog.h>
 #include <tbb/blocked_range.h>
@@ -11,9 +11,11 @@
 #include <filesystem>
 #include <limits>
 
+#include "core/error.hpp"
 #include "core/io/arm_log.hpp"
 #include "core/report/figure.hpp"
 #include "core/report/format.hpp"
+#include "estimators/softarm/controllers.hpp"
 #include "sim/softarm/procedures.hpp"
 #include "tools/softarm/arm_experiments.hpp"
 #include "tools/softarm/arm_log_folders.hpp"
@@ -30,6 +32,10 @@ void add_arm_replay_schema(scenario::Section& a) {
   r.add_path("logs", "",
              "a folder of arm logs, <configuration>/*.csv (docs/arm-log.md), each replayed on the "
              "lab's arm of its configuration");
+  r.add_choice("drive", {"readings", "commands"}, "readings",
+               "readings: each actuator's board-side pressure follows the log's reading (the arm "
+               "alone is compared); commands: the lab's pressure loop drives the pump and valves "
+               "to the log's commands at softarm.control.rate_hz (the board and the arm)");
   r.add_float("lead_s", 0.1, "s",
               "the arm is settled in a log's first readings and held in them this long before "
               "its first sample")
@@ -51,6 +57,12 @@ struct Residuals {
     sum_sq += d * d;
     max_abs = std::max(max_abs, std::abs(d));
   }
+  void merge(const Residuals& o) {
+    count += o.count;
+    sum += o.sum;
+    sum_sq += o.sum_sq;
+    max_abs = std::max(max_abs, o.max_abs);
+  }
   double rms() const {
     return count > 0 ? std::sqrt(sum_sq / static_cast<double>(count))
                      : std::numeric_limits<double>::quiet_NaN();
@@ -59,6 +71,39 @@ struct Residuals {
     return count > 0 ? sum / static_cast<double>(count) : std::numeric_limits<double>::quiet_NaN();
   }
 };
+
+// In the commands drive every command must be a goal the pressure loop takes: within its safe
+// range, one actuator of a segment at a time. Checked before anything is simulated; the error
+// names the log's line (its header is line 1, sample i line i + 2).
+void check_commands(const ArmLog& log, const fs::path& file,
+                    const est::softarm::PressureControlOptions& pressure) {
+  for (std::size_t i = 0; i < log.samples.size(); ++i) {
+    const std::vector<double>& c = log.samples[i].command_psi;
+    for (std::size_t a = 0; a < c.size(); ++a) {
+      if (!(c[a] >= pressure.min_pressure_psi && c[a] <= pressure.max_pressure_psi)) {
+        throw InputError::at_line(
+            file.string(), i + 2, 0,
+            "command_psi_" + std::to_string(a) + " = " +
+                report::format_number(c[a], report::NumberFormat::kGeneral, 6) +
+                " psi is outside the valve range " +
+                report::format_number(pressure.min_pressure_psi, report::NumberFormat::kGeneral,
+                                      6) +
+                " to " +
+                report::format_number(pressure.max_pressure_psi, report::NumberFormat::kGeneral,
+                                      6) +
+                " psi; replay.drive: commands hands the commands to the pressure loop");
+      }
+    }
+    for (std::size_t a = 0; a + 1 < c.size(); a += 2) {
+      if (c[a] > 0.0 && c[a + 1] > 0.0) {
+        throw InputError::at_line(
+            file.string(), i + 2, 0,
+            "command_psi_" + std::to_string(a) + " and command_psi_" + std::to_string(a + 1) +
+                " are both above 0 psi; only one actuator of a segment is pressurised at a time");
+      }
+    }
+  }
+}
 
 }  // namespace
 
@@ -77,118 +122,169 @@ void run_replay_experiment(const ArmLab& lab, const scenario::Value& r, RunConte
   for (std::size_t k = 0; k < folders.configurations.size(); ++k) {
     for (std::size_t i = 0; i < folders.logs[k].size(); ++i) jobs.push_back({k, i});
   }
-  spdlog::info("replaying {} arm logs from {} on the lab's arms", jobs.size(), dir.string());
-  sim::ReplayOptions options;
-  options.lead_s = r.at("lead_s").as_double();
-  std::vector<sim::PressureReplay> replays(jobs.size());
+  const bool commands = r.at("drive").as_string() == "commands";
+  if (commands) {
+    for (const Job& job : jobs) {
+      check_commands(folders.logs[job.configuration][job.index],
+                     folders.files[job.configuration][job.index], lab.drive.pressure);
+    }
+  }
+  spdlog::info("replaying {} arm logs from {} on the lab's arms, driven by their {}", jobs.size(),
+               dir.string(), commands ? "commands" : "readings");
+  const double lead = r.at("lead_s").as_double();
+  std::vector<sim::LogReplay> replays(jobs.size());
   tbb::task_arena arena(lab.threads);
   arena.execute([&] {
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, jobs.size(), 1),
                       [&](const tbb::blocked_range<std::size_t>& range) {
                         for (std::size_t j = range.begin(); j < range.end(); ++j) {
                           const std::string& c = folders.configurations[jobs[j].configuration];
+                          const ArmLog& log = folders.logs[jobs[j].configuration][jobs[j].index];
                           const auto arm = lab.simulator("replay", c, jobs[j].index);
-                          replays[j] = sim::replay_pressures(
-                              *arm, folders.logs[jobs[j].configuration][jobs[j].index], options);
+                          sim::ReplayOptions options;
+                          options.lead_s = lead;
+                          est::softarm::PressureLoop loop(lab.drive.pressure,
+                                                          lab.drive.pressure_loop);
+                          if (commands) {
+                            const double period = 1.0 / lab.drive.control_rate_hz;
+                            options.control_period_s = period;
+                            options.valves = [&](const ArmSample& now, std::size_t latest) {
+                              return loop.step(log.samples[latest].command_psi, now, period);
+                            };
+                            arm->set_pump_speed(lab.drive.pump_speed);
+                          }
+                          replays[j] = sim::replay_log(*arm, log, options);
                         }
                       });
   });
 
   const bool write = r.at("write_logs").as_bool();
   nlohmann::json& m = ctx.metrics["replay"];
-  Residuals all;
+  m["drive"] = commands ? "commands" : "readings";
+  Residuals all, all_psi;
   std::size_t clamped = 0;
   double max_clamp = 0.0;
   report::Table by_segment(
       "Replayed minus recorded curvature (1/m), per configuration and segment");
-  by_segment.add_column("configuration", report::NumberFormat::kFixed, 0);
-  by_segment.add_column("segment", report::NumberFormat::kFixed, 0);
-  by_segment.add_column("samples", report::NumberFormat::kFixed, 0);
-  by_segment.add_column("rms", report::NumberFormat::kFixed, 4);
-  by_segment.add_column("mean (bias)", report::NumberFormat::kFixed, 4);
-  by_segment.add_column("max |difference|", report::NumberFormat::kFixed, 4);
+  report::Table by_actuator(
+      "Replayed minus recorded pressure reading (psi), per configuration and actuator");
+  for (report::Table* t : {&by_segment, &by_actuator}) {
+    t->add_column("configuration", report::NumberFormat::kFixed, 0);
+    t->add_column(t == &by_segment ? "segment" : "actuator", report::NumberFormat::kFixed, 0);
+    t->add_column("samples", report::NumberFormat::kFixed, 0);
+    t->add_column("rms", report::NumberFormat::kFixed, 4);
+    t->add_column("mean (bias)", report::NumberFormat::kFixed, 4);
+    t->add_column("max |difference|", report::NumberFormat::kFixed, 4);
+  }
   report::Table by_log("Replayed logs");
   by_log.add_column("log", report::NumberFormat::kFixed, 0);
   by_log.add_column("samples", report::NumberFormat::kFixed, 0);
   by_log.add_column("duration (s)", report::NumberFormat::kFixed, 2);
   by_log.add_column("curvature rms (1/m)", report::NumberFormat::kFixed, 4);
   by_log.add_column("max |difference| (1/m)", report::NumberFormat::kFixed, 4);
+  by_log.add_column("pressure rms (psi)", report::NumberFormat::kFixed, 4);
   std::size_t worst = 0;
   double worst_rms = -1.0;
   std::size_t j = 0;
   for (std::size_t k = 0; k < folders.configurations.size(); ++k) {
     const std::string& c = folders.configurations[k];
-    const int segments = lab.spec(c).segment_count();
-    std::vector<Residuals> per_segment(static_cast<std::size_t>(segments));
+    const sim::ArmSpec& spec = lab.spec(c);
+    std::vector<Residuals> per_segment(static_cast<std::size_t>(spec.segment_count()));
+    std::vector<Residuals> per_actuator(static_cast<std::size_t>(spec.actuator_count()));
     nlohmann::json per_log = nlohmann::json::array();
     for (std::size_t i = 0; i < folders.logs[k].size(); ++i, ++j) {
       const ArmLog& recorded = folders.logs[k][i];
       const ArmLog& replayed = replays[j].log;
       clamped += replays[j].clamped_readings;
       max_clamp = std::max(max_clamp, replays[j].max_clamp_psi);
-      Residuals log_residuals;
+      Residuals log_curvature, log_psi;
       for (std::size_t n = 0; n < recorded.samples.size(); ++n) {
+        const ArmSample& a = replayed.samples[n];
+        const ArmSample& b = recorded.samples[n];
         for (std::size_t s = 0; s < per_segment.size(); ++s) {
-          const double d =
-              replayed.samples[n].curvature_per_m[s] - recorded.samples[n].curvature_per_m[s];
+          const double d = a.curvature_per_m[s] - b.curvature_per_m[s];
           per_segment[s].add(d);
-          log_residuals.add(d);
-          all.add(d);
+          log_curvature.add(d);
+        }
+        for (std::size_t u = 0; u < per_actuator.size(); ++u) {
+          const double d = a.pressure_psi[u] - b.pressure_psi[u];
+          per_actuator[u].add(d);
+          log_psi.add(d);
         }
       }
+      all.merge(log_curvature);
+      all_psi.merge(log_psi);
       const fs::path file = folders.files[k][i];
       const std::string name = c + "/" + file.filename().string();
       const double duration = recorded.samples.back().stamp_s - recorded.samples.front().stamp_s;
       per_log.push_back({{"log", name},
                          {"samples", recorded.samples.size()},
                          {"duration_s", duration},
-                         {"curvature_rms_per_m", log_residuals.rms()},
-                         {"curvature_max_abs_per_m", log_residuals.max_abs}});
+                         {"curvature_rms_per_m", log_curvature.rms()},
+                         {"curvature_max_abs_per_m", log_curvature.max_abs},
+                         {"pressure_rms_psi", log_psi.rms()}});
       by_log.add_row({name, static_cast<double>(recorded.samples.size()), duration,
-                      log_residuals.rms(), log_residuals.max_abs});
-      if (log_residuals.rms() > worst_rms) {
-        worst_rms = log_residuals.rms();
+                      log_curvature.rms(), log_curvature.max_abs, log_psi.rms()});
+      if (log_curvature.rms() > worst_rms) {
+        worst_rms = log_curvature.rms();
         worst = j;
       }
       if (write) io::write_arm_log(ctx.dir / "replay" / c / file.filename(), replayed);
     }
     nlohmann::json& mc = m[c];
-    Residuals configuration;
+    Residuals curvature, psi;
     for (std::size_t s = 0; s < per_segment.size(); ++s) {
       const Residuals& e = per_segment[s];
-      configuration.count += e.count;
-      configuration.sum += e.sum;
-      configuration.sum_sq += e.sum_sq;
-      configuration.max_abs = std::max(configuration.max_abs, e.max_abs);
+      curvature.merge(e);
       mc["segment_" + std::to_string(s)] = {{"curvature_rms_per_m", e.rms()},
                                             {"curvature_bias_per_m", e.bias()},
                                             {"curvature_max_abs_per_m", e.max_abs}};
       by_segment.add_row(
           {c, std::to_string(s), static_cast<double>(e.count), e.rms(), e.bias(), e.max_abs});
     }
+    for (std::size_t u = 0; u < per_actuator.size(); ++u) {
+      const Residuals& e = per_actuator[u];
+      psi.merge(e);
+      mc["actuator_" + std::to_string(u)] = {{"pressure_rms_psi", e.rms()},
+                                             {"pressure_bias_psi", e.bias()},
+                                             {"pressure_max_abs_psi", e.max_abs}};
+      by_actuator.add_row(
+          {c, std::to_string(u), static_cast<double>(e.count), e.rms(), e.bias(), e.max_abs});
+    }
     mc["logs"] = folders.logs[k].size();
-    mc["curvature_rms_per_m"] = configuration.rms();
-    mc["curvature_max_abs_per_m"] = configuration.max_abs;
+    mc["curvature_rms_per_m"] = curvature.rms();
+    mc["curvature_max_abs_per_m"] = curvature.max_abs;
+    mc["pressure_rms_psi"] = psi.rms();
+    mc["pressure_max_abs_psi"] = psi.max_abs;
     mc["per_log"] = per_log;
-    spdlog::info("{}: {} logs replayed, curvature rms {:.4f} 1/m (max {:.4f})", c,
-                 folders.logs[k].size(), configuration.rms(), configuration.max_abs);
+    spdlog::info(
+        "{}: {} logs replayed, curvature rms {:.4f} 1/m (max {:.4f}), pressure rms {:.3f} "
+        "psi",
+        c, folders.logs[k].size(), curvature.rms(), curvature.max_abs, psi.rms());
   }
   m["logs"] = jobs.size();
   m["curvature_samples"] = all.count;
   m["curvature_rms_per_m"] = all.rms();
   m["curvature_max_abs_per_m"] = all.max_abs;
+  m["pressure_rms_psi"] = all_psi.rms();
+  m["pressure_max_abs_psi"] = all_psi.max_abs;
   m["clamped_readings"] = clamped;
   m["max_clamp_psi"] = max_clamp;
   ctx.tables.push_back(by_segment);
+  ctx.tables.push_back(by_actuator);
   ctx.tables.push_back(by_log);
   ctx.notes.push_back(
       "Every log was replayed on the lab's arm of its configuration (softarm.arm_seed " +
-      std::to_string(lab.arm_seed) +
-      "): each actuator's board-side pressure followed the log's reading, and the simulator's "
-      "motion capture measured the curvature at the log's times. Two recordings of one arm differ "
-      "by their motion-capture noise too, so even a perfect model leaves a few hundredths of 1/m "
-      "of rms.");
-  if (max_clamp > 0.2) {
+      std::to_string(lab.arm_seed) + ") from the arm settled in its first readings. " +
+      (commands ? std::string("The lab's pressure loop drove the pump and valves to the log's "
+                              "commands, so the board is compared as well as the arm. ")
+                : std::string("Each actuator's board-side pressure followed the log's reading, "
+                              "so the arm alone is compared, and the pressure differences are "
+                              "the sensors' noise. ")) +
+      "The simulator's motion capture measured the curvature at the log's times. Two recordings "
+      "of one arm differ by their motion-capture noise too, so even a perfect model leaves a few "
+      "hundredths of 1/m of rms.");
+  if (!commands && max_clamp > 0.2) {
     ctx.notes.push_back(
         "Readings up to " + report::format_number(max_clamp, report::NumberFormat::kFixed, 2) +
         " psi outside the valve range were held at its end (" + std::to_string(clamped) +
