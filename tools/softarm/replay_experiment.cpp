@@ -135,27 +135,27 @@ void run_replay_experiment(const ArmLab& lab, const scenario::Value& r, RunConte
   std::vector<sim::LogReplay> replays(jobs.size());
   tbb::task_arena arena(lab.threads);
   arena.execute([&] {
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, jobs.size(), 1),
-                      [&](const tbb::blocked_range<std::size_t>& range) {
-                        for (std::size_t j = range.begin(); j < range.end(); ++j) {
-                          const std::string& c = folders.configurations[jobs[j].configuration];
-                          const ArmLog& log = folders.logs[jobs[j].configuration][jobs[j].index];
-                          const auto arm = lab.simulator("replay", c, jobs[j].index);
-                          sim::ReplayOptions options;
-                          options.lead_s = lead;
-                          est::softarm::PressureLoop loop(lab.drive.pressure,
-                                                          lab.drive.pressure_loop);
-                          if (commands) {
-                            const double period = 1.0 / lab.drive.control_rate_hz;
-                            options.control_period_s = period;
-                            options.valves = [&](const ArmSample& now, std::size_t latest) {
-                              return loop.step(log.samples[latest].command_psi, now, period);
-                            };
-                            arm->set_pump_speed(lab.drive.pump_speed);
-                          }
-                          replays[j] = sim::replay_log(*arm, log, options);
-                        }
-                      });
+    tbb::parallel_for(
+        tbb::blocked_range<std::size_t>(0, jobs.size(), 1),
+        [&](const tbb::blocked_range<std::size_t>& range) {
+          for (std::size_t j = range.begin(); j < range.end(); ++j) {
+            const std::string& c = folders.configurations[jobs[j].configuration];
+            const ArmLog& log = folders.logs[jobs[j].configuration][jobs[j].index];
+            const auto arm = lab.simulator("replay", c, jobs[j].index);
+            sim::ReplayOptions options;
+            options.lead_s = lead;
+            est::softarm::PressureLoop loop(lab.drive.pressure, lab.drive.pressure_loop);
+            if (commands) {
+              const double period = 1.0 / lab.drive.control_rate_hz;
+              options.control_period_s = period;
+              options.valves = [&log, &loop, period](const ArmSample& now, std::size_t latest) {
+                return loop.step(log.samples[latest].command_psi, now, period);
+              };
+              arm->set_pump_speed(lab.drive.pump_speed);
+            }
+            replays[j] = sim::replay_log(*arm, log, options);
+          }
+        });
   });
 
   const bool write = r.at("write_logs").as_bool();
