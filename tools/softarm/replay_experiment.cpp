@@ -280,7 +280,7 @@ void run_replay_experiment(const ArmLab& lab, const scenario::Value& r, RunConte
                               "commands, so the board is compared as well as the arm. ")
                 : std::string("Each actuator's board-side pressure followed the log's reading, "
                               "so the arm alone is compared, and the pressure differences are "
-                              "the sensors' noise. ")) +
+                              "the sensors' noise and offsets. ")) +
       "The simulator's motion capture measured the curvature at the log's times. Two recordings "
       "of one arm differ by their motion-capture noise too, so even a perfect model leaves a few "
       "hundredths of 1/m of rms.");
