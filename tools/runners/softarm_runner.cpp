@@ -7,11 +7,11 @@ namespace sb::tools {
 
 void SoftarmRunner::add_schema(scenario::Section& top) const {
   scenario::Section& a = top.add_section("softarm", "staged soft-arm experiments");
-  a.add_choice("experiment", {"classification", "load-model", "end-effector", "replay"},
-               "end-effector",
-               "classification: Experiment 1; load-model: Experiment 2; end-effector: "
-               "Experiment 3 (calibrate, classify, drive whole arms); replay: recorded arm logs "
-               "(replay.logs) driven into the simulated arms by their pressure readings");
+  a.add_choice(
+      "experiment", {"classification", "load-model", "end-effector", "replay"}, "end-effector",
+      "classification: Experiment 1; load-model: Experiment 2; end-effector: "
+      "Experiment 3 (calibrate, classify, drive whole arms); replay: recorded arm logs "
+      "(replay.logs) driven into the simulated arms by their pressure readings or commands");
   add_arm_lab_schema(a);
   add_arm_experiment_schema(a);
 }

@@ -3,7 +3,7 @@
 //   classification  Experiment 1: which configuration from one calibration sweep, LSTM vs FC
 //   load-model      Experiment 2: each loaded segment driven to curvature goals by every method
 //   end-effector    Experiment 3: calibrate, classify, drive whole arms to random states
-//   replay          recorded logs driven into the simulated arms by their pressure readings
+//   replay          recorded logs driven into the simulated arms by their readings or commands
 // and the short CI check that runs a few of each with shipped weights.
 #pragma once
 

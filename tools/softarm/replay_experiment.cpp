@@ -1,6 +1,7 @@
 // softarm.experiment: replay. Recorded arm logs driven into the lab's simulated arms by their own
-// pressure readings (sim::replay_log), and the curvature the simulator then measures
-// compared with the log's, sample by sample: the simulator's error on the rig that recorded them.
+// pressure readings or commands (sim::replay_log), and the curvature and readings the simulator
+// then measures compared with the log's, sample by sample: the simulator's error on the rig that
+// recorded them.
 #include <spdlog/spdlog.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -28,7 +29,7 @@ void add_arm_replay_schema(scenario::Section& a) {
   scenario::Section& r =
       a.add_section("replay",
                     "replay: recorded arm logs driven into the simulated arms by their "
-                    "pressure readings");
+                    "pressure readings or their commands");
   r.add_path("logs", "",
              "a folder of arm logs, <configuration>/*.csv (docs/arm-log.md), each replayed on the "
              "lab's arm of its configuration");
@@ -314,9 +315,10 @@ void run_replay_experiment(const ArmLab& lab, const scenario::Value& r, RunConte
     lo.y_label = "curvature [1/m]";
     lo.line_width_px = 1;
     ctx.figures.push_back({"replay_curvature.png",
-                           "Curvature of each segment as the log recorded it and as the simulated "
-                           "arm measured it under the log's pressure readings, for the log with "
-                           "the largest rms difference.",
+                           std::string("Curvature of each segment as the log recorded it and "
+                                       "as the simulated arm measured it, driven by the log's ") +
+                               (commands ? "commands" : "pressure readings") +
+                               ", for the log with the largest rms difference.",
                            report::line_plot(series, lo)});
   }
 }
