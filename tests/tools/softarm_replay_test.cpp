@@ -27,6 +27,24 @@ fs::path only_subfolder(const fs::path& dir) {
   return found.empty() ? dir : found.front();
 }
 
+// The committed calibration sweep, line by line (without the line ends).
+std::vector<std::string> fixture_lines() {
+  const std::string text =
+      io::read_file(test::source_dir() / "tests/data/softarm/calibration/80-65-50/sweep_0000.csv");
+  std::vector<std::string> lines;
+  for (std::size_t at = 0, next; at < text.size(); at = next + 1) {
+    next = text.find('\n', at);
+    lines.push_back(text.substr(at, next - at));
+    if (next == std::string::npos) break;
+  }
+  return lines;
+}
+
+void write_lines(const fs::path& path, const std::vector<std::string>& lines) {
+  std::ofstream out(path);
+  for (const auto& l : lines) out << l << "\n";
+}
+
 // A lab of two configurations with 5 links a segment: `generate` records one calibration sweep
 // of each; the replay scenario runs on the same lab unless told otherwise.
 const char* kLab = R"(runner: softarm
@@ -143,35 +161,18 @@ TEST(SoftarmReplay, MissingLogsUnlistedConfigurationsAndBadLogsAreRejectedByName
   fs::remove_all(dir / "logs");
   fs::create_directories(dir / "logs" / "80-65-50");
   // Times that do not increase, on line 4.
-  std::string text =
-      io::read_file(test::source_dir() / "tests/data/softarm/calibration/80-65-50/sweep_0000.csv");
-  std::vector<std::string> lines;
-  for (std::size_t at = 0, next; at < text.size(); at = next + 1) {
-    next = text.find('\n', at);
-    lines.push_back(text.substr(at, next - at));
-    if (next == std::string::npos) break;
-  }
+  const fs::path log = dir / "logs" / "80-65-50" / "sweep_0000.csv";
+  std::vector<std::string> lines = fixture_lines();
   std::swap(lines[2], lines[3]);
-  std::ofstream bad(dir / "logs" / "80-65-50" / "sweep_0000.csv");
-  for (const auto& l : lines) bad << l << "\n";
-  bad.close();
+  write_lines(log, lines);
   r = test::run_command(exe() + " run " + q(dir / "replay.yaml") + " --out " + q(dir / "runs"));
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("sweep_0000.csv:4:1"), std::string::npos) << r.err;
 
   // A command the pressure loop cannot take, with the commands drive: its line is named.
-  lines = {};
-  text =
-      io::read_file(test::source_dir() / "tests/data/softarm/calibration/80-65-50/sweep_0000.csv");
-  for (std::size_t at = 0, next; at < text.size(); at = next + 1) {
-    next = text.find('\n', at);
-    lines.push_back(text.substr(at, next - at));
-    if (next == std::string::npos) break;
-  }
+  lines = fixture_lines();
   lines[6].replace(lines[6].find(",80-65-50,0,"), 12, ",80-65-50,13,");
-  std::ofstream over(dir / "logs" / "80-65-50" / "sweep_0000.csv");
-  for (const auto& l : lines) over << l << "\n";
-  over.close();
+  write_lines(log, lines);
   r = test::run_command(exe() + " run " + q(dir / "replay.yaml") + " --out " + q(dir / "runs") +
                         " --set softarm.replay.drive=commands");
   EXPECT_EQ(r.exit_code, 2);

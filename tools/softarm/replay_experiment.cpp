@@ -233,25 +233,25 @@ void run_replay_experiment(const ArmLab& lab, const scenario::Value& r, RunConte
       if (write) io::write_arm_log(ctx.dir / "replay" / c / file.filename(), replayed);
     }
     nlohmann::json& mc = m[c];
-    Residuals curvature, psi;
-    for (std::size_t s = 0; s < per_segment.size(); ++s) {
-      const Residuals& e = per_segment[s];
-      curvature.merge(e);
-      mc["segment_" + std::to_string(s)] = {{"curvature_rms_per_m", e.rms()},
-                                            {"curvature_bias_per_m", e.bias()},
-                                            {"curvature_max_abs_per_m", e.max_abs}};
-      by_segment.add_row(
-          {c, std::to_string(s), static_cast<double>(e.count), e.rms(), e.bias(), e.max_abs});
-    }
-    for (std::size_t u = 0; u < per_actuator.size(); ++u) {
-      const Residuals& e = per_actuator[u];
-      psi.merge(e);
-      mc["actuator_" + std::to_string(u)] = {{"pressure_rms_psi", e.rms()},
-                                             {"pressure_bias_psi", e.bias()},
-                                             {"pressure_max_abs_psi", e.max_abs}};
-      by_actuator.add_row(
-          {c, std::to_string(u), static_cast<double>(e.count), e.rms(), e.bias(), e.max_abs});
-    }
+    // Per segment (curvature) or actuator (pressure): metrics "<part>_<i>.<quantity>_rms_<unit>",
+    // _bias_ and _max_abs_, a table row each; returns their union.
+    const auto record = [&](const std::vector<Residuals>& parts, const std::string& part,
+                            const std::string& quantity, const std::string& unit,
+                            report::Table& table) {
+      Residuals total;
+      for (std::size_t i = 0; i < parts.size(); ++i) {
+        const Residuals& e = parts[i];
+        total.merge(e);
+        mc[part + "_" + std::to_string(i)] = {{quantity + "_rms_" + unit, e.rms()},
+                                              {quantity + "_bias_" + unit, e.bias()},
+                                              {quantity + "_max_abs_" + unit, e.max_abs}};
+        table.add_row(
+            {c, std::to_string(i), static_cast<double>(e.count), e.rms(), e.bias(), e.max_abs});
+      }
+      return total;
+    };
+    const Residuals curvature = record(per_segment, "segment", "curvature", "per_m", by_segment);
+    const Residuals psi = record(per_actuator, "actuator", "pressure", "psi", by_actuator);
     mc["logs"] = folders.logs[k].size();
     mc["curvature_rms_per_m"] = curvature.rms();
     mc["curvature_max_abs_per_m"] = curvature.max_abs;
