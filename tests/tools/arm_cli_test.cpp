@@ -154,6 +154,7 @@ TEST_F(ArmCli, GenerateWritesTheArmLogLayoutWithAManifest) {
   EXPECT_EQ(manifest["configurations"], (nlohmann::json{"80-65-50", "80-50-35"}));
   EXPECT_EQ(manifest["sweeps_per_configuration"]["calibration"], 2);
   EXPECT_EQ(manifest["sweeps_per_configuration"]["training"], 1);
+  EXPECT_EQ(manifest["marker_columns"], false);
   std::set<std::string> listed;
   for (const auto& f : manifest["files"]) {
     const std::string path = f["path"];
@@ -194,6 +195,19 @@ TEST_F(ArmCli, GenerateWritesTheArmLogLayoutWithAManifest) {
                                      q(dir() / "other") + " --ply");
   EXPECT_EQ(ply.exit_code, 2);
   EXPECT_NE(ply.err.find("apply to lidar scenarios"), std::string::npos) << ply.err;
+  EXPECT_FALSE(fs::exists(dir() / "other"));
+  // A dataset without markers is not continued with them, nor are markers asked of a lidar
+  // scenario.
+  const auto markers = test::run_command(exe() + " generate " + q(dir() / "tiny.yaml") + " --out " +
+                                         q(data()) + " --resume --markers");
+  EXPECT_EQ(markers.exit_code, 2);
+  EXPECT_NE(markers.err.find("header.marker_columns differs"), std::string::npos) << markers.err;
+  const auto lidar = test::run_command(
+      exe() + " generate " + q(test::source_dir() / "scenarios/ci/lidar_hdl32e_campus.yaml") +
+      " --out " + q(dir() / "other") + " --markers");
+  EXPECT_EQ(lidar.exit_code, 2);
+  EXPECT_NE(lidar.err.find("--markers applies to softarm scenarios"), std::string::npos)
+      << lidar.err;
   EXPECT_FALSE(fs::exists(dir() / "other"));
 }
 

@@ -70,7 +70,7 @@ TEST(SoftarmReplay, LogsReplayedOnTheirOwnArmsDifferByTheirNoiseAndOnOtherSegmen
   const auto dir = test::scratch_dir("softarm-replay");
   std::ofstream(dir / "lab.yaml") << "name: softarm-lab\n" << kLab;
   auto r = test::run_command(exe() + " -q generate " + q(dir / "lab.yaml") + " --out " +
-                             q(dir / "data"));
+                             q(dir / "data") + " --markers");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   std::ofstream(dir / "replay.yaml") << "name: softarm-replay\n"
                                      << kLab << "  experiment: replay\n  replay:\n    logs: "
@@ -95,7 +95,15 @@ TEST(SoftarmReplay, LogsReplayedOnTheirOwnArmsDifferByTheirNoiseAndOnOtherSegmen
     ASSERT_EQ(replayed.samples.size(), recorded.samples.size()) << c;
     EXPECT_EQ(replayed.samples.back().stamp_s, recorded.samples.back().stamp_s) << c;
     EXPECT_EQ(replayed.samples[40].command_psi, recorded.samples[40].command_psi) << c;
+    // With the markers, marker by marker: the noise of two recordings (0.68 mm on average for
+    // 0.3 mm a coordinate) and no more, on the fixed base plate as at the tip.
+    const auto& markers = same[c]["markers"];
+    EXPECT_EQ(markers["logs"], 1) << c;
+    EXPECT_GT(markers["compared"].get<int>(), 40 * static_cast<int>(recorded.samples.size()));
+    EXPECT_NEAR(markers["base_plate_distance_mean_mm"].get<double>(), 0.68, 0.05) << c;
+    EXPECT_LT(markers["tip_distance_mean_cm"].get<double>(), 0.1) << c;
   }
+  EXPECT_EQ(same["marker_logs"], 2);
   EXPECT_TRUE(
       fs::exists(only_subfolder(dir / "runs-same") / "softarm-replay" / "replay_curvature.png"));
 
@@ -120,7 +128,54 @@ TEST(SoftarmReplay, LogsReplayedOnTheirOwnArmsDifferByTheirNoiseAndOnOtherSegmen
     EXPECT_GT(other[c]["segment_0"]["curvature_rms_per_m"].get<double>(),
               2.0 * same[c]["segment_0"]["curvature_rms_per_m"].get<double>())
         << c;
+    // Their tips part by centimetres, each end plate farther than the one below it; the base
+    // plate stays where it is.
+    const auto& markers = other[c]["markers"];
+    EXPECT_GT(markers["tip_distance_mean_cm"].get<double>(), 3.0) << c;
+    EXPECT_GT(other[c]["segment_2"]["end_plate_distance_mean_mm"].get<double>(),
+              other[c]["segment_1"]["end_plate_distance_mean_mm"].get<double>())
+        << c;
+    EXPECT_GT(other[c]["segment_1"]["end_plate_distance_mean_mm"].get<double>(),
+              other[c]["segment_0"]["end_plate_distance_mean_mm"].get<double>())
+        << c;
+    EXPECT_LT(markers["base_plate_distance_mean_mm"].get<double>(), 1.0) << c;
   }
+  EXPECT_TRUE(fs::exists(only_subfolder(dir / "runs-other") / "softarm-replay" / "replay_tip.png"));
+
+  // Markers in another frame (the arm 5 cm along x) are compared and said to be, markers laid
+  // out otherwise (one a plate) are not.
+  fs::create_directories(dir / "moved" / "80-65-50");
+  fs::create_directories(dir / "moved" / "80-50-35");
+  ArmLog moved = io::read_arm_log(dir / "data" / "calibration" / "80-65-50" / "sweep_0000.csv");
+  for (ArmSample& s : moved.samples)
+    for (auto& p : s.markers_m) p.x() += 0.05;
+  io::write_arm_log(dir / "moved" / "80-65-50" / "sweep_0000.csv", moved);
+  ArmLog sparse = io::read_arm_log(dir / "data" / "calibration" / "80-50-35" / "sweep_0000.csv");
+  const auto per_plate = static_cast<std::size_t>(sparse.markers_per_plate);
+  for (ArmSample& s : sparse.samples) {
+    std::vector<Eigen::Vector3d> first;
+    std::vector<bool> seen;
+    for (std::size_t m = 0; m < s.markers_m.size(); m += per_plate) {
+      first.push_back(s.markers_m[m]);
+      seen.push_back(s.marker_visible[m]);
+    }
+    s.markers_m = first;
+    s.marker_visible = seen;
+  }
+  sparse.markers_per_plate = 1;
+  io::write_arm_log(dir / "moved" / "80-50-35" / "sweep_0000.csv", sparse);
+  const nlohmann::json shifted =
+      replay_metrics(dir, "moved", "--set softarm.replay.logs=" + q(dir / "moved"));
+  EXPECT_EQ(shifted["marker_logs"], 1);
+  EXPECT_NEAR(shifted["80-65-50"]["markers"]["base_plate_distance_mean_mm"].get<double>(), 50.0,
+              1.0);
+  EXPECT_FALSE(shifted["80-50-35"].contains("markers"));
+  const std::string report =
+      io::read_file(only_subfolder(dir / "runs-moved") / "softarm-replay" / "report.html");
+  EXPECT_NE(report.find("may be in another frame"), std::string::npos);
+  EXPECT_NE(report.find("80-50-35/sweep_0000.csv: the log has 18 markers, 1 a plate; the "
+                        "simulated arm 54, 3 a plate"),
+            std::string::npos);
 }
 
 TEST(SoftarmReplay, TheCommittedFixtureOfAnEarlierArmModelShowsItsGap) {

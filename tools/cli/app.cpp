@@ -173,8 +173,9 @@ int run_cli(int argc, char** argv) {
       "write a simulated dataset (LIDAR sweeps, soft-arm logs, sonar image logs), or one shard");
   generate->footer(
       "A lidar scenario gives the KITTI layout; --labels, --ply, --nclt and --no-timestamps apply "
-      "to it only. A softarm scenario gives arm logs (docs/arm-log.md), a sonar scenario image "
-      "logs (docs/sonar-logs.md). With --shard-count N the command makes shard I of N (I from "
+      "to it only. A softarm scenario gives arm logs (docs/arm-log.md), with the motion "
+      "capture's markers under --markers; a sonar scenario gives image logs "
+      "(docs/sonar-logs.md). With --shard-count N the command makes shard I of N (I from "
       "--shard-index, SLURM_ARRAY_TASK_ID or JOB_COMPLETION_INDEX); `statebench merge` joins "
       "the shards (docs/scaling.md). --resume continues an interrupted run or repairs a "
       "finished one, making again only what is missing or does not match its hash.");
@@ -189,6 +190,8 @@ int run_cli(int argc, char** argv) {
   generate->add_flag("--ply", go.ply, "also write every sweep as PLY");
   generate->add_flag("--nclt", go.nclt, "also write the NCLT layout");
   generate->add_flag("--figures", go.figures, "top-down projection and range image PNGs");
+  generate->add_flag("--markers", go.markers,
+                     "softarm: keep the motion-capture markers in the arm logs");
   bool no_timestamps = false;
   generate->add_flag("--no-timestamps", no_timestamps, "skip the per-point timestamp files");
   std::optional<std::size_t> shard_index;

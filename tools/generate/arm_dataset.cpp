@@ -30,7 +30,8 @@ struct SweepSet {
   bool training;  // load-model training sweeps (else calibration sweeps)
 };
 
-// The log as the dataset stores it: pressures and the mocap-fitted curvatures, no marker columns.
+// The log as the dataset stores it without --markers: pressures and the mocap-fitted curvatures,
+// no marker columns.
 ArmLog without_markers(ArmLog log) {
   log.markers_per_plate = 0;
   for (ArmSample& s : log.samples) {
@@ -101,6 +102,7 @@ int generate_arm_dataset(const ScenarioFile& sc, const GenerateOptions& o) {
                  {"format", "arm logs (docs/arm-log.md)"},
                  {"configurations", configurations},
                  {"sweeps_per_configuration", sweeps},
+                 {"marker_columns", o.markers},
                  {"libraries", library_versions()}};
   plan.units = units.size();
   plan.unit_name = "sweeps";
@@ -141,7 +143,8 @@ int generate_arm_dataset(const ScenarioFile& sc, const GenerateOptions& o) {
                                          training_sweep_options(a.at("load_model")))
               : simulate_calibration_sweeps(lab, name, u.set->purpose, u.index, end - at);
       for (std::size_t i = 0; i < logs.size(); ++i) {
-        io::write_arm_log(dir / file_of(units[wanted[at + i]]), without_markers(logs[i]));
+        io::write_arm_log(dir / file_of(units[wanted[at + i]]),
+                          o.markers ? logs[i] : without_markers(logs[i]));
         totals.push_back({{"samples", logs[i].samples.size()}});
       }
       at = end;

@@ -59,6 +59,10 @@ int generate_dataset(const GenerateOptions& o) {
     throw UsageError(o.scenario.string() + " is a '" + sc.runner->name() +
                      "' scenario; generate takes lidar, softarm or sonar scenarios");
   }
+  if (o.markers) {
+    throw UsageError("--markers applies to softarm scenarios; " + o.scenario.string() +
+                     " is a lidar scenario");
+  }
   DatasetOptions d;
   d.labels = o.labels == "npy"    ? DatasetOptions::Labels::kNpy
              : o.labels == "none" ? DatasetOptions::Labels::kNone

@@ -25,6 +25,7 @@ struct GenerateOptions {
   bool ply = false;
   bool nclt = false;
   bool figures = false;              // figures/NNNNNN_top_down.png and _range.png for every sweep
+  bool markers = false;              // softarm: keep the motion-capture marker columns
   ShardOptions shard;                // which shard to make, and whether to resume (generation.hpp)
   std::optional<std::int64_t> seed;  // replaces the scenario's `seed:` (--seed)
   std::vector<std::string> sets;     // --set KEY=VALUE, in order (scenario_file.hpp)

@@ -78,6 +78,10 @@ int generate_sonar_dataset(const ScenarioFile& sc, const GenerateOptions& o) {
     throw UsageError("--labels, --no-timestamps, --ply and --nclt apply to lidar scenarios; " +
                      o.scenario.string() + " is a sonar scenario");
   }
+  if (o.markers) {
+    throw UsageError("--markers applies to softarm scenarios; " + o.scenario.string() +
+                     " is a sonar scenario");
+  }
   const scenario::Value& s = sc.resolved.at("sonar");
   const SonarLab lab = make_sonar_lab(s, RandomStream(sc.seed));
   const std::string resolved_yaml = scenario::to_yaml(sc.resolved);

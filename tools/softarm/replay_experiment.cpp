@@ -1,7 +1,7 @@
 // softarm.experiment: replay. Recorded arm logs driven into the lab's simulated arms by their own
 // pressure readings or commands (sim::replay_log), and the curvature and readings the simulator
 // then measures compared with the log's, sample by sample: the simulator's error on the rig that
-// recorded them.
+// recorded them. Logs with the simulated arm's marker layout are compared marker by marker too.
 #include <spdlog/spdlog.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -11,6 +11,7 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <optional>
 
 #include "core/error.hpp"
 #include "core/io/arm_log.hpp"
@@ -72,6 +73,77 @@ struct Residuals {
     return count > 0 ? sum / static_cast<double>(count) : std::numeric_limits<double>::quiet_NaN();
   }
 };
+
+// Distances of the replayed markers from the recorded ones at the same times, in mm, in the arm's
+// frame (the base plate at the origin, x along the unbent arm, z up: docs/arm-log.md). Only
+// markers seen in both count; a distance is never negative, so a Residuals' bias is its mean.
+struct MarkerDistances {
+  Residuals markers;                 // every marker
+  Residuals base_plate;              // the fixed base plate's markers: how well the frames agree
+  std::vector<Residuals> end_plate;  // per segment, per sample: its end plate's mean distance
+  std::size_t samples = 0;           // samples with at least one marker seen in both
+
+  explicit MarkerDistances(std::size_t segments) : end_plate(segments) {}
+  void merge(const MarkerDistances& o) {
+    markers.merge(o.markers);
+    base_plate.merge(o.base_plate);
+    for (std::size_t s = 0; s < end_plate.size(); ++s) end_plate[s].merge(o.end_plate[s]);
+    samples += o.samples;
+  }
+  const Residuals& tip() const { return end_plate.back(); }
+};
+
+// Whether a recorded log's markers can be compared one by one with the simulator's: the same
+// number on each plate and in all. Empty when they can, else why not.
+std::string marker_mismatch(const ArmLog& recorded, const ArmLog& replayed) {
+  if (recorded.markers_per_plate == 0) return "the log has no markers";
+  const std::size_t want = replayed.samples.front().markers_m.size();
+  const std::size_t have = recorded.samples.front().markers_m.size();
+  if (recorded.markers_per_plate != replayed.markers_per_plate || have != want) {
+    return "the log has " + std::to_string(have) + " markers, " +
+           std::to_string(recorded.markers_per_plate) + " a plate; the simulated arm " +
+           std::to_string(want) + ", " + std::to_string(replayed.markers_per_plate) + " a plate";
+  }
+  return "";
+}
+
+// The mean position of the markers of plate p seen in the sample, or nothing.
+std::optional<Eigen::Vector3d> plate_centre(const ArmSample& s, int markers_per_plate, int p) {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  int seen = 0;
+  for (int k = p * markers_per_plate; k < (p + 1) * markers_per_plate; ++k) {
+    if (s.marker_visible[static_cast<std::size_t>(k)]) {
+      sum += s.markers_m[static_cast<std::size_t>(k)];
+      ++seen;
+    }
+  }
+  if (seen == 0) return std::nullopt;
+  return sum / seen;
+}
+
+// One sample's marker distances into d.
+void add_marker_distances(const ArmSample& replayed, const ArmSample& recorded,
+                          int markers_per_plate, MarkerDistances& d) {
+  const int plates = static_cast<int>(recorded.markers_m.size()) / markers_per_plate;
+  const int per_segment = plates / static_cast<int>(d.end_plate.size());
+  bool any = false;
+  for (int p = 0; p < plates; ++p) {
+    Residuals plate;
+    for (int k = p * markers_per_plate; k < (p + 1) * markers_per_plate; ++k) {
+      const auto m = static_cast<std::size_t>(k);
+      if (!recorded.marker_visible[m] || !replayed.marker_visible[m]) continue;
+      const double mm = 1e3 * (replayed.markers_m[m] - recorded.markers_m[m]).norm();
+      plate.add(mm);
+      d.markers.add(mm);
+      if (p == 0) d.base_plate.add(mm);
+      any = true;
+    }
+    if (plate.count > 0 && (p + 1) % per_segment == 0) {
+      d.end_plate[static_cast<std::size_t>(p / per_segment)].add(plate.bias());
+    }
+  }
+  if (any) ++d.samples;
+}
 
 // In the commands drive every command must be a goal the pressure loop takes: within its safe
 // range, one actuator of a segment at a time. Checked before anything is simulated; the error
@@ -184,21 +256,41 @@ void run_replay_experiment(const ArmLab& lab, const scenario::Value& r, RunConte
   by_log.add_column("curvature rms (1/m)", report::NumberFormat::kFixed, 4);
   by_log.add_column("max |difference| (1/m)", report::NumberFormat::kFixed, 4);
   by_log.add_column("pressure rms (psi)", report::NumberFormat::kFixed, 4);
-  std::size_t worst = 0;
-  double worst_rms = -1.0;
+  by_log.add_column("tip mean (cm)", report::NumberFormat::kFixed, 2);
+  report::Table by_markers(
+      "Distance of the replayed markers from the recorded ones (mm), per configuration");
+  for (const char* h : {"configuration", "logs", "markers compared"})
+    by_markers.add_column(h, report::NumberFormat::kFixed, 0);
+  for (const char* h :
+       {"rms", "mean", "max", "base plate mean", "end plates' means, base to tip", "tip max"})
+    by_markers.add_column(h, report::NumberFormat::kFixed, 2);
+  std::size_t worst = 0, worst_tip = 0;
+  double worst_rms = -1.0, worst_tip_mm = -1.0;
+  std::size_t marker_logs = 0;
+  std::vector<std::string> not_compared;      // "<log>: why"
+  Residuals all_markers, all_base, all_tips;  // over every configuration, mm
   std::size_t j = 0;
   for (std::size_t k = 0; k < folders.configurations.size(); ++k) {
     const std::string& c = folders.configurations[k];
     const sim::ArmSpec& spec = lab.spec(c);
     std::vector<Residuals> per_segment(static_cast<std::size_t>(spec.segment_count()));
     std::vector<Residuals> per_actuator(static_cast<std::size_t>(spec.actuator_count()));
+    MarkerDistances markers(per_segment.size());
+    std::size_t configuration_marker_logs = 0;
     nlohmann::json per_log = nlohmann::json::array();
     for (std::size_t i = 0; i < folders.logs[k].size(); ++i, ++j) {
       const ArmLog& recorded = folders.logs[k][i];
       const ArmLog& replayed = replays[j].log;
       clamped += replays[j].clamped_readings;
       max_clamp = std::max(max_clamp, replays[j].max_clamp_psi);
+      const fs::path file = folders.files[k][i];
+      const std::string name = c + "/" + file.filename().string();
+      const std::string mismatch = marker_mismatch(recorded, replayed);
+      if (!mismatch.empty() && recorded.markers_per_plate > 0) {
+        not_compared.push_back(name + ": " + mismatch);
+      }
       Residuals log_curvature, log_psi;
+      MarkerDistances log_markers(per_segment.size());
       for (std::size_t n = 0; n < recorded.samples.size(); ++n) {
         const ArmSample& a = replayed.samples[n];
         const ArmSample& b = recorded.samples[n];
@@ -212,20 +304,35 @@ void run_replay_experiment(const ArmLab& lab, const scenario::Value& r, RunConte
           per_actuator[u].add(d);
           log_psi.add(d);
         }
+        if (mismatch.empty()) add_marker_distances(a, b, recorded.markers_per_plate, log_markers);
       }
       all.merge(log_curvature);
       all_psi.merge(log_psi);
-      const fs::path file = folders.files[k][i];
-      const std::string name = c + "/" + file.filename().string();
       const double duration = recorded.samples.back().stamp_s - recorded.samples.front().stamp_s;
-      per_log.push_back({{"log", name},
-                         {"samples", recorded.samples.size()},
-                         {"duration_s", duration},
-                         {"curvature_rms_per_m", log_curvature.rms()},
-                         {"curvature_max_abs_per_m", log_curvature.max_abs},
-                         {"pressure_rms_psi", log_psi.rms()}});
-      by_log.add_row({name, static_cast<double>(recorded.samples.size()), duration,
-                      log_curvature.rms(), log_curvature.max_abs, log_psi.rms()});
+      nlohmann::json entry = {{"log", name},
+                              {"samples", recorded.samples.size()},
+                              {"duration_s", duration},
+                              {"curvature_rms_per_m", log_curvature.rms()},
+                              {"curvature_max_abs_per_m", log_curvature.max_abs},
+                              {"pressure_rms_psi", log_psi.rms()}};
+      if (log_markers.samples > 0) {
+        ++configuration_marker_logs;
+        markers.merge(log_markers);
+        entry["marker_distance_rms_mm"] = log_markers.markers.rms();
+        entry["tip_distance_mean_cm"] = 0.1 * log_markers.tip().bias();
+        entry["tip_distance_max_cm"] = 0.1 * log_markers.tip().max_abs;
+        if (log_markers.tip().bias() > worst_tip_mm) {
+          worst_tip_mm = log_markers.tip().bias();
+          worst_tip = j;
+        }
+      }
+      per_log.push_back(entry);
+      by_log.add_row(
+          {name, static_cast<double>(recorded.samples.size()), duration, log_curvature.rms(),
+           log_curvature.max_abs, log_psi.rms(),
+           log_markers.samples > 0
+               ? report::Cell(0.1 * log_markers.tip().bias())
+               : report::Cell(recorded.markers_per_plate > 0 ? "not compared" : "no markers")});
       if (log_curvature.rms() > worst_rms) {
         worst_rms = log_curvature.rms();
         worst = j;
@@ -252,6 +359,35 @@ void run_replay_experiment(const ArmLab& lab, const scenario::Value& r, RunConte
     };
     const Residuals curvature = record(per_segment, "segment", "curvature", "per_m", by_segment);
     const Residuals psi = record(per_actuator, "actuator", "pressure", "psi", by_actuator);
+    if (configuration_marker_logs > 0) {
+      marker_logs += configuration_marker_logs;
+      all_markers.merge(markers.markers);
+      all_base.merge(markers.base_plate);
+      all_tips.merge(markers.tip());
+      mc["markers"] = {{"logs", configuration_marker_logs},
+                       {"compared", markers.markers.count},
+                       {"distance_rms_mm", markers.markers.rms()},
+                       {"distance_mean_mm", markers.markers.bias()},
+                       {"distance_max_mm", markers.markers.max_abs},
+                       {"base_plate_distance_mean_mm", markers.base_plate.bias()},
+                       {"tip_distance_mean_cm", 0.1 * markers.tip().bias()},
+                       {"tip_distance_max_cm", 0.1 * markers.tip().max_abs}};
+      std::string ends;
+      for (std::size_t s = 0; s < markers.end_plate.size(); ++s) {
+        mc["segment_" + std::to_string(s)]["end_plate_distance_mean_mm"] =
+            markers.end_plate[s].bias();
+        mc["segment_" + std::to_string(s)]["end_plate_distance_max_mm"] =
+            markers.end_plate[s].max_abs;
+        ends += (s > 0 ? " / " : "") +
+                report::format_number(markers.end_plate[s].bias(), report::NumberFormat::kFixed, 2);
+      }
+      by_markers.add_row({c, static_cast<double>(configuration_marker_logs),
+                          static_cast<double>(markers.markers.count), markers.markers.rms(),
+                          markers.markers.bias(), markers.markers.max_abs,
+                          markers.base_plate.bias(), ends, markers.tip().max_abs});
+      spdlog::info("{}: markers of {} logs compared, {:.2f} mm rms, the tip {:.2f} cm on average",
+                   c, configuration_marker_logs, markers.markers.rms(), 0.1 * markers.tip().bias());
+    }
     mc["logs"] = folders.logs[k].size();
     mc["curvature_rms_per_m"] = curvature.rms();
     mc["curvature_max_abs_per_m"] = curvature.max_abs;
@@ -271,8 +407,16 @@ void run_replay_experiment(const ArmLab& lab, const scenario::Value& r, RunConte
   m["pressure_max_abs_psi"] = all_psi.max_abs;
   m["clamped_readings"] = clamped;
   m["max_clamp_psi"] = max_clamp;
+  m["marker_logs"] = marker_logs;
+  if (marker_logs > 0) {
+    m["marker_distance_rms_mm"] = all_markers.rms();
+    m["base_plate_distance_mean_mm"] = all_base.bias();
+    m["tip_distance_mean_cm"] = 0.1 * all_tips.bias();
+    m["tip_distance_max_cm"] = 0.1 * all_tips.max_abs;
+  }
   ctx.tables.push_back(by_segment);
   ctx.tables.push_back(by_actuator);
+  if (marker_logs > 0) ctx.tables.push_back(by_markers);
   ctx.tables.push_back(by_log);
   ctx.notes.push_back(
       "Every log was replayed on the lab's arm of its configuration (softarm.arm_seed " +
@@ -290,6 +434,41 @@ void run_replay_experiment(const ArmLab& lab, const scenario::Value& r, RunConte
         "Readings up to " + report::format_number(max_clamp, report::NumberFormat::kFixed, 2) +
         " psi outside the valve range were held at its end (" + std::to_string(clamped) +
         " readings): the rig's sensors may read with an offset.");
+  }
+  if (marker_logs > 0) {
+    const double sigma_mm = 1e3 * lab.spec(folders.configurations.front()).mocap.noise_sigma_m;
+    // Two recordings with the simulator's noise differ per coordinate by N(0, 2 sigma^2); the
+    // mean length of such a 3-D difference is sqrt(2) sigma sqrt(8 / pi).
+    const double floor_mm = sigma_mm * std::sqrt(2.0) * std::sqrt(8.0 / M_PI);
+    std::string note =
+        "The markers of " + std::to_string(marker_logs) +
+        (marker_logs == 1 ? " log were" : " logs were") +
+        " compared one by one in the arm's frame (docs/arm-log.md), where seen in both. The "
+        "simulator's marker noise (" +
+        report::format_number(sigma_mm, report::NumberFormat::kFixed, 2) +
+        " mm a coordinate) alone puts two recordings of one arm " +
+        report::format_number(floor_mm, report::NumberFormat::kFixed, 2) +
+        " mm apart on average. The base plate, fixed at the origin, is " +
+        report::format_number(all_base.bias(), report::NumberFormat::kFixed, 2) +
+        " mm from the log's.";
+    if (all_base.bias() > 5.0) {
+      note +=
+          " That is more than the noise: the log's markers may be in another frame, which "
+          "adds to every distance.";
+      spdlog::warn(
+          "the recorded base plate is {:.1f} mm from the simulated one on average: are "
+          "the logs' markers in the arm's frame (docs/arm-log.md)?",
+          all_base.bias());
+    }
+    ctx.notes.push_back(note);
+  }
+  if (!not_compared.empty()) {
+    for (const std::string& n : not_compared) spdlog::warn("markers not compared, {}", n);
+    ctx.notes.push_back("The markers of " + std::to_string(not_compared.size()) +
+                        (not_compared.size() == 1 ? " log were" : " logs were") +
+                        " not compared, as they are laid out otherwise than the simulated "
+                        "arm's: " +
+                        not_compared.front() + (not_compared.size() > 1 ? ", and others." : "."));
   }
   if (ctx.scenario.find_path("outputs.figures")->as_bool()) {
     const ArmLog& recorded = folders.logs[jobs[worst].configuration][jobs[worst].index];
@@ -320,6 +499,36 @@ void run_replay_experiment(const ArmLab& lab, const scenario::Value& r, RunConte
                                (commands ? "commands" : "pressure readings") +
                                ", for the log with the largest rms difference.",
                            report::line_plot(series, lo)});
+  }
+  if (ctx.scenario.find_path("outputs.figures")->as_bool() && marker_logs > 0) {
+    // The tip plate's path, seen from the side, of the log whose tip is farthest off.
+    const ArmLog& recorded = folders.logs[jobs[worst_tip].configuration][jobs[worst_tip].index];
+    const ArmLog& replayed = replays[worst_tip].log;
+    const int mpp = recorded.markers_per_plate;
+    const int tip_plate = static_cast<int>(recorded.samples.front().markers_m.size()) / mpp - 1;
+    report::Series rec{"tip recorded", {}, {}};
+    report::Series sim{"tip replayed", {}, {}};
+    for (std::size_t n = 0; n < recorded.samples.size(); ++n) {
+      for (auto [log, series] : {std::pair{&recorded, &rec}, std::pair{&replayed, &sim}}) {
+        if (const auto p = plate_centre(log->samples[n], mpp, tip_plate)) {
+          series->x.push_back(100.0 * p->x());
+          series->y.push_back(100.0 * p->z());
+        }
+      }
+    }
+    report::LinePlotOptions lo;
+    lo.title =
+        "Tip of " + folders.configurations[jobs[worst_tip].configuration] + "/" +
+        folders.files[jobs[worst_tip].configuration][jobs[worst_tip].index].filename().string();
+    lo.x_label = "x [cm]";
+    lo.y_label = "z [cm]";
+    lo.equal_aspect = true;
+    lo.line_width_px = 1;
+    ctx.figures.push_back({"replay_tip.png",
+                           "The tip plate's path in the arm's bending plane (the mean of its "
+                           "markers in view) as the log recorded it and as the simulated arm "
+                           "followed it, for the log whose tip is farthest off on average.",
+                           report::line_plot({rec, sim}, lo)});
   }
 }
 
