@@ -81,22 +81,20 @@ struct MarkerDistances {
   Residuals markers;                 // every marker
   Residuals base_plate;              // the fixed base plate's markers: how well the frames agree
   std::vector<Residuals> end_plate;  // per segment, per sample: its end plate's mean distance
-  std::size_t samples = 0;           // samples with at least one marker seen in both
 
   explicit MarkerDistances(std::size_t segments) : end_plate(segments) {}
   void merge(const MarkerDistances& o) {
     markers.merge(o.markers);
     base_plate.merge(o.base_plate);
     for (std::size_t s = 0; s < end_plate.size(); ++s) end_plate[s].merge(o.end_plate[s]);
-    samples += o.samples;
   }
+  bool compared() const { return markers.count > 0; }
   const Residuals& tip() const { return end_plate.back(); }
 };
 
-// Whether a recorded log's markers can be compared one by one with the simulator's: the same
+// Whether a recorded log with markers can be compared one by one with the simulator's: the same
 // number on each plate and in all. Empty when they can, else why not.
 std::string marker_mismatch(const ArmLog& recorded, const ArmLog& replayed) {
-  if (recorded.markers_per_plate == 0) return "the log has no markers";
   const std::size_t want = replayed.samples.front().markers_m.size();
   const std::size_t have = recorded.samples.front().markers_m.size();
   if (recorded.markers_per_plate != replayed.markers_per_plate || have != want) {
@@ -126,7 +124,6 @@ void add_marker_distances(const ArmSample& replayed, const ArmSample& recorded,
                           int markers_per_plate, MarkerDistances& d) {
   const int plates = static_cast<int>(recorded.markers_m.size()) / markers_per_plate;
   const int per_segment = plates / static_cast<int>(d.end_plate.size());
-  bool any = false;
   for (int p = 0; p < plates; ++p) {
     Residuals plate;
     for (int k = p * markers_per_plate; k < (p + 1) * markers_per_plate; ++k) {
@@ -136,13 +133,11 @@ void add_marker_distances(const ArmSample& replayed, const ArmSample& recorded,
       plate.add(mm);
       d.markers.add(mm);
       if (p == 0) d.base_plate.add(mm);
-      any = true;
     }
     if (plate.count > 0 && (p + 1) % per_segment == 0) {
       d.end_plate[static_cast<std::size_t>(p / per_segment)].add(plate.bias());
     }
   }
-  if (any) ++d.samples;
 }
 
 // In the commands drive every command must be a goal the pressure loop takes: within its safe
@@ -285,10 +280,10 @@ void run_replay_experiment(const ArmLab& lab, const scenario::Value& r, RunConte
       max_clamp = std::max(max_clamp, replays[j].max_clamp_psi);
       const fs::path file = folders.files[k][i];
       const std::string name = c + "/" + file.filename().string();
-      const std::string mismatch = marker_mismatch(recorded, replayed);
-      if (!mismatch.empty() && recorded.markers_per_plate > 0) {
-        not_compared.push_back(name + ": " + mismatch);
-      }
+      const bool has_markers = recorded.markers_per_plate > 0;
+      const std::string mismatch = has_markers ? marker_mismatch(recorded, replayed) : "";
+      if (!mismatch.empty()) not_compared.push_back(name + ": " + mismatch);
+      const bool compare_markers = has_markers && mismatch.empty();
       Residuals log_curvature, log_psi;
       MarkerDistances log_markers(per_segment.size());
       for (std::size_t n = 0; n < recorded.samples.size(); ++n) {
@@ -304,7 +299,7 @@ void run_replay_experiment(const ArmLab& lab, const scenario::Value& r, RunConte
           per_actuator[u].add(d);
           log_psi.add(d);
         }
-        if (mismatch.empty()) add_marker_distances(a, b, recorded.markers_per_plate, log_markers);
+        if (compare_markers) add_marker_distances(a, b, recorded.markers_per_plate, log_markers);
       }
       all.merge(log_curvature);
       all_psi.merge(log_psi);
@@ -315,7 +310,7 @@ void run_replay_experiment(const ArmLab& lab, const scenario::Value& r, RunConte
                               {"curvature_rms_per_m", log_curvature.rms()},
                               {"curvature_max_abs_per_m", log_curvature.max_abs},
                               {"pressure_rms_psi", log_psi.rms()}};
-      if (log_markers.samples > 0) {
+      if (log_markers.compared()) {
         ++configuration_marker_logs;
         markers.merge(log_markers);
         entry["marker_distance_rms_mm"] = log_markers.markers.rms();
@@ -327,12 +322,11 @@ void run_replay_experiment(const ArmLab& lab, const scenario::Value& r, RunConte
         }
       }
       per_log.push_back(entry);
-      by_log.add_row(
-          {name, static_cast<double>(recorded.samples.size()), duration, log_curvature.rms(),
-           log_curvature.max_abs, log_psi.rms(),
-           log_markers.samples > 0
-               ? report::Cell(0.1 * log_markers.tip().bias())
-               : report::Cell(recorded.markers_per_plate > 0 ? "not compared" : "no markers")});
+      by_log.add_row({name, static_cast<double>(recorded.samples.size()), duration,
+                      log_curvature.rms(), log_curvature.max_abs, log_psi.rms(),
+                      log_markers.compared()
+                          ? report::Cell(0.1 * log_markers.tip().bias())
+                          : report::Cell(has_markers ? "not compared" : "no markers")});
       if (log_curvature.rms() > worst_rms) {
         worst_rms = log_curvature.rms();
         worst = j;
