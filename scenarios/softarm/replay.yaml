@@ -6,9 +6,11 @@
 # --set softarm.replay.logs=DIR (DIR/<configuration>/*.csv, docs/arm-log.md), it measures how far
 # the simulated arm is from that rig; a gate such as
 #   {metric: replay.curvature_rms_per_m, max: 0.1}
-# then holds the simulator to it in CI. The default logs are the committed fixture, which an
-# earlier model of the simulated arm recorded (tests/data/softarm/README.md): they stand for a
-# rig whose arm differs from today's model.
+# then holds the simulator to it in CI. Markers in the tracker's own frame are registered from
+# each log's base plate with --set softarm.replay.marker_frame=base-plate (and
+# softarm.replay.marker_up_axis=y for a y-up tracker). The default logs are the committed
+# fixture, which an earlier model of the simulated arm recorded (tests/data/softarm/README.md):
+# they stand for a rig whose arm differs from today's model.
 name: softarm-replay
 description: >
   Arm logs replayed on the simulated arms by their pressure readings: replayed minus recorded

@@ -3,6 +3,7 @@
 // model, and the rejected inputs.
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -175,6 +176,81 @@ TEST(SoftarmReplay, LogsReplayedOnTheirOwnArmsDifferByTheirNoiseAndOnOtherSegmen
   EXPECT_NE(report.find("may be in another frame"), std::string::npos);
   EXPECT_NE(report.find("80-50-35/sweep_0000.csv: the log has 18 markers, 1 a plate; the "
                         "simulated arm 54, 3 a plate"),
+            std::string::npos);
+}
+
+TEST(SoftarmReplay, MarkersInATrackersOwnFrameAreRegisteredFromTheBasePlateAndItsUpwardAxis) {
+  const auto dir = test::scratch_dir("softarm-replay-frame");
+  std::ofstream(dir / "lab.yaml") << "name: softarm-lab\n" << kLab;
+  const auto r = test::run_command(exe() + " -q generate " + q(dir / "lab.yaml") + " --out " +
+                                   q(dir / "data") + " --markers");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::ofstream(dir / "replay.yaml")
+      << "name: softarm-replay\n"
+      << kLab << "  experiment: replay\n  replay:\n    logs: " << (dir / "tracker").string()
+      << "\n";
+  // The logs as a y-up tracker saw them: the arm's z along its y, the arm turned 30 deg about
+  // that axis and 1.58 m from its origin.
+  Eigen::Matrix3d to_tracker;
+  const double c = std::cos(M_PI / 6.0), s = std::sin(M_PI / 6.0);
+  to_tracker.col(0) = Eigen::Vector3d(c, 0.0, -s);
+  to_tracker.col(2) = Eigen::Vector3d::UnitY();
+  to_tracker.col(1) = to_tracker.col(2).cross(to_tracker.col(0));
+  const Eigen::Vector3d origin(0.8, 1.3, -0.4);
+  for (const char* config : {"80-65-50", "80-50-35"}) {
+    ArmLog log = io::read_arm_log(dir / "data" / "calibration" / config / "sweep_0000.csv");
+    for (ArmSample& sample : log.samples)
+      for (auto& p : sample.markers_m) p = to_tracker * p + origin;
+    fs::create_directories(dir / "tracker" / config);
+    io::write_arm_log(dir / "tracker" / config / "sweep_0000.csv", log);
+  }
+
+  // Compared as if in the arm's frame, they are more than a metre off and warned about.
+  const nlohmann::json unregistered = replay_metrics(dir, "arm", "");
+  EXPECT_EQ(unregistered["marker_frame"], "arm");
+  EXPECT_GT(unregistered["base_plate_distance_mean_mm"].get<double>(), 1000.0);
+
+  // Registered from the base plate with the tracker's y up, they are two recordings of one arm
+  // again: the noise at the base plate, under a millimetre at the tip, the frame found within a
+  // tenth of a degree and a millimetre of the one applied. (The registration carries the base
+  // plate's noise: its 0.04 deg put these tips 0.14 mm farther off than in the arm's frame.)
+  const nlohmann::json registered = replay_metrics(
+      dir, "registered",
+      "--set softarm.replay.marker_frame=base-plate --set softarm.replay.marker_up_axis=y");
+  EXPECT_EQ(registered["marker_frame"], "base-plate");
+  EXPECT_EQ(registered["marker_logs"], 2);
+  const double turned = Eigen::AngleAxisd(to_tracker).angle() * 180.0 / M_PI;
+  for (const char* config : {"80-65-50", "80-50-35"}) {
+    const auto& markers = registered[config]["markers"];
+    EXPECT_NEAR(markers["base_plate_distance_mean_mm"].get<double>(), 0.68, 0.05) << config;
+    EXPECT_LT(markers["tip_distance_mean_cm"].get<double>(), 0.12) << config;
+    const auto& frame = registered[config]["per_log"][0]["marker_frame"];
+    EXPECT_NEAR(frame["rotation_deg"].get<double>(), turned, 0.1) << config;
+    EXPECT_NEAR(frame["shift_mm"].get<double>(), 1e3 * origin.norm(), 1.0) << config;
+    EXPECT_LT(frame["base_plate_tilt_deg"].get<double>(), 0.1) << config;
+  }
+
+  // The wrong upward axis leaves the base plate's line 60 deg from its level: warned about.
+  const nlohmann::json wrong_up =
+      replay_metrics(dir, "wrong-up", "--set softarm.replay.marker_frame=base-plate");
+  EXPECT_NEAR(wrong_up["base_plate_max_tilt_deg"].get<double>(), 60.0, 0.5);
+  std::string report =
+      io::read_file(only_subfolder(dir / "runs-wrong-up") / "softarm-replay" / "report.html");
+  EXPECT_NE(report.find("Either the axis is not the tracker&#39;s upward one"), std::string::npos);
+
+  // A log whose base plate the tracker never saw is not registered, and says why.
+  ArmLog hidden = io::read_arm_log(dir / "tracker" / "80-50-35" / "sweep_0000.csv");
+  for (ArmSample& sample : hidden.samples)
+    for (int m = 0; m < hidden.markers_per_plate; ++m)
+      sample.marker_visible[static_cast<std::size_t>(m)] = false;
+  io::write_arm_log(dir / "tracker" / "80-50-35" / "sweep_0000.csv", hidden);
+  const nlohmann::json unseen = replay_metrics(
+      dir, "unseen",
+      "--set softarm.replay.marker_frame=base-plate --set softarm.replay.marker_up_axis=y");
+  EXPECT_EQ(unseen["marker_logs"], 1);
+  EXPECT_FALSE(unseen["80-50-35"].contains("markers"));
+  report = io::read_file(only_subfolder(dir / "runs-unseen") / "softarm-replay" / "report.html");
+  EXPECT_NE(report.find("80-50-35/sweep_0000.csv: fewer than 2 of its base plate&#39;s markers"),
             std::string::npos);
 }
 

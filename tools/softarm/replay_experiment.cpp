@@ -7,6 +7,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -42,6 +43,13 @@ void add_arm_replay_schema(scenario::Section& a) {
               "the arm is settled in a log's first readings and held in them this long before "
               "its first sample")
       .range(0.0, 60.0);
+  r.add_choice("marker_frame", {"arm", "base-plate"}, "arm",
+               "arm: the logs' markers are in the arm's frame (docs/arm-log.md); base-plate: each "
+               "log's motion-capture frame is registered to the arm's from its base plate's "
+               "markers and marker_up_axis, the mount taken as level");
+  r.add_choice("marker_up_axis", {"x", "y", "z", "-x", "-y", "-z"}, "z",
+               "the motion capture's upward axis, for marker_frame: base-plate (y on a rig that "
+               "keeps its tracker's y-up default)");
   r.add_bool("write_logs", true,
              "write every replayed log to replay/<configuration>/ in the run folder");
 }
@@ -138,6 +146,96 @@ void add_marker_distances(const ArmSample& replayed, const ArmSample& recorded,
       d.end_plate[static_cast<std::size_t>(p / per_segment)].add(plate.bias());
     }
   }
+}
+
+// A registered base plate whose markers' line leaves the level by more than this is warned about.
+constexpr double kMaxBasePlateTiltDeg = 5.0;
+
+// A rigid motion of a log's motion-capture frame into the arm's: p_arm = rotation p + shift.
+struct MarkerFrame {
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d shift = Eigen::Vector3d::Zero();
+  double base_plate_tilt_deg = 0.0;  // the base plate's marker line from the level
+
+  Eigen::Vector3d operator()(const Eigen::Vector3d& p) const { return rotation * p + shift; }
+  double rotation_deg() const { return Eigen::AngleAxisd(rotation).angle() * 180.0 / M_PI; }
+};
+
+Eigen::Vector3d axis_vector(const std::string& axis) {
+  Eigen::Vector3d v = Eigen::Vector3d::Zero();
+  v[axis.back() - 'x'] = axis.front() == '-' ? -1.0 : 1.0;
+  return v;
+}
+
+// Registers a recorded log's motion-capture frame to the arm's from its base plate, which the
+// mount holds fixed, and the tracker's upward axis `up`. The arm's z is `up`; its y is the line
+// of the base plate's markers, in the direction their offsets across the bending plane grow on
+// the simulated plate, levelled; x = y cross z. The base plate's markers' mean then lies on the
+// simulated plate's. Each marker's position is its mean over the samples that saw it, in both
+// logs. Nothing, with why in `why`, when the base plate's markers do not fix the frame.
+std::optional<MarkerFrame> register_marker_frame(const ArmLog& recorded, const ArmLog& replayed,
+                                                 const Eigen::Vector3d& up, std::string& why) {
+  const int n = recorded.markers_per_plate;
+  std::vector<Eigen::Vector3d> rec, sim;  // base-plate markers seen in both logs, their means
+  for (int k = 0; k < n; ++k) {
+    const auto m = static_cast<std::size_t>(k);
+    Eigen::Vector3d r = Eigen::Vector3d::Zero(), s = Eigen::Vector3d::Zero();
+    int nr = 0, ns = 0;
+    for (std::size_t i = 0; i < recorded.samples.size(); ++i) {
+      if (recorded.samples[i].marker_visible[m]) {
+        r += recorded.samples[i].markers_m[m];
+        ++nr;
+      }
+      if (replayed.samples[i].marker_visible[m]) {
+        s += replayed.samples[i].markers_m[m];
+        ++ns;
+      }
+    }
+    if (nr > 0 && ns > 0) {
+      rec.push_back(r / nr);
+      sim.push_back(s / ns);
+    }
+  }
+  if (rec.size() < 2) {
+    why = "fewer than 2 of its base plate's markers were seen, so its frame is not registered";
+    return std::nullopt;
+  }
+  Eigen::Vector3d rc = Eigen::Vector3d::Zero(), sc = Eigen::Vector3d::Zero();
+  for (std::size_t k = 0; k < rec.size(); ++k) {
+    rc += rec[k] / static_cast<double>(rec.size());
+    sc += sim[k] / static_cast<double>(sim.size());
+  }
+  // The least-squares direction of the recorded line, signed by the simulated offsets.
+  Eigen::Vector3d line = Eigen::Vector3d::Zero();
+  for (std::size_t k = 0; k < rec.size(); ++k) line += (sim[k].y() - sc.y()) * (rec[k] - rc);
+  if (line.norm() < 1e-9) {
+    why = "its base plate's markers do not span a line, so its frame is not registered";
+    return std::nullopt;
+  }
+  line.normalize();
+  const Eigen::Vector3d level = line - line.dot(up) * up;
+  if (level.norm() < 1e-3) {
+    why =
+        "its base plate's markers lie along the upward axis (replay.marker_up_axis), so its "
+        "frame is not registered";
+    return std::nullopt;
+  }
+  MarkerFrame f;
+  const Eigen::Vector3d y = level.normalized();
+  f.rotation.row(0) = y.cross(up);
+  f.rotation.row(1) = y;
+  f.rotation.row(2) = up;
+  f.shift = sc - f.rotation * rc;
+  f.base_plate_tilt_deg = std::asin(std::min(1.0, std::abs(line.dot(up)))) * 180.0 / M_PI;
+  return f;
+}
+
+// The log with its markers moved by `frame` (a dropout's position too, where it has one).
+ArmLog in_frame(const ArmLog& log, const MarkerFrame& frame) {
+  ArmLog moved = log;
+  for (ArmSample& s : moved.samples)
+    for (Eigen::Vector3d& p : s.markers_m) p = frame(p);
+  return moved;
 }
 
 // In the commands drive every command must be a goal the pressure loop takes: within its safe
@@ -262,7 +360,12 @@ void run_replay_experiment(const ArmLab& lab, const scenario::Value& r, RunConte
   std::size_t worst = 0, worst_tip = 0;
   double worst_rms = -1.0, worst_tip_mm = -1.0;
   std::size_t marker_logs = 0;
-  std::vector<std::string> not_compared;      // "<log>: why"
+  std::vector<std::string> not_compared;  // "<log>: why"
+  const bool register_frames = r.at("marker_frame").as_string() == "base-plate";
+  const Eigen::Vector3d up = axis_vector(r.at("marker_up_axis").as_string());
+  std::vector<std::optional<MarkerFrame>> frames(jobs.size());  // registered, per job
+  std::vector<std::string> tilted;                              // "<log> (<deg>)"
+  double max_shift_mm = 0.0, max_rotation_deg = 0.0, max_tilt_deg = 0.0;
   Residuals all_markers, all_base, all_tips;  // over every configuration, mm
   std::size_t j = 0;
   for (std::size_t k = 0; k < folders.configurations.size(); ++k) {
@@ -281,9 +384,15 @@ void run_replay_experiment(const ArmLab& lab, const scenario::Value& r, RunConte
       const fs::path file = folders.files[k][i];
       const std::string name = c + "/" + file.filename().string();
       const bool has_markers = recorded.markers_per_plate > 0;
-      const std::string mismatch = has_markers ? marker_mismatch(recorded, replayed) : "";
+      std::string mismatch = has_markers ? marker_mismatch(recorded, replayed) : "";
+      std::optional<ArmLog> registered;
+      if (has_markers && mismatch.empty() && register_frames) {
+        frames[j] = register_marker_frame(recorded, replayed, up, mismatch);
+        if (frames[j]) registered = in_frame(recorded, *frames[j]);
+      }
       if (!mismatch.empty()) not_compared.push_back(name + ": " + mismatch);
       const bool compare_markers = has_markers && mismatch.empty();
+      const ArmLog& recorded_markers = registered ? *registered : recorded;
       Residuals log_curvature, log_psi;
       MarkerDistances log_markers(per_segment.size());
       for (std::size_t n = 0; n < recorded.samples.size(); ++n) {
@@ -299,7 +408,10 @@ void run_replay_experiment(const ArmLab& lab, const scenario::Value& r, RunConte
           per_actuator[u].add(d);
           log_psi.add(d);
         }
-        if (compare_markers) add_marker_distances(a, b, recorded.markers_per_plate, log_markers);
+        if (compare_markers) {
+          add_marker_distances(a, recorded_markers.samples[n], recorded.markers_per_plate,
+                               log_markers);
+        }
       }
       all.merge(log_curvature);
       all_psi.merge(log_psi);
@@ -316,6 +428,20 @@ void run_replay_experiment(const ArmLab& lab, const scenario::Value& r, RunConte
         entry["marker_distance_rms_mm"] = log_markers.markers.rms();
         entry["tip_distance_mean_cm"] = 0.1 * log_markers.tip().bias();
         entry["tip_distance_max_cm"] = 0.1 * log_markers.tip().max_abs;
+        if (const auto& f = frames[j]) {
+          entry["marker_frame"] = {{"shift_mm", 1e3 * f->shift.norm()},
+                                   {"rotation_deg", f->rotation_deg()},
+                                   {"base_plate_tilt_deg", f->base_plate_tilt_deg}};
+          max_shift_mm = std::max(max_shift_mm, 1e3 * f->shift.norm());
+          max_rotation_deg = std::max(max_rotation_deg, f->rotation_deg());
+          max_tilt_deg = std::max(max_tilt_deg, f->base_plate_tilt_deg);
+          if (f->base_plate_tilt_deg > kMaxBasePlateTiltDeg) {
+            tilted.push_back(
+                name + " (" +
+                report::format_number(f->base_plate_tilt_deg, report::NumberFormat::kFixed, 1) +
+                " deg)");
+          }
+        }
         if (log_markers.tip().bias() > worst_tip_mm) {
           worst_tip_mm = log_markers.tip().bias();
           worst_tip = j;
@@ -402,6 +528,7 @@ void run_replay_experiment(const ArmLab& lab, const scenario::Value& r, RunConte
   m["clamped_readings"] = clamped;
   m["max_clamp_psi"] = max_clamp;
   m["marker_logs"] = marker_logs;
+  m["marker_frame"] = register_frames ? "base-plate" : "arm";
   if (marker_logs > 0) {
     m["marker_distance_rms_mm"] = all_markers.rms();
     m["base_plate_distance_mean_mm"] = all_base.bias();
@@ -429,6 +556,11 @@ void run_replay_experiment(const ArmLab& lab, const scenario::Value& r, RunConte
         " psi outside the valve range were held at its end (" + std::to_string(clamped) +
         " readings): the rig's sensors may read with an offset.");
   }
+  if (register_frames && marker_logs > 0) {
+    m["marker_frame_max_shift_mm"] = max_shift_mm;
+    m["marker_frame_max_rotation_deg"] = max_rotation_deg;
+    m["base_plate_max_tilt_deg"] = max_tilt_deg;
+  }
   if (marker_logs > 0) {
     const double sigma_mm = 1e3 * lab.spec(folders.configurations.front()).mocap.noise_sigma_m;
     // Two recordings with the simulator's noise differ per coordinate by N(0, 2 sigma^2); the
@@ -437,7 +569,16 @@ void run_replay_experiment(const ArmLab& lab, const scenario::Value& r, RunConte
     std::string note =
         "The markers of " + std::to_string(marker_logs) +
         (marker_logs == 1 ? " log were" : " logs were") +
-        " compared one by one in the arm's frame (docs/arm-log.md), where seen in both. The "
+        " compared one by one in the arm's frame (docs/arm-log.md), where seen in both" +
+        (register_frames
+             ? std::string(", each log's frame registered to the arm's from its base plate and "
+                           "the tracker's upward axis (") +
+                   r.at("marker_up_axis").as_string() + "): moved by up to " +
+                   report::format_number(max_shift_mm, report::NumberFormat::kFixed, 1) +
+                   " mm and turned by up to " +
+                   report::format_number(max_rotation_deg, report::NumberFormat::kFixed, 1) + " deg"
+             : std::string()) +
+        ". The "
         "simulator's marker noise (" +
         report::format_number(sigma_mm, report::NumberFormat::kFixed, 2) +
         " mm a coordinate) alone puts two recordings of one arm " +
@@ -449,20 +590,39 @@ void run_replay_experiment(const ArmLab& lab, const scenario::Value& r, RunConte
       note +=
           " That is more than the noise: the log's markers may be in another frame, which "
           "adds to every distance.";
+      if (!register_frames) {
+        note += " replay.marker_frame: base-plate registers each log's frame from its base plate.";
+      }
       spdlog::warn(
           "the recorded base plate is {:.1f} mm from the simulated one on average: are "
-          "the logs' markers in the arm's frame (docs/arm-log.md)?",
-          all_base.bias());
+          "the logs' markers in the arm's frame (docs/arm-log.md)?{}",
+          all_base.bias(),
+          register_frames ? "" : " replay.marker_frame: base-plate registers them");
     }
     ctx.notes.push_back(note);
+  }
+  if (!tilted.empty()) {
+    for (const std::string& t : tilted) {
+      spdlog::warn(
+          "the base plate of {} is tilted from the level of replay.marker_up_axis: is "
+          "that the tracker's upward axis?",
+          t);
+    }
+    ctx.notes.push_back(
+        "The base plate's markers of " + std::to_string(tilted.size()) +
+        (tilted.size() == 1 ? " log lie" : " logs lie") + " more than " +
+        report::format_number(kMaxBasePlateTiltDeg, report::NumberFormat::kFixed, 0) +
+        " deg from the level of the upward axis (" + r.at("marker_up_axis").as_string() +
+        "): " + tilted.front() + (tilted.size() > 1 ? ", and others" : "") +
+        ". Either the axis is not the tracker's upward one or the mount is not level; the "
+        "registration levels the plate, so a tilted mount adds to every distance.");
   }
   if (!not_compared.empty()) {
     for (const std::string& n : not_compared) spdlog::warn("markers not compared, {}", n);
     ctx.notes.push_back("The markers of " + std::to_string(not_compared.size()) +
                         (not_compared.size() == 1 ? " log were" : " logs were") +
-                        " not compared, as they are laid out otherwise than the simulated "
-                        "arm's: " +
-                        not_compared.front() + (not_compared.size() > 1 ? ", and others." : "."));
+                        " not compared: " + not_compared.front() +
+                        (not_compared.size() > 1 ? ", and others." : "."));
   }
   if (ctx.scenario.find_path("outputs.figures")->as_bool()) {
     const ArmLog& recorded = folders.logs[jobs[worst].configuration][jobs[worst].index];
@@ -502,12 +662,16 @@ void run_replay_experiment(const ArmLab& lab, const scenario::Value& r, RunConte
     const int tip_plate = static_cast<int>(recorded.samples.front().markers_m.size()) / mpp - 1;
     report::Series rec{"tip recorded", {}, {}};
     report::Series sim{"tip replayed", {}, {}};
+    const MarkerFrame frame = frames[worst_tip].value_or(MarkerFrame{});
     for (std::size_t n = 0; n < recorded.samples.size(); ++n) {
-      for (auto [log, series] : {std::pair{&recorded, &rec}, std::pair{&replayed, &sim}}) {
-        if (const auto p = plate_centre(log->samples[n], mpp, tip_plate)) {
-          series->x.push_back(100.0 * p->x());
-          series->y.push_back(100.0 * p->z());
-        }
+      if (const auto p = plate_centre(recorded.samples[n], mpp, tip_plate)) {
+        const Eigen::Vector3d q = frame(*p);
+        rec.x.push_back(100.0 * q.x());
+        rec.y.push_back(100.0 * q.z());
+      }
+      if (const auto p = plate_centre(replayed.samples[n], mpp, tip_plate)) {
+        sim.x.push_back(100.0 * p->x());
+        sim.y.push_back(100.0 * p->z());
       }
     }
     report::LinePlotOptions lo;
