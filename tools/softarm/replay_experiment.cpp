@@ -127,27 +127,6 @@ std::optional<Eigen::Vector3d> plate_centre(const ArmSample& s, int markers_per_
   return sum / seen;
 }
 
-// One sample's marker distances into d.
-void add_marker_distances(const ArmSample& replayed, const ArmSample& recorded,
-                          int markers_per_plate, MarkerDistances& d) {
-  const int plates = static_cast<int>(recorded.markers_m.size()) / markers_per_plate;
-  const int per_segment = plates / static_cast<int>(d.end_plate.size());
-  for (int p = 0; p < plates; ++p) {
-    Residuals plate;
-    for (int k = p * markers_per_plate; k < (p + 1) * markers_per_plate; ++k) {
-      const auto m = static_cast<std::size_t>(k);
-      if (!recorded.marker_visible[m] || !replayed.marker_visible[m]) continue;
-      const double mm = 1e3 * (replayed.markers_m[m] - recorded.markers_m[m]).norm();
-      plate.add(mm);
-      d.markers.add(mm);
-      if (p == 0) d.base_plate.add(mm);
-    }
-    if (plate.count > 0 && (p + 1) % per_segment == 0) {
-      d.end_plate[static_cast<std::size_t>(p / per_segment)].add(plate.bias());
-    }
-  }
-}
-
 // A registered base plate whose markers' line leaves the level by more than this is warned about.
 constexpr double kMaxBasePlateTiltDeg = 5.0;
 
@@ -160,6 +139,28 @@ struct MarkerFrame {
   Eigen::Vector3d operator()(const Eigen::Vector3d& p) const { return rotation * p + shift; }
   double rotation_deg() const { return Eigen::AngleAxisd(rotation).angle() * 180.0 / M_PI; }
 };
+
+// One sample's marker distances into d, the recorded markers moved into the arm's frame by
+// `frame` (the identity for logs in it).
+void add_marker_distances(const ArmSample& replayed, const ArmSample& recorded,
+                          int markers_per_plate, const MarkerFrame& frame, MarkerDistances& d) {
+  const int plates = static_cast<int>(recorded.markers_m.size()) / markers_per_plate;
+  const int per_segment = plates / static_cast<int>(d.end_plate.size());
+  for (int p = 0; p < plates; ++p) {
+    Residuals plate;
+    for (int k = p * markers_per_plate; k < (p + 1) * markers_per_plate; ++k) {
+      const auto m = static_cast<std::size_t>(k);
+      if (!recorded.marker_visible[m] || !replayed.marker_visible[m]) continue;
+      const double mm = 1e3 * (replayed.markers_m[m] - frame(recorded.markers_m[m])).norm();
+      plate.add(mm);
+      d.markers.add(mm);
+      if (p == 0) d.base_plate.add(mm);
+    }
+    if (plate.count > 0 && (p + 1) % per_segment == 0) {
+      d.end_plate[static_cast<std::size_t>(p / per_segment)].add(plate.bias());
+    }
+  }
+}
 
 Eigen::Vector3d axis_vector(const std::string& axis) {
   Eigen::Vector3d v = Eigen::Vector3d::Zero();
@@ -228,14 +229,6 @@ std::optional<MarkerFrame> register_marker_frame(const ArmLog& recorded, const A
   f.shift = sc - f.rotation * rc;
   f.base_plate_tilt_deg = std::asin(std::min(1.0, std::abs(line.dot(up)))) * 180.0 / M_PI;
   return f;
-}
-
-// The log with its markers moved by `frame` (a dropout's position too, where it has one).
-ArmLog in_frame(const ArmLog& log, const MarkerFrame& frame) {
-  ArmLog moved = log;
-  for (ArmSample& s : moved.samples)
-    for (Eigen::Vector3d& p : s.markers_m) p = frame(p);
-  return moved;
 }
 
 // In the commands drive every command must be a goal the pressure loop takes: within its safe
@@ -385,14 +378,12 @@ void run_replay_experiment(const ArmLab& lab, const scenario::Value& r, RunConte
       const std::string name = c + "/" + file.filename().string();
       const bool has_markers = recorded.markers_per_plate > 0;
       std::string mismatch = has_markers ? marker_mismatch(recorded, replayed) : "";
-      std::optional<ArmLog> registered;
       if (has_markers && mismatch.empty() && register_frames) {
         frames[j] = register_marker_frame(recorded, replayed, up, mismatch);
-        if (frames[j]) registered = in_frame(recorded, *frames[j]);
       }
       if (!mismatch.empty()) not_compared.push_back(name + ": " + mismatch);
       const bool compare_markers = has_markers && mismatch.empty();
-      const ArmLog& recorded_markers = registered ? *registered : recorded;
+      const MarkerFrame frame = frames[j].value_or(MarkerFrame{});
       Residuals log_curvature, log_psi;
       MarkerDistances log_markers(per_segment.size());
       for (std::size_t n = 0; n < recorded.samples.size(); ++n) {
@@ -409,8 +400,7 @@ void run_replay_experiment(const ArmLab& lab, const scenario::Value& r, RunConte
           log_psi.add(d);
         }
         if (compare_markers) {
-          add_marker_distances(a, recorded_markers.samples[n], recorded.markers_per_plate,
-                               log_markers);
+          add_marker_distances(a, b, recorded.markers_per_plate, frame, log_markers);
         }
       }
       all.merge(log_curvature);
@@ -428,18 +418,18 @@ void run_replay_experiment(const ArmLab& lab, const scenario::Value& r, RunConte
         entry["marker_distance_rms_mm"] = log_markers.markers.rms();
         entry["tip_distance_mean_cm"] = 0.1 * log_markers.tip().bias();
         entry["tip_distance_max_cm"] = 0.1 * log_markers.tip().max_abs;
-        if (const auto& f = frames[j]) {
-          entry["marker_frame"] = {{"shift_mm", 1e3 * f->shift.norm()},
-                                   {"rotation_deg", f->rotation_deg()},
-                                   {"base_plate_tilt_deg", f->base_plate_tilt_deg}};
-          max_shift_mm = std::max(max_shift_mm, 1e3 * f->shift.norm());
-          max_rotation_deg = std::max(max_rotation_deg, f->rotation_deg());
-          max_tilt_deg = std::max(max_tilt_deg, f->base_plate_tilt_deg);
-          if (f->base_plate_tilt_deg > kMaxBasePlateTiltDeg) {
-            tilted.push_back(
-                name + " (" +
-                report::format_number(f->base_plate_tilt_deg, report::NumberFormat::kFixed, 1) +
-                " deg)");
+        if (frames[j]) {
+          const double shift_mm = 1e3 * frame.shift.norm(), turned = frame.rotation_deg();
+          const double tilt = frame.base_plate_tilt_deg;
+          entry["marker_frame"] = {
+              {"shift_mm", shift_mm}, {"rotation_deg", turned}, {"base_plate_tilt_deg", tilt}};
+          max_shift_mm = std::max(max_shift_mm, shift_mm);
+          max_rotation_deg = std::max(max_rotation_deg, turned);
+          max_tilt_deg = std::max(max_tilt_deg, tilt);
+          if (tilt > kMaxBasePlateTiltDeg) {
+            tilted.push_back(name + " (" +
+                             report::format_number(tilt, report::NumberFormat::kFixed, 1) +
+                             " deg)");
           }
         }
         if (log_markers.tip().bias() > worst_tip_mm) {
