@@ -42,14 +42,16 @@ void check_grid(const std::vector<double>& v, const char* name, const char* unit
   }
 }
 
-// The cubic Hermite in pressure, at p, of per-row values row_value(i) (forces or row integrals),
-// with three-point slopes (exact for quadratics): centred inside, one-sided at the ends. Reads
-// only the (at most four) rows around p.
+// The cubic Hermite in pressure on the interval [x[k], x[k+1]] of per-row values row_value(i)
+// (forces or row integrals), with three-point slopes (exact for quadratics): centred inside,
+// one-sided at the ends. Reads only the (at most four) rows around the interval.
+struct HermitePiece {
+  double y0 = 0.0, y1 = 0.0, m0 = 0.0, m1 = 0.0, h = 1.0;
+};
+
 template <class RowValue>
-double across_pressure(const std::vector<double>& x, double p, const RowValue& row_value) {
+HermitePiece hermite_piece(const std::vector<double>& x, std::size_t k, const RowValue& row_value) {
   const std::size_t n = x.size();
-  const std::size_t k = std::min<std::size_t>(
-      static_cast<std::size_t>(std::upper_bound(x.begin(), x.end(), p) - x.begin()) - 1, n - 2);
   const std::size_t lo = k == 0 ? 0 : k - 1;
   const std::size_t hi = std::min(n - 1, k + 2);
   std::array<double, 4> v{};
@@ -69,11 +71,36 @@ double across_pressure(const std::vector<double>& x, double p, const RowValue& r
     const double hl = x[i] - x[i - 1], hr = x[i + 1] - x[i];
     return (hr * secant(i - 1) + hl * secant(i)) / (hl + hr);
   };
-  const double h = x[k + 1] - x[k];
-  const double s = (p - x[k]) / h;
+  return {at(k), at(k + 1), slope(k), slope(k + 1), x[k + 1] - x[k]};
+}
+
+// Whether the piece never falls across its interval: the least of its derivative, a quadratic in
+// the interval's parameter, is not below 0 (up to rounding).
+bool never_falls(const HermitePiece& c) {
+  const double d = (c.y1 - c.y0) / c.h;
+  const double a = 3 * c.m0 + 3 * c.m1 - 6 * d, b = 6 * d - 4 * c.m0 - 2 * c.m1;
+  double least = std::min(c.m0, c.m1);
+  if (a > 0.0) {
+    const double s = -b / (2 * a);
+    if (s > 0.0 && s < 1.0) least = std::min(least, c.m0 + s * (b + a * s));
+  }
+  return least >= -1e-9 * (std::abs(d) + std::abs(c.m0) + std::abs(c.m1));
+}
+
+// The interpolation in pressure at p of per-row values: the Hermite piece of p's interval, or
+// the straight line between its two rows where `linear` says so for that interval.
+template <class RowValue>
+double across_pressure(const std::vector<double>& x, const std::vector<char>& linear, double p,
+                       const RowValue& row_value) {
+  const std::size_t n = x.size();
+  const std::size_t k = std::min<std::size_t>(
+      static_cast<std::size_t>(std::upper_bound(x.begin(), x.end(), p) - x.begin()) - 1, n - 2);
+  const double s = (p - x[k]) / (x[k + 1] - x[k]);
+  if (linear[k]) return (1 - s) * row_value(k) + s * row_value(k + 1);
+  const HermitePiece c = hermite_piece(x, k, row_value);
   const double s2 = s * s, s3 = s2 * s;
-  return (2 * s3 - 3 * s2 + 1) * at(k) + (s3 - 2 * s2 + s) * h * slope(k) +
-         (-2 * s3 + 3 * s2) * at(k + 1) + (s3 - s2) * h * slope(k + 1);
+  return (2 * s3 - 3 * s2 + 1) * c.y0 + (s3 - 2 * s2 + s) * c.h * c.m0 + (-2 * s3 + 3 * s2) * c.y1 +
+         (s3 - s2) * c.h * c.m1;
 }
 
 }  // namespace
@@ -142,6 +169,27 @@ ActuatorCurves::ActuatorCurves(const ActuatorCharacterisation& table)
                         " N after the tare; expected a pressurised actuator to push");
     }
   }
+  // A Hermite piece may overshoot where the force grows unevenly with pressure (a table whose
+  // force barely rises over the first psi and then climbs, say), and push less at a pressure
+  // between two rows than at the row below. Such an interval is interpolated linearly instead.
+  // It is tested at every strain of the grid and the middle of each step of it. (Beyond the grid
+  // the rows continue along their end slopes, which need not keep the rows in order: there no
+  // interpolation between them could.)
+  std::vector<double> probes;
+  for (std::size_t j = 0; j < strain_.size(); ++j) {
+    probes.push_back(strain_[j]);
+    if (j + 1 < strain_.size()) probes.push_back(0.5 * (strain_[j] + strain_[j + 1]));
+  }
+  linear_in_pressure_.assign(pressure_psi_.size() - 1, 0);
+  for (std::size_t k = 0; k + 1 < pressure_psi_.size(); ++k) {
+    for (double e : probes) {
+      const auto force = [&](std::size_t i) { return rows_[i].value(e); };
+      if (!never_falls(hermite_piece(pressure_psi_, k, force))) {
+        linear_in_pressure_[k] = 1;
+        break;
+      }
+    }
+  }
 }
 
 void ActuatorCurves::check_pressure(double pressure_psi, const char* what) const {
@@ -156,7 +204,7 @@ double ActuatorCurves::force_n(double strain, double pressure_psi) const {
   check_pressure(pressure_psi, "actuator force");
   if (!std::isfinite(strain)) throw InputError("actuator force: strain is not finite");
   if (pressure_psi == 0.0) return rows_[0].value(strain);
-  return across_pressure(pressure_psi_, pressure_psi,
+  return across_pressure(pressure_psi_, linear_in_pressure_, pressure_psi,
                          [&](std::size_t i) { return rows_[i].value(strain); });
 }
 
@@ -168,7 +216,7 @@ double ActuatorCurves::passive_force_n(double strain) const {
 double ActuatorCurves::work_j(double pressure_psi, double strain) const {
   check_pressure(pressure_psi, "actuator work");
   if (!std::isfinite(strain)) throw InputError("actuator work: strain is not finite");
-  return length_m_ * across_pressure(pressure_psi_, pressure_psi,
+  return length_m_ * across_pressure(pressure_psi_, linear_in_pressure_, pressure_psi,
                                      [&](std::size_t i) { return rows_[i].integral(0.0, strain); });
 }
 

@@ -5,9 +5,12 @@
 //
 // Interpolation: each pressure row is a monotone cubic in strain (Pchip: C1, no overshoot,
 // continued linearly beyond the strain grid); between rows the force is a cubic Hermite in
-// pressure with three-point slopes (C1, exact for forces linear or quadratic in pressure). The
-// pressure interpolation is linear in the rows, so the work integral of the interpolated force is
-// the same interpolation of the exact row integrals: no quadrature anywhere.
+// pressure with three-point slopes (C1, exact for forces linear or quadratic in pressure). Where
+// that cubic would fall with pressure between two rows on the strain grid (it can overshoot when
+// the force grows unevenly with pressure), the interval between those rows is linear in pressure
+// instead, so more pressure never gives less force. Either way the pressure interpolation is
+// linear in the rows, with weights that do not depend on strain, so the work integral of the
+// interpolated force is the same interpolation of the exact row integrals: no quadrature anywhere.
 //
 // Tare: the table is re-zeroed so that the passive force is exactly 0 at zero strain (a load
 // cell offset of up to 5 % of the largest force is accepted and removed from every entry); zero
@@ -62,6 +65,9 @@ class ActuatorCurves {
   double min_strain() const { return strain_.front(); }  // the grid: beyond it, extrapolated
   double max_strain() const { return strain_.back(); }
   double tare_n() const { return tare_n_; }  // the offset removed from every force
+  // Whether the interval between pressure rows k and k + 1 is interpolated linearly (the cubic
+  // would have fallen with pressure there) rather than by the cubic Hermite.
+  bool linear_between_rows(std::size_t k) const { return linear_in_pressure_.at(k) != 0; }
 
  private:
   void check_pressure(double pressure_psi, const char* what) const;
@@ -69,7 +75,8 @@ class ActuatorCurves {
   double length_m_ = 0.0;
   double tare_n_ = 0.0;
   std::vector<double> pressure_psi_, strain_;
-  std::vector<Pchip> rows_;  // force against strain, one per pressure
+  std::vector<Pchip> rows_;               // force against strain, one per pressure
+  std::vector<char> linear_in_pressure_;  // per interval between rows: 1 where linear, not cubic
 };
 
 }  // namespace sb::est::softarm

@@ -122,6 +122,64 @@ TEST(SoftarmCurves, LinearLawIsExactAndTheTareRemovesAnOffset) {
   }
 }
 
+TEST(SoftarmCurves, ForceThatGrowsUnevenlyWithPressureNeverFallsBetweenRows) {
+  // Rows at 0, 2, 4 and 12 psi of a push that grows with the cube of the pressure: the Hermite's
+  // one-sided slope at 0 psi is negative there, so between 0 and 2 psi it would push less than
+  // the passive row (down to -0.1 N at zero strain). That interval is linear instead; the others
+  // stay cubic.
+  sb::ActuatorCharacterisation t;
+  t.length_m = kActuatorLengthM;
+  t.pressure_psi = {0.0, 2.0, 4.0, 12.0};
+  for (int j = 0; j <= 60; ++j) t.strain.push_back(-0.6 + 0.02 * j);
+  const auto law = [](double e, double p) {
+    return kPushPerPsi * p * p * p / 144.0 - kStiffnessN * e;
+  };
+  t.force_n.resize(4, 61);
+  for (Eigen::Index i = 0; i < 4; ++i) {
+    for (Eigen::Index j = 0; j < 61; ++j) {
+      t.force_n(i, j) =
+          law(t.strain[static_cast<std::size_t>(j)], t.pressure_psi[static_cast<std::size_t>(i)]);
+    }
+  }
+  const ActuatorCurves c(t);
+  EXPECT_TRUE(c.linear_between_rows(0));
+  EXPECT_FALSE(c.linear_between_rows(2));
+  for (double e : {-0.9, -0.3, 0.0, 0.25, 0.8}) {
+    double previous = c.force_n(e, 0.0);
+    for (double p = 0.05; p <= 12.0; p += 0.05) {
+      const double f = c.force_n(e, p);
+      EXPECT_GE(f, previous - 1e-12) << e << " " << p;
+      previous = f;
+    }
+  }
+  EXPECT_GT(c.force_n(0.0, 0.5), 0.0);
+  EXPECT_GT(c.free_strain(0.5), 0.0);
+  // The work is still the integral of the interpolated force, on both kinds of interval.
+  for (double p : {0.7, 3.1, 9.0}) {
+    double sum = 0.0;
+    const int n = 20000;
+    for (int i = 0; i < n; ++i) sum += c.force_n(0.3 * (i + 0.5) / n, p);
+    EXPECT_NEAR(c.work_j(p, 0.3), kActuatorLengthM * sum * 0.3 / n, 1e-9) << p;
+  }
+  // So the quasistatic model's curvature grows with pressure, and its inverse with curvature.
+  const QuasistaticModel m(c);
+  double kappa = 0.0;
+  for (double p = 0.1; p <= 12.0; p += 0.1) {
+    const double next = m.curvature_per_m(p, 0.080);
+    EXPECT_GT(next, kappa) << p;
+    kappa = next;
+  }
+  double psi = 0.0;
+  for (double k = 0.05; k < m.max_curvature_per_m(0.080); k += 0.05) {
+    const double next = m.pressure_psi(k, 0.080);
+    EXPECT_GT(next, psi) << k;
+    psi = next;
+  }
+  // A law linear in pressure keeps the cubic everywhere (and is reproduced exactly, above).
+  const ActuatorCurves line(sb::test::tabulate(sb::test::linear_force_n));
+  for (std::size_t k = 0; k < 12; ++k) EXPECT_FALSE(line.linear_between_rows(k)) << k;
+}
+
 TEST(SoftarmCurves, InvalidTablesAreRejectedWithTheEntry) {
   const auto good = [] { return sb::test::tabulate(sb::test::linear_force_n); };
   auto t = good();
