@@ -290,6 +290,16 @@ struct SweepClassifierNet::Impl {
   }
 };
 
+namespace {
+
+// The modules stay in evaluation mode but inside train_batch(), so the const members only check
+// it: they may run on several threads at once, and eval() would write every submodule's flag.
+void check_evaluating(const torch::nn::Module& m) {
+  if (m.is_training()) throw std::logic_error("arm network: used while in training mode");
+}
+
+}  // namespace
+
 SweepClassifierNet::SweepClassifierNet(const ConfigClassifierArchitecture& a, int steps,
                                        int features, int classes)
     : impl_(std::make_unique<Impl>()) {
@@ -304,7 +314,7 @@ SweepClassifierNet::~SweepClassifierNet() = default;
 
 void SweepClassifierNet::probabilities(const float* input, int n, float* out) const {
   torch::NoGradGuard no_grad;
-  impl_->module->eval();
+  check_evaluating(*impl_->module);
   const torch::Tensor p =
       torch::softmax(impl_->module->forward(floats(input, {n, impl_->steps, impl_->features})), 1)
           .contiguous();
@@ -330,7 +340,7 @@ double SweepClassifierNet::train_batch(const float* input, const std::int64_t* l
 
 double SweepClassifierNet::loss(const float* input, const std::int64_t* labels, int n) const {
   torch::NoGradGuard no_grad;
-  impl_->module->eval();
+  check_evaluating(*impl_->module);
   return impl_->cross_entropy(input, labels, n).item<double>();
 }
 
@@ -364,7 +374,7 @@ LoadRegressorNet::~LoadRegressorNet() = default;
 
 void LoadRegressorNet::predict(const float* input, int n, float* out) const {
   torch::NoGradGuard no_grad;
-  impl_->module->eval();
+  check_evaluating(*impl_->module);
   const torch::Tensor y = impl_->module->forward(floats(input, {n, impl_->inputs})).contiguous();
   std::copy(y.data_ptr<float>(), y.data_ptr<float>() + n, out);
 }
@@ -387,7 +397,7 @@ double LoadRegressorNet::train_batch(const float* input, const float* target, in
 
 double LoadRegressorNet::loss(const float* input, const float* target, int n) const {
   torch::NoGradGuard no_grad;
-  impl_->module->eval();
+  check_evaluating(*impl_->module);
   return impl_->mse(input, target, n).item<double>();
 }
 

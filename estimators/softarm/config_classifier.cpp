@@ -113,6 +113,13 @@ std::vector<ConfigPrediction> ConfigClassifier::predict(
     ConfigPrediction& r = out[i];
     r.probabilities.assign(p.begin() + static_cast<std::ptrdiff_t>(i * k),
                            p.begin() + static_cast<std::ptrdiff_t>((i + 1) * k));
+    for (const float q : r.probabilities) {
+      if (!std::isfinite(q)) {
+        throw InputError((source_.empty() ? std::string("configuration classifier") : source_) +
+                         ": the class probabilities of sweep " + std::to_string(i) +
+                         " are not finite (inputs far beyond any sweep's, or damaged weights)");
+      }
+    }
     r.class_index = static_cast<int>(
         std::max_element(r.probabilities.begin(), r.probabilities.end()) - r.probabilities.begin());
     r.configuration = class_names_[static_cast<std::size_t>(r.class_index)];
@@ -130,6 +137,11 @@ ConfigPrediction ConfigClassifier::predict(const ArmLog& sweep, const std::strin
 
 double ConfigClassifier::accuracy(const LabelledSweeps& sweeps) const {
   if (sweeps.sweeps.empty()) return 0.0;
+  if (sweeps.labels.size() != sweeps.sweeps.size()) {
+    throw std::invalid_argument("configuration classifier: accuracy of " +
+                                std::to_string(sweeps.sweeps.size()) + " sweeps with " +
+                                std::to_string(sweeps.labels.size()) + " labels");
+  }
   const std::vector<ConfigPrediction> p = predict(sweeps.sweeps);
   std::size_t right = 0;
   for (std::size_t i = 0; i < p.size(); ++i) right += p[i].class_index == sweeps.labels[i] ? 1 : 0;

@@ -23,7 +23,8 @@
 // - "fc": dense512 - dense256 - dense64 (ReLU, 20 % dropout each) - dense3 softmax on the flattened
 //   100 x 2 sequence, 250,883 trainable parameters.
 // Training: Adam, cross-entropy, mini-batches, early stopping on the validation loss (learn::fit).
-// One object serves one thread at a time (a forward pass sets the module's evaluation mode).
+// The const members (predictions) may run on several threads at once; training takes the object
+// alone.
 #pragma once
 
 #include <cstdint>
@@ -127,7 +128,8 @@ class ConfigClassifier {
                           const learn::FitProgressCallback& progress = {});
 
   // Class probabilities of one resampled sweep. Throws std::invalid_argument when its step count
-  // is not features().steps.
+  // is not features().steps, and InputError naming the sweep (its index in a batch) when the
+  // probabilities are not finite, rather than name a class for them.
   ConfigPrediction predict(const SweepSequence& sweep) const;
   // As predict(sweep_features(sweep, features(), where)); errors as sweep_features.
   ConfigPrediction predict(const ArmLog& sweep,

@@ -54,7 +54,8 @@ std::vector<ValveCommand> pressure_control(const std::vector<double>& goal_psi,
   }
   for (std::size_t i = 0; i < goal_psi.size(); ++i) {
     const double g = goal_psi[i];
-    if (!std::isfinite(g) || g < options.min_pressure_psi || g > options.max_pressure_psi) {
+    if (!std::isfinite(g) || (g != 0.0 && g < options.min_pressure_psi) ||
+        g > options.max_pressure_psi) {
       throw InputError(std::string(what) + ": goal " + num(g) + " psi of actuator " +
                        std::to_string(i) + " is outside the safe " + range(options));
     }
@@ -243,7 +244,8 @@ std::vector<double> segment_goals_to_actuator_psi(const std::vector<double>& sig
   for (std::size_t s = 0; s < signed_goal_psi.size(); ++s) {
     const double g = signed_goal_psi[s];
     const double m = std::abs(g);
-    if (!std::isfinite(g) || m < options.min_pressure_psi || m > options.max_pressure_psi) {
+    if (!std::isfinite(g) || (m != 0.0 && m < options.min_pressure_psi) ||
+        m > options.max_pressure_psi) {
       throw InputError("segment " + std::to_string(s) + " pressure goal " + num(g) +
                        " psi: its magnitude is outside the safe " + range(options) +
                        " (the sign picks the actuator)");
@@ -253,20 +255,16 @@ std::vector<double> segment_goals_to_actuator_psi(const std::vector<double>& sig
   return out;
 }
 
-std::vector<double> curvature_goals_to_actuator_psi(const std::vector<double>& goal_curvature_per_m,
-                                                    const std::vector<double>& model_psi,
-                                                    const PressureControlOptions& options) {
-  check_size(model_psi.size(), goal_curvature_per_m.size(), "curvature goals",
-             "model pressures for the curvature goals");
-  std::vector<double> out(2 * goal_curvature_per_m.size(), 0.0);
-  for (std::size_t s = 0; s < goal_curvature_per_m.size(); ++s) {
-    const double k = goal_curvature_per_m[s];
-    if (!std::isfinite(k)) {
-      throw InputError("curvature goal of segment " + std::to_string(s) + " is " + num(k) +
-                       " 1/m; expected a finite curvature");
+std::vector<double> model_goals_to_actuator_psi(const std::vector<double>& signed_model_psi,
+                                                const PressureControlOptions& options) {
+  std::vector<double> out(2 * signed_model_psi.size(), 0.0);
+  for (std::size_t s = 0; s < signed_model_psi.size(); ++s) {
+    const double u = signed_model_psi[s];
+    if (!std::isfinite(u)) {
+      throw InputError("model pressure of segment " + std::to_string(s) + " is " + num(u) +
+                       " psi; expected a finite pressure");
     }
-    if (k == 0.0) continue;
-    out[2 * s + (k < 0.0 ? 1 : 0)] = clamp_goal_psi(model_psi[s], options);
+    out[2 * s + (u < 0.0 ? 1 : 0)] = clamp_goal_psi(std::abs(u), options);
   }
   return out;
 }

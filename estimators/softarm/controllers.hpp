@@ -20,7 +20,8 @@ struct PressureControlOptions {
   // goal + deadband, hold inside. Must be > 0. Widen it when the valves chatter.
   double deadband_psi = 0.1;
   // The safe range of the actuators, psi. Goals outside it given by a user are errors; goals from
-  // a model are clamped into it (clamp_goal_psi).
+  // a model are clamped into it (clamp_goal_psi). A goal of exactly 0 (vent the actuator) is
+  // always allowed: min_pressure_psi is the least goal of a pressurised actuator.
   double min_pressure_psi = 0.0;
   double max_pressure_psi = 12.0;
 };
@@ -36,7 +37,8 @@ struct CurvatureControlOptions {
 // Valve commands that drive each actuator to goal_psi[i] (one goal per actuator, psi, with
 // measured.pressure_psi of the same size). An actuator with a goal of 0 psi (the unpressurised
 // one of its segment) is vented. Throws InputError naming the actuator, the value and the range
-// when a goal lies outside [min_pressure_psi, max_pressure_psi] or is not finite, when both
+// when a goal other than 0 lies outside [min_pressure_psi, max_pressure_psi] or is not finite,
+// when both
 // actuators of a segment have goals above 0, when the sizes differ or a measured pressure is not
 // finite, and when the deadband is not positive.
 std::vector<ValveCommand> pressure_control(const std::vector<double>& goal_psi,
@@ -141,12 +143,12 @@ class CascadedCurvatureControl {
 std::vector<double> segment_goals_to_actuator_psi(const std::vector<double>& signed_goal_psi,
                                                   const PressureControlOptions& options = {});
 
-// Per-actuator goals for per-segment curvature goals: model_psi[s] (u = P_qs(|kappa|, t) +
-// P_load, computed by the caller) clamped into the safe range, on the actuator of kappa's side
-// (pressurised_actuator in estimators/softarm/quasistatic.hpp); a straight goal (kappa = 0) gets 0
-// on both. Throws InputError when the sizes differ or a value is not finite.
-std::vector<double> curvature_goals_to_actuator_psi(const std::vector<double>& goal_curvature_per_m,
-                                                    const std::vector<double>& model_psi,
-                                                    const PressureControlOptions& options = {});
+// Per-actuator goals for the signed per-segment pressures of a model (u = P_qs + P_load, psi, as
+// in estimators/softarm/quasistatic.hpp: the quasistatic part carries the sign of the goal
+// curvature, and the load part may turn it): u >= 0 goes to the lift actuator 2s, u < 0 as |u| to
+// the actuator 2s+1, clamped into the safe range (clamp_goal_psi); the other actuator gets 0.
+// Throws InputError naming the segment for a value that is not finite.
+std::vector<double> model_goals_to_actuator_psi(const std::vector<double>& signed_model_psi,
+                                                const PressureControlOptions& options = {});
 
 }  // namespace sb::est::softarm

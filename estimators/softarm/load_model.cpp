@@ -121,7 +121,7 @@ int LoadModel::load_state_index(const std::string& load_state) const {
   return static_cast<int>(it - load_states_.begin());
 }
 
-std::vector<float> LoadModel::inputs(const std::vector<LoadSample>& samples) const {
+std::vector<float> LoadModel::inputs(const std::vector<LoadSample>& samples, bool targets) const {
   const std::size_t per = static_cast<std::size_t>(input_count(load_states_, architecture_.inputs));
   const std::size_t states = load_states_.size();
   const auto distal = static_cast<std::size_t>(distal_inputs());
@@ -132,7 +132,7 @@ std::vector<float> LoadModel::inputs(const std::vector<LoadSample>& samples) con
     const LoadSample& s = samples[i];
     const std::string which =
         "load model: sample " + std::to_string(i) + " (load state '" + s.load_state + "')";
-    bool finite = std::isfinite(s.curvature_per_m) && std::isfinite(s.delta_psi);
+    bool finite = std::isfinite(s.curvature_per_m) && (!targets || std::isfinite(s.delta_psi));
     const std::vector<double>& beyond = s.pose.distal_curvature_per_m;
     if (pose) {
       finite = finite && std::isfinite(s.pose.proximal_curvature_per_m);
@@ -142,7 +142,10 @@ std::vector<float> LoadModel::inputs(const std::vector<LoadSample>& samples) con
                          " distal curvatures; the network reads at most " + std::to_string(distal));
       }
     }
-    if (!finite) throw InputError(which + " has a non-finite curvature or pressure");
+    if (!finite) {
+      throw InputError(which + (targets ? " has a non-finite curvature or pressure"
+                                        : " has a non-finite curvature"));
+    }
     float* row = x.data() + i * per;
     row[load_state_index(s.load_state)] = 1.0f;
     row[states] = static_cast<float>(s.curvature_per_m / k_scale);
@@ -155,7 +158,7 @@ std::vector<float> LoadModel::inputs(const std::vector<LoadSample>& samples) con
 }
 
 std::vector<double> LoadModel::predict_psi(const std::vector<LoadSample>& queries) const {
-  const std::vector<float> x = inputs(queries);
+  const std::vector<float> x = inputs(queries, false);
   std::vector<float> y(queries.size());
   if (!queries.empty()) net_->predict(x.data(), static_cast<int>(queries.size()), y.data());
   std::vector<double> out(y.size());
@@ -180,7 +183,7 @@ double LoadModel::predict_psi(const std::string& load_state, double curvature_pe
 
 double LoadModel::rms_error_psi(const std::vector<LoadSample>& samples) const {
   if (samples.empty()) return 0.0;
-  const std::vector<float> x = inputs(samples);
+  const std::vector<float> x = inputs(samples, true);
   std::vector<float> y(samples.size());
   net_->predict(x.data(), static_cast<int>(samples.size()), y.data());
   double sum = 0.0;
@@ -204,7 +207,7 @@ LoadModelTrainResult LoadModel::train(const std::vector<LoadSample>& train,
                      std::to_string(train.size()) + " and " + std::to_string(validation.size()));
   }
   const std::size_t per = static_cast<std::size_t>(input_count(load_states_, architecture_.inputs));
-  const std::vector<float> tx = inputs(train), vx = inputs(validation);
+  const std::vector<float> tx = inputs(train, true), vx = inputs(validation, true);
   std::vector<float> ty(train.size()), vy(validation.size());
   for (std::size_t i = 0; i < train.size(); ++i) {
     ty[i] = static_cast<float>(train[i].delta_psi / scales_.pressure_scale_psi);

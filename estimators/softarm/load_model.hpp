@@ -7,8 +7,8 @@
 // and κ / curvature_scale_per_m; dense128 ReLU (10 % dropout), dense32 ReLU (10 % dropout), dense1
 // linear giving ΔP / pressure_scale_psi. Dense layers start Glorot-uniform with zero biases (Keras'
 // defaults). Training: Adam, mean squared error, early stopping on the validation loss. The caller
-// computes the targets with the quasistatic model; this file knows nothing of it. One object serves
-// one thread at a time (a forward pass sets the module's evaluation mode).
+// computes the targets with the quasistatic model; this file knows nothing of it. The const members
+// (predictions) may run on several threads at once; training takes the object alone.
 //
 // Beyond the seed, a network may also read the arm's pose around the segment
 // (LoadModelInputs::kLoadStateAndPose): the load a segment carries depends on how the segments
@@ -47,7 +47,7 @@ struct LoadModelArchitecture {
 };
 
 struct LoadModelScales {
-  double curvature_scale_per_m = 5.0;  // κ input is κ / this (> 0; as the sweep features)
+  double curvature_scale_per_m = 5.0;  // κ input is κ / this (> 0)
   double pressure_scale_psi = 12.0;    // network output times this is ΔP in psi (> 0)
 };
 
@@ -143,7 +143,8 @@ class LoadModel {
 
  private:
   LoadModel() = default;
-  std::vector<float> inputs(const std::vector<LoadSample>& samples) const;
+  // The network's inputs for samples; `targets`: their delta_psi is read too (checked finite).
+  std::vector<float> inputs(const std::vector<LoadSample>& samples, bool targets) const;
 
   std::unique_ptr<LoadRegressorNet> net_;
   int width_mm_ = 0;

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 
 #include "core/error.hpp"
 #include "core/io/parse_util.hpp"  // shortest round-trip number text, shared with the readers
@@ -221,7 +222,16 @@ PolynomialSurface::PolynomialSurface(int load_order, int order, InputScaling loa
       order_(order),
       load_(load),
       curvature_(curvature),
-      coefficients_(std::move(coefficients)) {}
+      coefficients_(std::move(coefficients)) {
+  if (load_order < 0 || order < load_order || order > kMaxOrder ||
+      coefficients_.size() != static_cast<std::size_t>(term_count(load_order, order))) {
+    throw std::invalid_argument(
+        "polynomial surface: load order " + std::to_string(load_order) + ", order " +
+        std::to_string(order) + " and " + std::to_string(coefficients_.size()) +
+        " coefficients do not agree (0 <= load order <= order <= " + std::to_string(kMaxOrder) +
+        ")");
+  }
+}
 
 int PolynomialSurface::term_count(int load_order, int order) {
   int n = 0;

@@ -71,9 +71,16 @@ SweepSequence sweep_features(const ArmLog& sweep, const SweepFeatureOptions& o,
       pu = u[j] + a * (u[j + 1] - u[j]);
       pk = k[j] + a * (k[j + 1] - k[j]);
     }
-    out.values[static_cast<std::size_t>(2 * step)] = static_cast<float>(pu / o.pressure_scale_psi);
-    out.values[static_cast<std::size_t>(2 * step + 1)] =
-        static_cast<float>(pk / o.curvature_scale_per_m);
+    const auto fu = static_cast<float>(pu / o.pressure_scale_psi);
+    const auto fk = static_cast<float>(pk / o.curvature_scale_per_m);
+    if (!std::isfinite(fu) || !std::isfinite(fk)) {
+      const std::size_t i = step < o.steps - 1 ? j : n - 1;
+      throw fail(i, "pressure " + std::to_string(u[i]) + " psi or curvature " +
+                        std::to_string(k[i]) +
+                        " 1/m (or the next sample's) is too large for the network's inputs");
+    }
+    out.values[static_cast<std::size_t>(2 * step)] = fu;
+    out.values[static_cast<std::size_t>(2 * step + 1)] = fk;
   }
   return out;
 }

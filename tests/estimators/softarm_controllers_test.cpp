@@ -204,8 +204,10 @@ TEST(SoftarmControllers, QuasistaticGoalsReachTheCurvatureOfAnUnloadedPlant) {
   const std::vector<double> width_m = {0.080, 0.065, 0.050};
   const std::vector<double> goal_k = {1.5, -2.0, 3.0};
   std::vector<double> model_psi;
-  for (std::size_t s = 0; s < 3; ++s) model_psi.push_back(q.pressure_psi(goal_k[s], width_m[s]));
-  const std::vector<double> goal = softarm::curvature_goals_to_actuator_psi(goal_k, model_psi);
+  for (std::size_t s = 0; s < 3; ++s) {
+    model_psi.push_back(std::copysign(q.pressure_psi(goal_k[s], width_m[s]), goal_k[s]));
+  }
+  const std::vector<double> goal = softarm::model_goals_to_actuator_psi(model_psi);
   ToyPlant plant{std::vector<double>(6, 0.0)};
   ArmSample measured;
   for (int k = 0; k < 1500; ++k) {
@@ -419,8 +421,23 @@ TEST(SoftarmControllers, GoalsOutsideTheSafeRangeAreRejected) {
 }
 
 TEST(SoftarmControllers, ModelGoalsAreClampedOntoTheirActuator) {
-  EXPECT_EQ(softarm::curvature_goals_to_actuator_psi({1.0, -2.0, 0.0}, {14.0, 3.5, 5.0}),
-            (std::vector<double>{12.0, 0.0, 0.0, 3.5, 0.0, 0.0}));
+  // The sign of u picks the actuator: a loaded segment whose straight goal needs lift gets it on
+  // the lift actuator, one held below its droop on the other.
+  EXPECT_EQ(softarm::model_goals_to_actuator_psi({14.0, -3.5, 0.0, 2.25, -12.5}),
+            (std::vector<double>{12.0, 0.0, 0.0, 3.5, 0.0, 0.0, 2.25, 0.0, 0.0, 12.0}));
+  EXPECT_NE(error_of([] {
+              softarm::model_goals_to_actuator_psi({1.0, std::nan("")});
+            }).find("model pressure of segment 1 is nan psi"),
+            std::string::npos);
+  // A vent goal (0) stays allowed when the safe range starts above 0.
+  softarm::PressureControlOptions from_one;
+  from_one.min_pressure_psi = 1.0;
+  EXPECT_EQ(softarm::segment_goals_to_actuator_psi({0.0, -4.0}, from_one),
+            (std::vector<double>{0.0, 0.0, 0.0, 4.0}));
+  EXPECT_NE(error_of([&] {
+              softarm::segment_goals_to_actuator_psi({0.5}, from_one);
+            }).find("magnitude is outside the safe 1 .. 12 psi"),
+            std::string::npos);
   EXPECT_EQ(softarm::clamp_goal_psi(-0.4), 0.0);
   EXPECT_EQ(softarm::clamp_goal_psi(12.0001), 12.0);
   EXPECT_EQ(softarm::clamp_goal_psi(6.25), 6.25);

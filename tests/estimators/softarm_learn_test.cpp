@@ -118,6 +118,17 @@ TEST(SoftarmLearnFeatures, RejectsBadSweepsNamingTheSample) {
   ArmLog one = log;
   one.samples.resize(1);
   EXPECT_THROW(sweep_features(one), InputError);
+  // Finite, but beyond what a float input holds.
+  ArmLog huge = log;
+  huge.samples[3].pressure_psi[0] = 1e300;
+  try {
+    sweep_features(huge, {}, "huge.csv");
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("too large for the network's inputs"), std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("huge.csv: sample"), std::string::npos) << e.what();
+  }
 }
 
 // --- Algorithm 1 -----------------------------------------------------------------------------
@@ -269,6 +280,18 @@ TEST(SoftarmLearnClassifier, LstmSeparatesSyntheticConfigurationsAndReloadsBitEx
   const ConfigPrediction p = back.predict(synthetic_sweep(2, rng));
   EXPECT_EQ(p.configuration, "80-50-35");
   EXPECT_EQ(back.class_index("80-65-35"), 1);
+  // Probabilities that are not numbers name no class: the batch's sweep is named instead.
+  std::vector<SweepSequence> broken = {validation.sweeps[0], validation.sweeps[1]};
+  broken[1].values[10] = std::nanf("");
+  try {
+    back.predict(broken);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(path + ": the class probabilities of sweep 1 are not "
+                                                "finite"),
+              std::string::npos)
+        << e.what();
+  }
   try {
     back.class_index("80-65");
     FAIL() << "expected InputError";

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <functional>
+#include <stdexcept>
 
 #include "core/error.hpp"
 #include "core/random/stream.hpp"
@@ -209,6 +210,16 @@ TEST(SoftarmPolyFit, UnderDeterminedSurfaceIsRejected) {
               PolynomialSurface::fit(s2, k2, k2);
             }).find("under-determined: the samples fix only"),
             std::string::npos);
+}
+
+TEST(SoftarmPolyFit, SurfaceWhoseCoefficientsDoNotMatchItsOrdersIsRefused) {
+  // load order 1, order 6: 7 + 6 = 13 terms.
+  EXPECT_EQ(PolynomialSurface::term_count(1, 6), 13);
+  EXPECT_NO_THROW(PolynomialSurface(1, 6, {}, {}, std::vector<double>(13, 0.5)));
+  EXPECT_THROW(PolynomialSurface(1, 6, {}, {}, std::vector<double>(12, 0.5)),
+               std::invalid_argument);
+  EXPECT_THROW(PolynomialSurface(3, 2, {}, {}, std::vector<double>(3, 0.5)), std::invalid_argument);
+  EXPECT_THROW(PolynomialSurface(-1, 2, {}, {}, {}), std::invalid_argument);
 }
 
 TEST(SoftarmPolyFit, LoadStateNumbersOrderByTheCarriedWidths) {
