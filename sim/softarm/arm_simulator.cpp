@@ -99,8 +99,8 @@ ArmSimulator::ArmSimulator(std::shared_ptr<const ArmModel> model, const ArmSimOp
   volume_m3_.assign(static_cast<std::size_t>(actuators), 0.0);
   volume_rate_m3_per_s_.assign(static_cast<std::size_t>(actuators), 0.0);
   friction_torque_.assign(static_cast<std::size_t>(layout.link_count()), 0.0);
-  pressure_period_steps_ =
-      std::max(1LL, std::llround(1.0 / (options.pressure_rate_hz * options.physics_dt_s)));
+  pressure_clock_ = SensorClock(options.pressure_rate_hz, options.physics_dt_s);
+  mocap_clock_ = SensorClock(options.mocap_rate_hz, options.physics_dt_s);
 
   if (options.start_settled) {
     settle();
@@ -111,7 +111,6 @@ ArmSimulator::ArmSimulator(std::shared_ptr<const ArmModel> model, const ArmSimOp
   previous_strain_ = strain_;
   sample_pressures();
   capture_mocap();
-  next_mocap_s_ = 1.0 / options.mocap_rate_hz;
 }
 
 ArmSimulator::~ArmSimulator() = default;
@@ -241,11 +240,8 @@ void ArmSimulator::step() {
   mj_step2(m, d);
   extension_.apply(*model_);
   ++steps_;
-  if (steps_ % pressure_period_steps_ == 0) sample_pressures();
-  if (time_s() >= next_mocap_s_ - 1e-9) {
-    capture_mocap();
-    next_mocap_s_ += 1.0 / options_.mocap_rate_hz;
-  }
+  if (pressure_clock_.ticks_at(steps_)) sample_pressures();
+  if (mocap_clock_.ticks_at(steps_)) capture_mocap();
 }
 
 void ArmSimulator::settle() {

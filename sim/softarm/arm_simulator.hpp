@@ -20,6 +20,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cmath>
 #include <memory>
 #include <string>
 #include <vector>
@@ -38,6 +39,34 @@
 #include "sim/softarm/segment_extension.hpp"
 
 namespace sb::sim {
+
+// The ticks of a sensor running at rate_hz on the physics step grid: tick k falls on the step
+// nearest k / rate_hz, the step that ArmSimulator::advance stops on for a time of k / rate_hz, so
+// a sample taken there reads that very tick (a rate that is no whole number of steps keeps its
+// average: 120 Hz at 1 kHz ticks after 8, 9 and 8 steps, not every 8). Tick 0 is step 0.
+class SensorClock {
+ public:
+  SensorClock() = default;
+  SensorClock(double rate_hz, double physics_dt_s)
+      : steps_per_tick_(1.0 / (rate_hz * physics_dt_s)) {
+    advance_past(0);
+  }
+  // Whether a tick falls on `step` (call with each step in turn, after step 0).
+  bool ticks_at(long long step) {
+    if (step < next_step_) return false;
+    advance_past(step);
+    return true;
+  }
+
+ private:
+  void advance_past(long long step) {
+    while (next_step_ <= step)
+      next_step_ = std::llround(static_cast<double>(++tick_) * steps_per_tick_);
+  }
+  double steps_per_tick_ = 1.0;
+  long long tick_ = 0;
+  long long next_step_ = 0;
+};
 
 struct ArmSimOptions {
   // Physics step, s. Default 1e-3 (1 kHz).
@@ -200,8 +229,7 @@ class ArmSimulator {
 
   long long steps_ = 0;
   double requested_s_ = 0.0;
-  long long pressure_period_steps_ = 1;
-  double next_mocap_s_ = 0.0;
+  SensorClock pressure_clock_, mocap_clock_;
 };
 
 }  // namespace sb::sim

@@ -29,20 +29,21 @@ const Section& arm_schema() {
     s.add_string_list("segment_types", {}, {}, "one spec file per segment type");
     s.add_string_list("configurations", {}, {}, "tapered configurations, widths in mm base first");
     Section& mount = s.add_section("mount", "how the arm is held");
-    mount.add_float("gravity_m_per_s2", 9.81, "m_per_s2", "gravitational acceleration")
+    mount.add_optional_float("gravity_m_per_s2", "m_per_s2", "gravitational acceleration")
         .range(0.0, 20.0);
-    mount.add_float("weight_fraction", 1.0, "", "share of the weight that loads the bending")
+    mount.add_optional_float("weight_fraction", "", "share of the weight that loads the bending")
         .range(0.0, 1.0);
     Section& m = s.add_section("manufacturing", "per-instance variation");
-    m.add_float("stiffness_sigma", 0.0, "", "relative spread of segment stiffness").range(0.0, 0.5);
-    m.add_float("area_sigma", 0.0, "", "relative spread of actuator area").range(0.0, 0.5);
-    m.add_float("rest_curvature_sigma_per_m", 0.0, "per_m", "spread of rest curvature")
+    m.add_optional_float("stiffness_sigma", "", "relative spread of segment stiffness")
+        .range(0.0, 0.5);
+    m.add_optional_float("area_sigma", "", "relative spread of actuator area").range(0.0, 0.5);
+    m.add_optional_float("rest_curvature_sigma_per_m", "per_m", "spread of rest curvature")
         .range(0.0, 5.0);
     Section& f = s.add_section("friction", "dry hinge friction");
-    f.add_float("curvature_band_per_m", 0.0, "per_m", "curvature offset held by friction")
+    f.add_optional_float("curvature_band_per_m", "per_m", "curvature offset held by friction")
         .range(0.0, 2.0);
-    f.add_float("sigma", 0.0, "", "relative spread from hinge to hinge").range(0.0, 1.0);
-    f.add_float("presliding_stiffness_ratio", 10.0, "", "Dahl stiffness / hinge stiffness")
+    f.add_optional_float("sigma", "", "relative spread from hinge to hinge").range(0.0, 1.0);
+    f.add_optional_float("presliding_stiffness_ratio", "", "Dahl stiffness / hinge stiffness")
         .range(0.1, 100.0);
     return s;
   }();
@@ -158,13 +159,15 @@ Value load_checked(const std::filesystem::path& path, const Section& schema,
   return scenario::validate(scenario::load_yaml_file(path), schema);
 }
 
-// `max_psi_at` receives where the pressure limit is written.
-ActuatorSpec read_actuator(const std::filesystem::path& path, std::string& max_psi_at) {
+// `max_psi_at` and `length_at` receive where the pressure limit and the length are written.
+ActuatorSpec read_actuator(const std::filesystem::path& path, std::string& max_psi_at,
+                           std::string& length_at) {
   const Value v = load_checked(path, actuator_schema(), "actuator");
   ActuatorSpec a;
   a.name = v.at("name").as_string();
   const Value& g = v.at("geometry");
   a.length_m = need(g, "length_m");
+  length_at = g.at("length_m").where();
   a.inner_diameter_m = need(g, "inner_diameter_m");
   a.wall_thickness_m = need(g, "wall_thickness_m");
   const Value& m = v.at("material");
@@ -187,14 +190,16 @@ ActuatorSpec read_actuator(const std::filesystem::path& path, std::string& max_p
   return a;
 }
 
-// `count_at` receives where the plate count is written ("file:line:column"), for messages that
-// compare segments.
-SegmentSpec read_segment(const std::filesystem::path& path, std::string& count_at) {
+// `count_at` and `length_at` receive where the plate count and the length are written
+// ("file:line:column"), for messages that compare segments.
+SegmentSpec read_segment(const std::filesystem::path& path, std::string& count_at,
+                         std::string& length_at) {
   const Value v = load_checked(path, segment_schema(), "segment");
   SegmentSpec s;
   s.source = path.string();
   s.width_mm = static_cast<int>(v.at("width_mm").as_int());
   s.length_m = need(v, "length_m");
+  length_at = v.at("length_m").where();
   const Value& p = v.at("plates");
   s.plate_count = static_cast<int>(p.at("count").as_int());
   count_at = p.at("count").where();
@@ -316,13 +321,13 @@ ArmSpec load_arm_spec(const std::filesystem::path& models_dir, const std::string
   }
 
   std::map<int, SegmentSpec> types;
-  std::map<int, std::string> count_at;  // by width
+  std::map<int, std::string> count_at, length_at;  // by width
   const Value& list = v.at("segment_types");
   if (list.items().empty()) throw error_at(list, "'segment_types' must list at least one file");
   for (const auto& item : list.items()) {
     const std::filesystem::path file = path.parent_path() / item.as_string();
-    std::string at;
-    SegmentSpec s = read_segment(file, at);
+    std::string at, length;
+    SegmentSpec s = read_segment(file, at, length);
     if (types.count(s.width_mm) != 0) {
       throw error_at(item, "segment type '" + item.as_string() + "' has width " +
                                std::to_string(s.width_mm) + " mm, as " +
@@ -330,6 +335,7 @@ ArmSpec load_arm_spec(const std::filesystem::path& models_dir, const std::string
     }
     types.emplace(s.width_mm, s);
     count_at.emplace(s.width_mm, at);
+    length_at.emplace(s.width_mm, length);
   }
 
   spec.configuration = parse_arm_configuration(configuration, where);
@@ -359,9 +365,19 @@ ArmSpec load_arm_spec(const std::filesystem::path& models_dir, const std::string
     }
   }
 
-  std::string max_psi_at;
+  std::string max_psi_at, actuator_length_at;
   std::string relief_full_at;
-  spec.actuator = read_actuator(v.at("actuator").as_string(), max_psi_at);
+  spec.actuator = read_actuator(v.at("actuator").as_string(), max_psi_at, actuator_length_at);
+  // A segment is its two actuators between the base and tip plates: its length is theirs (the
+  // simulator takes the strains from the one and the bladders' volume and mass from the other).
+  for (const SegmentSpec& seg : spec.segments) {
+    if (std::abs(seg.length_m - spec.actuator.length_m) > 1e-9 * spec.actuator.length_m) {
+      throw InputError(length_at.at(seg.width_mm) + ": the " + std::to_string(seg.width_mm) +
+                       " mm segment is " + io::detail::to_text(seg.length_m) +
+                       " m long, its actuators " + io::detail::to_text(spec.actuator.length_m) +
+                       " m (" + actuator_length_at + "); a segment is as long as its actuators");
+    }
+  }
   read_pneumatics(v.at("pneumatics").as_string(), spec.pneumatics, spec.pressure_sensor,
                   relief_full_at);
   if (!(spec.pneumatics.relief_full_psi <= spec.actuator.max_pressure_psi + 1e-12)) {
@@ -374,16 +390,16 @@ ArmSpec load_arm_spec(const std::filesystem::path& models_dir, const std::string
   spec.mocap = read_mocap(v.at("mocap").as_string());
 
   const Value& mount = v.at("mount");
-  spec.mount.gravity_m_per_s2 = mount.at("gravity_m_per_s2").as_double();
-  spec.mount.weight_fraction = mount.at("weight_fraction").as_double();
+  spec.mount.gravity_m_per_s2 = need(mount, "gravity_m_per_s2");
+  spec.mount.weight_fraction = need(mount, "weight_fraction");
   const Value& m = v.at("manufacturing");
-  spec.manufacturing.stiffness_sigma = m.at("stiffness_sigma").as_double();
-  spec.manufacturing.area_sigma = m.at("area_sigma").as_double();
-  spec.manufacturing.rest_curvature_sigma_per_m = m.at("rest_curvature_sigma_per_m").as_double();
+  spec.manufacturing.stiffness_sigma = need(m, "stiffness_sigma");
+  spec.manufacturing.area_sigma = need(m, "area_sigma");
+  spec.manufacturing.rest_curvature_sigma_per_m = need(m, "rest_curvature_sigma_per_m");
   const Value& f = v.at("friction");
-  spec.friction.curvature_band_per_m = f.at("curvature_band_per_m").as_double();
-  spec.friction.sigma = f.at("sigma").as_double();
-  spec.friction.presliding_stiffness_ratio = f.at("presliding_stiffness_ratio").as_double();
+  spec.friction.curvature_band_per_m = need(f, "curvature_band_per_m");
+  spec.friction.sigma = need(f, "sigma");
+  spec.friction.presliding_stiffness_ratio = need(f, "presliding_stiffness_ratio");
   return spec;
 }
 

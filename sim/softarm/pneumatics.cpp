@@ -45,10 +45,13 @@ Pneumatics::Pneumatics(const PneumaticsSpec& spec, int actuator_count)
       actuator_pa_(static_cast<std::size_t>(actuator_count), spec.atmosphere_pa),
       regulated_pa_(static_cast<std::size_t>(actuator_count),
                     std::numeric_limits<double>::quiet_NaN()) {
-  // Manifold where pump flow (1 - g / stall) and relief flow (g - crack) / (full - crack) meet.
+  // Manifold where pump flow (1 - g / stall) and relief flow (g - crack) / (full - crack) meet;
+  // a pump that stalls before the relief cracks holds the manifold at its stall pressure.
   const double stall = spec.pump_stall_psi;
   const double width = spec.relief_full_psi - spec.relief_crack_psi;
-  const double g = (1.0 + spec.relief_crack_psi / width) / (1.0 / stall + 1.0 / width);
+  const double g = stall <= spec.relief_crack_psi
+                       ? stall
+                       : (1.0 + spec.relief_crack_psi / width) / (1.0 / stall + 1.0 / width);
   manifold_pa_ = p_atm_ + std::clamp(g, 0.0, spec.relief_full_psi) * kPaPerPsi;
 }
 

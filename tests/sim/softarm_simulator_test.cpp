@@ -119,6 +119,21 @@ TEST(SoftarmPneumatics, NoVolumeLeavesZeroToTwelvePsiEvenWhenCompressed) {
   }
 }
 
+TEST(SoftarmPneumatics, TheManifoldStartsWhereThePumpAndTheReliefBalance) {
+  PneumaticsSpec p = arm("80-65-50").pneumatics;
+  const double crack = p.relief_crack_psi, width = p.relief_full_psi - crack;
+  // A pump stronger than the relief: the manifold sits where their flows meet, above the crack.
+  p.pump_stall_psi = 15.0;
+  const double g = (1.0 + crack / width) / (1.0 / 15.0 + 1.0 / width);
+  EXPECT_NEAR(Pneumatics(p, 2).manifold_psi(), g, 1e-9);
+  EXPECT_GT(g, crack);
+  // A pump that stalls below the crack: the relief stays shut and the manifold at the stall.
+  p.pump_stall_psi = 10.0;
+  EXPECT_NEAR(Pneumatics(p, 2).manifold_psi(), 10.0, 1e-9);
+  p.pump_stall_psi = 0.1;
+  EXPECT_NEAR(Pneumatics(p, 2).manifold_psi(), 0.1, 1e-9);
+}
+
 TEST(SoftarmPneumatics, ARegulatedPortHoldsItsPressureAndFillsTheBladderThroughTheTube) {
   const ArmSpec spec = arm("80-65-50");
   Pneumatics pn(spec.pneumatics, 2);
@@ -260,6 +275,42 @@ TEST(SoftarmSimulator, MocapCurvatureFollowsTheTrueCurvature) {
   EXPECT_LT(worst, 0.15);
   const std::vector<double> truth = sim.true_curvature_per_m();
   EXPECT_GT(truth[2], 5.0);  // the tip bends a lot, and the fit keeps up
+}
+
+TEST(SoftarmSimulator, EverySampleAt120HzReadsItsOwnMocapFrame) {
+  // The clock of a sensor ticks on the step that advance() stops on: 120 Hz at 1 kHz after 8, 9
+  // and 8 steps, 120 ticks a second.
+  SensorClock clock(120.0, 1e-3);
+  std::vector<long long> ticks;
+  for (long long step = 1; step <= 1000; ++step) {
+    if (clock.ticks_at(step)) ticks.push_back(step);
+  }
+  ASSERT_EQ(ticks.size(), 120u);
+  EXPECT_EQ(std::vector<long long>(ticks.begin(), ticks.begin() + 6),
+            (std::vector<long long>{8, 17, 25, 33, 42, 50}));
+  SensorClock every(1000.0, 1e-3);
+  for (long long step = 1; step <= 50; ++step) EXPECT_TRUE(every.ticks_at(step)) << step;
+  // So no sample of a moving arm at the mocap's rate repeats the frame before it.
+  ArmSimOptions o;
+  o.links_per_segment = 3;
+  ArmSimulator sim(arm("80-65-50"), o, RandomStream(3));
+  std::vector<ValveCommand> v(6, ValveCommand::kVent);
+  v[0] = ValveCommand::kInflate;
+  sim.set_valves(v);
+  ArmSample previous = sim.sample();
+  int repeated = 0;
+  for (int i = 0; i < 120; ++i) {
+    sim.advance(1.0 / 120.0);
+    const ArmSample s = sim.sample();
+    bool same = true;
+    for (std::size_t m = 0; m < s.markers_m.size(); ++m) {
+      if (!s.marker_visible[m] || !previous.marker_visible[m]) continue;
+      same = same && s.markers_m[m] == previous.markers_m[m];
+    }
+    repeated += same ? 1 : 0;
+    previous = s;
+  }
+  EXPECT_EQ(repeated, 0);
 }
 
 TEST(SoftarmSimulator, SettleFindsARestingState) {

@@ -142,6 +142,13 @@ TEST(SoftarmSpecRanges, EveryValueAtEitherEndOfItsRangeBuildsAnArmOrIsRejectedBy
       "segment_80mm.yaml:count=50",
       "segment_50mm.yaml:count=3",
       "segment_50mm.yaml:count=50",
+      // A segment as long as its actuators, no longer or shorter.
+      "actuator.yaml:length_m=0.01",
+      "actuator.yaml:length_m=2",
+      "segment_80mm.yaml:length_m=0.01",
+      "segment_80mm.yaml:length_m=2",
+      "segment_50mm.yaml:length_m=0.01",
+      "segment_50mm.yaml:length_m=2",
   };
   EXPECT_EQ(rejected, expected);
   EXPECT_GE(built, 70);

@@ -159,5 +159,23 @@ TEST(SoftarmSpec, AReliefAboveTheActuatorsLimitNamesBothValues) {
   EXPECT_EQ(location(e, "actuator.yaml"), "actuator.yaml:42") << e;
 }
 
+TEST(SoftarmSpec, ASegmentOfAnotherLengthThanItsActuatorsNamesBothLines) {
+  const std::string e =
+      load_error(models_with("segment_65mm.yaml", "length_m: 0.240", "length_m: 0.300"));
+  EXPECT_EQ(location(e, "segment_65mm.yaml"), "segment_65mm.yaml:6") << e;
+  EXPECT_EQ(location(e, "actuator.yaml"), "actuator.yaml:7") << e;
+  EXPECT_NE(e.find("the 65 mm segment is 0.3 m long, its actuators 0.24 m"), std::string::npos)
+      << e;
+}
+
+TEST(SoftarmSpec, TheMountVariationAndFrictionOfTheArmMustBeGiven) {
+  // A missing physical value is an error, not a default (1 would carry the arm's whole weight).
+  const std::string e = load_error(models_with("arm.yaml", "  weight_fraction: 0.2\n", ""));
+  EXPECT_NE(e.find("arm.yaml:"), std::string::npos) << e;
+  EXPECT_NE(e.find("missing 'weight_fraction'"), std::string::npos) << e;
+  const std::string f = load_error(models_with("arm.yaml", "  sigma: 0.25\n", ""));
+  EXPECT_NE(f.find("missing 'sigma'"), std::string::npos) << f;
+}
+
 }  // namespace
 }  // namespace sb::sim
