@@ -152,6 +152,7 @@ class LogReader {
     log.samples.resize(t_.rows.size());
     for (std::size_t r = 0; r < t_.rows.size(); ++r) read_row(r, log);
     log.markers_per_plate = markers_per_plate_;
+    log.sample_lines = t_.row_lines;
     return log;
   }
 

@@ -13,6 +13,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -42,6 +43,9 @@ struct ArmLog {
   int segment_count = 0;
   int markers_per_plate = 0;  // 0: the log has no markers (curvature only)
   std::vector<ArmSample> samples;
+  // The line of each sample in the file it was read from (core/io/arm_log), for messages; empty
+  // for a log made in memory.
+  std::vector<std::size_t> sample_lines;
 };
 
 }  // namespace sb

@@ -187,6 +187,12 @@ std::vector<double> ArmModels::expected_curvatures_per_m(
     throw std::invalid_argument("arm models: one goal and one active flag per segment");
   std::vector<double> k = goal_curvature_per_m;
   if (method != ArmMethod::kQuasistaticPosedLoad || !qs) return k;
+  // A goal beyond the model's reach is one the segment stops short of, at best at the reach:
+  // the pose that the other segments' networks read is no farther.
+  for (std::size_t s = 0; s < n; ++s) {
+    const double reach = qs->max_curvature_per_m(configuration.segment_width_mm[s] * 1e-3);
+    k[s] = std::clamp(k[s], -reach, reach);
+  }
   const auto vented = [&](std::size_t s) { return !active.empty() && !active[s]; };
   // A vented segment's resting curvature depends on the others' (through its pose) and theirs
   // on it; the coupling is weak, so a few Gauss-Seidel sweeps from straight settle it.
@@ -243,11 +249,13 @@ std::vector<double> ArmModels::actuator_goals_psi(ArmMethod method,
 std::vector<double> actuator_goals_from_pressures(const std::vector<double>& segment_pressure_psi,
                                                   const est::softarm::PressureControlOptions& o,
                                                   const std::vector<bool>& active) {
-  std::vector<double> goals(2 * segment_pressure_psi.size(), 0.0);
-  for (std::size_t i = 0; i < segment_pressure_psi.size(); ++i) {
-    if (!active.empty() && !active[i]) continue;
-    const double u = segment_pressure_psi[i];
-    goals[2 * i + (u >= 0.0 ? 0 : 1)] = est::softarm::clamp_goal_psi(std::fabs(u), o);
+  std::vector<double> u = segment_pressure_psi;
+  for (std::size_t i = 0; i < u.size() && !active.empty(); ++i) {
+    if (!active[i]) u[i] = 0.0;
+  }
+  std::vector<double> goals = est::softarm::model_goals_to_actuator_psi(u, o);
+  for (std::size_t i = 0; i < u.size() && !active.empty(); ++i) {
+    if (!active[i]) goals[2 * i] = goals[2 * i + 1] = 0.0;
   }
   return goals;
 }

@@ -132,7 +132,8 @@ struct ArmModels {
                                          const est::softarm::PressureControlOptions& o,
                                          const std::vector<bool>& active = {}) const;
   // The curvatures `method` expects of the arm when the `active` segments (empty: every
-  // segment) hold their goals and the others are vented. An active segment is at its goal; a
+  // segment) hold their goals and the others are vented. An active segment is at its goal (for a
+  // posed network, at most the quasistatic model's reach, where a goal lies beyond it); a
   // vented one rests where the model's pressure for it is zero, which for a loaded segment is
   // a droop below straight. Only a posed network's pressure depends on the other segments, so
   // for every other method the vented segments' entries are the goals, unread.

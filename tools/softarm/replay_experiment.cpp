@@ -233,15 +233,17 @@ std::optional<MarkerFrame> register_marker_frame(const ArmLog& recorded, const A
 
 // In the commands drive every command must be a goal the pressure loop takes: within its safe
 // range, one actuator of a segment at a time. Checked before anything is simulated; the error
-// names the log's line (its header is line 1, sample i line i + 2).
+// names the log's line (sample_lines; a log made in memory counts its header as line 1).
 void check_commands(const ArmLog& log, const fs::path& file,
                     const est::softarm::PressureControlOptions& pressure) {
   for (std::size_t i = 0; i < log.samples.size(); ++i) {
     const std::vector<double>& c = log.samples[i].command_psi;
+    const std::size_t line = i < log.sample_lines.size() ? log.sample_lines[i] : i + 2;
     for (std::size_t a = 0; a < c.size(); ++a) {
-      if (!(c[a] >= pressure.min_pressure_psi && c[a] <= pressure.max_pressure_psi)) {
+      if (!(c[a] == 0.0 ||
+            (c[a] >= pressure.min_pressure_psi && c[a] <= pressure.max_pressure_psi))) {
         throw InputError::at_line(
-            file.string(), i + 2, 0,
+            file.string(), line, 0,
             "command_psi_" + std::to_string(a) + " = " +
                 report::format_number(c[a], report::NumberFormat::kGeneral, 6) +
                 " psi is outside the valve range " +
@@ -256,7 +258,7 @@ void check_commands(const ArmLog& log, const fs::path& file,
     for (std::size_t a = 0; a + 1 < c.size(); a += 2) {
       if (c[a] > 0.0 && c[a + 1] > 0.0) {
         throw InputError::at_line(
-            file.string(), i + 2, 0,
+            file.string(), line, 0,
             "command_psi_" + std::to_string(a) + " and command_psi_" + std::to_string(a + 1) +
                 " are both above 0 psi; only one actuator of a segment is pressurised at a time");
       }
