@@ -103,6 +103,28 @@ void rewind(const fs::path& p, std::size_t line, std::size_t col = 0) {
   write_lines(p, lines);
 }
 
+// The data hash the trainers record: the SHA-256 of "<path relative to data> <SHA-256>\n" for
+// every file read, sorted; `read` names the files and the folders whose *.csv logs are read.
+std::string files_hash(const fs::path& data, const std::vector<std::string>& read) {
+  std::vector<std::string> lines;
+  const auto add = [&](const fs::path& f) {
+    lines.push_back(fs::relative(f, data).generic_string() + " " + tools::sha256_file(f) + "\n");
+  };
+  for (const std::string& r : read) {
+    if (!fs::is_directory(data / r)) {
+      add(data / r);
+      continue;
+    }
+    for (const auto& e : fs::recursive_directory_iterator(data / r)) {
+      if (e.is_regular_file() && e.path().extension() == ".csv") add(e.path());
+    }
+  }
+  std::sort(lines.begin(), lines.end());
+  std::string list;
+  for (const auto& l : lines) list += l;
+  return tools::sha256_hex(list);
+}
+
 class ArmCli : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
@@ -226,7 +248,8 @@ TEST_F(ArmCli, TheClassifierTrainsOnTheGeneratedLogs) {
   const est::ConfigClassifier clf = est::ConfigClassifier::load(out.string());
   EXPECT_EQ(clf.class_names(), (std::vector<std::string>{"80-50-35", "80-65-50"}));  // sorted
   EXPECT_EQ(clf.architecture().kind, est::ClassifierKind::lstm);
-  EXPECT_EQ(clf.data_hash(), tools::sha256_file(data() / "manifest.json"));
+  EXPECT_EQ(clf.data_hash(), files_hash(data(), {"calibration", "validation"}));
+  EXPECT_NE(r.out.find("data SHA-256 " + clf.data_hash()), std::string::npos) << r.out;
   const est::ConfigPrediction p =
       clf.predict(io::read_arm_log(data() / "validation" / "80-65-50" / "sweep_0000.csv"));
   ASSERT_EQ(p.probabilities.size(), 2u);
@@ -248,7 +271,8 @@ TEST_F(ArmCli, TheLoadModelsTrainOnTheGeneratedLogs) {
       exe() + " train arm-load --data " + q(data()) + " --out-dir " + q(out) + " --epochs 2";
   const auto r = test::run_command(cmd);
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  const std::string hash = tools::sha256_file(data() / "manifest.json");
+  const std::string hash = files_hash(data(), {"training", "characterisation.csv"});
+  EXPECT_NE(r.out.find("data SHA-256 " + hash), std::string::npos) << r.out;
   // Load states in the sorted configuration order: 80-50-35 before 80-65-50.
   const std::pair<int, std::vector<std::string>> widths[] = {
       {80, {"50-35", "65-50"}}, {65, {"50"}}, {50, {"35", "none"}}, {35, {"none"}}};
@@ -287,6 +311,117 @@ TEST_F(ArmCli, TheLoadModelsTrainOnTheGeneratedLogs) {
   };
   EXPECT_GT(tuples_80mm(posed.out), 0L) << posed.out;
   EXPECT_LT(tuples_80mm(posed.out), tuples_80mm(every.out)) << posed.out << every.out;
+}
+
+TEST_F(ArmCli, TheDataHashDescribesTheLogsReadNotTheManifest) {
+  ASSERT_EQ(generated_->exit_code, 0) << generated_->err;
+  // The generated dataset, manifest and all, with a training log added after generate wrote it.
+  const fs::path edited = dir() / "edited";
+  fs::create_directories(edited / "training");
+  fs::copy(data() / "training", edited / "training", fs::copy_options::recursive);
+  fs::copy_file(data() / "characterisation.csv", edited / "characterisation.csv");
+  fs::copy_file(data() / "manifest.json", edited / "manifest.json");
+  fs::copy_file(edited / "training" / "80-65-50" / "sweep_0000.csv",
+                edited / "training" / "80-65-50" / "sweep_0001.csv");
+  const auto r = test::run_command(exe() + " -q train arm-load --data " + q(edited) +
+                                   " --out-dir " + q(dir() / "edited_load") + " --epochs 1");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string hash =
+      est::LoadModel::load((dir() / "edited_load" / "arm_load_80mm.pt").string()).data_hash();
+  EXPECT_EQ(hash, files_hash(edited, {"training", "characterisation.csv"}));
+  EXPECT_NE(hash, files_hash(data(), {"training", "characterisation.csv"}));
+  EXPECT_NE(hash, tools::sha256_file(edited / "manifest.json"));
+}
+
+TEST_F(ArmCli, UnwritableOutputsAreRefusedBeforeTraining) {
+  ASSERT_EQ(generated_->exit_code, 0) << generated_->err;
+  const fs::path afile = dir() / "afile";
+  io::write_file_atomic(afile, "a user's file\n");
+  const fs::path a_folder = dir() / "a_folder";
+  fs::create_directories(a_folder);
+  io::write_file_atomic(a_folder / "kept.txt", "kept\n");
+  const std::string clf =
+      exe() + " train arm-classifier --data " + q(data()) + " --epochs 2 --train-sweeps 4 --out ";
+  const std::string load = exe() + " train arm-load --data " + q(data()) + " --epochs 1 --out-dir ";
+  const auto expect_refused = [&](const std::string& cmd, const std::string& message) {
+    const auto r = test::run_command(cmd);
+    EXPECT_EQ(r.exit_code, 2) << cmd << "\n" << r.err;
+    EXPECT_NE(r.err.find(message), std::string::npos) << cmd << "\n" << r.err;
+    EXPECT_EQ(r.err.find("internal error"), std::string::npos) << r.err;
+    // Refused before any training: no epoch was logged.
+    EXPECT_EQ(r.err.find("training the"), std::string::npos) << r.err;
+    EXPECT_EQ(r.err.find("epoch 1"), std::string::npos) << r.err;
+  };
+  // A weights file under a regular file, and a folder given as the weights file.
+  expect_refused(clf + q(afile / "clf.pt"), "--out " + (afile / "clf.pt").string() + ": " +
+                                                afile.string() + " is not a folder");
+  expect_refused(clf + q(a_folder) + " --force",
+                 "--out " + a_folder.string() + " is a folder; name the file to write");
+  // --out-dir a regular file, or a folder under one.
+  expect_refused(load + q(afile),
+                 "--out-dir " + afile.string() + ": " + afile.string() + " is not a folder");
+  expect_refused(load + q(afile / "w"), "--out-dir " + (afile / "w").string() + ": " +
+                                            afile.string() + " is not a folder");
+  // An output file of --out-dir that is a folder.
+  fs::create_directories(a_folder / "arm_load_80mm.pt");
+  expect_refused(load + q(a_folder) + " --force",
+                 (a_folder / "arm_load_80mm.pt").string() + " is a folder");
+  // A path through a file that a command only finds when it makes its folder (std::filesystem
+  // throws): a user's error naming the path, not an internal one.
+  const auto gen = test::run_command(exe() + " -q generate " + q(dir() / "tiny.yaml") + " --out " +
+                                     q(afile / "ds"));
+  EXPECT_EQ(gen.exit_code, 2) << gen.err;
+  EXPECT_NE(gen.err.find("statebench: error: " + (afile / "ds").string()), std::string::npos)
+      << gen.err;
+  EXPECT_NE(gen.err.find("Not a directory"), std::string::npos) << gen.err;
+  EXPECT_EQ(gen.err.find("internal error"), std::string::npos) << gen.err;
+  // Nothing of the user's was touched, nothing new was made.
+  EXPECT_EQ(io::read_file(afile), "a user's file\n");
+  EXPECT_EQ(io::read_file(a_folder / "kept.txt"), "kept\n");
+  EXPECT_TRUE(fs::is_empty(a_folder / "arm_load_80mm.pt"));
+  std::size_t entries = 0;
+  for (const auto& e : fs::directory_iterator(a_folder)) entries += e.exists() ? 1 : 0;
+  EXPECT_EQ(entries, 2u);
+}
+
+TEST_F(ArmCli, AFailedLoadRunLeavesTheOutDirAsItWas) {
+  ASSERT_EQ(generated_->exit_code, 0) << generated_->err;
+  // Files of an earlier run, and a folder where the third width's (50 mm) network would be
+  // assembled: that write fails once the first two widths are done.
+  const fs::path out = dir() / "load_all_or_nothing";
+  fs::create_directories(out / "arm_load_50mm.pt.partial");
+  io::write_file_atomic(out / "arm_load_50mm.pt.partial" / "in_the_way.txt", "x\n");
+  for (const char* f : {"arm_load_80mm.pt", "arm_load_65mm.pt"}) {
+    io::write_file_atomic(out / f, std::string("earlier ") + f + "\n");
+  }
+  const auto r = test::run_command(exe() + " -q train arm-load --data " + q(data()) +
+                                   " --out-dir " + q(out) + " --epochs 1 --force");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find((out / "arm_load_50mm.pt.partial").string()), std::string::npos) << r.err;
+  // All or nothing: the earlier files are as they were, no new network and no partial file.
+  for (const char* f : {"arm_load_80mm.pt", "arm_load_65mm.pt"}) {
+    EXPECT_TRUE(io::read_file(out / f) == std::string("earlier ") + f + "\n") << f << " replaced";
+  }
+  std::set<std::string> left;
+  for (const auto& e : fs::recursive_directory_iterator(out)) {
+    left.insert(fs::relative(e.path(), out).generic_string());
+  }
+  EXPECT_EQ(left, (std::set<std::string>{"arm_load_50mm.pt.partial",
+                                         "arm_load_50mm.pt.partial/in_the_way.txt",
+                                         "arm_load_65mm.pt", "arm_load_80mm.pt"}));
+  EXPECT_EQ(r.out.find(" mm (load states"), std::string::npos) << r.out;
+
+  // Without the obstacle the same run writes all four, and a new nested --out-dir is made.
+  fs::remove_all(out / "arm_load_50mm.pt.partial");
+  const fs::path nested = out / "new" / "deeper";
+  const auto ok = test::run_command(exe() + " -q train arm-load --data " + q(data()) +
+                                    " --out-dir " + q(nested) + " --epochs 1");
+  ASSERT_EQ(ok.exit_code, 0) << ok.err;
+  for (int w : {80, 65, 50, 35}) {
+    const fs::path f = nested / ("arm_load_" + std::to_string(w) + "mm.pt");
+    EXPECT_EQ(est::LoadModel::load(f.string()).width_mm(), w);
+    EXPECT_FALSE(fs::exists(f.string() + ".partial")) << f;
+  }
 }
 
 TEST(ArmCliFixture, TheCommittedLogsGoThroughTheEstimatorCalls) {

@@ -21,6 +21,7 @@
 #include "core/io/parse_util.hpp"
 #include "core/scenario/schema.hpp"
 #include "estimators/softarm/actuator_curves.hpp"
+#include "estimators/softarm/load_model.hpp"
 #include "estimators/softarm/quasistatic.hpp"
 #include "tests/support/test_paths.hpp"
 #include "tools/softarm/arm_drive.hpp"
@@ -434,6 +435,65 @@ TEST_F(ArmPredict, PressureCommandsFollowTheModelsAndBadGoalsAreErrors) {
                (dir() / "text_goals.csv").string() + ":3:2");
   // A configuration whose load state the networks never saw (a 35 mm base carries nothing known).
   expect_error("--configuration 80-65-50-35 --curvatures 1,1,1,1" + load, "80mm.pt");
+  // A goal that is not a number is named by file, line and segment.
+  io::write_file_atomic(dir() / "inf_goals.csv",
+                        "curvature_per_m_0,curvature_per_m_1,curvature_per_m_2\n1,2,3\n1,inf,3\n");
+  expect_error("--configuration 80-65-50 --goals " + q(dir() / "inf_goals.csv") + load,
+               (dir() / "inf_goals.csv").string() + ":3: segment 1: curvature inf");
+  // A segment's curvature given twice: which one is the goal is not guessed.
+  io::write_file_atomic(dir() / "twice_goals.csv",
+                        "curvature_per_m_0,curvature_per_m_1,curvature_per_m_1,curvature_per_m_2\n"
+                        "1,2,5,3\n");
+  expect_error("--configuration 80-65-50 --goals " + q(dir() / "twice_goals.csv") + load,
+               (dir() / "twice_goals.csv").string() +
+                   ":1: column 'curvature_per_m_1' is given twice (fields 2 and 3)");
+}
+
+TEST_F(ArmPredict, AGoalTheNetworksCannotAnswerIsNamedAndNothingIsPrinted) {
+  ASSERT_EQ(generated_->exit_code, 0) << generated_->err;
+  // Load networks whose 65 mm one scales a curvature of 1 1/m to an input of 1e300 (infinite as
+  // a float): its pressure is not finite for any goal that bends that segment.
+  const fs::path nets = dir() / "unanswering_networks";
+  fs::create_directories(nets);
+  for (const char* f : {"arm_load_80mm.pt", "arm_load_50mm.pt"}) {
+    fs::copy_file(weights_dir() / f, nets / f, fs::copy_options::overwrite_existing);
+  }
+  est::LoadModelScales tiny;
+  tiny.curvature_scale_per_m = 1e-300;
+  est::LoadModel(65, {"50"}, {}, tiny, 1).save((nets / "arm_load_65mm.pt").string());
+  // The first goal leaves the 65 mm segment straight (an input of 0), the second bends it.
+  const fs::path goals = dir() / "unanswered_goals.csv";
+  io::write_file_atomic(goals,
+                        "curvature_per_m_0,curvature_per_m_1,curvature_per_m_2\n"
+                        "0.5,0,1\n0.5,1,1\n");
+  const fs::path out = dir() / "unanswered_commands.csv";
+  const auto r =
+      test::run_command(pressures("--configuration 80-65-50 --method quasistatic+load "
+                                  "--load-dir " +
+                                  q(nets) + " --goals " + q(goals) + " --out " + q(out)));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find(goals.string() + ":3: segment 1 (65 mm, curvature 1 1/m): quasistatic+load"
+                                        " gives "),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find(" psi; expected a finite pressure"), std::string::npos) << r.err;
+  // Nothing of the first goal was shown, no file written.
+  EXPECT_EQ(r.out.find("goal 0"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(out));
+  // --curvatures names itself the same way.
+  const auto c =
+      test::run_command(pressures("--configuration 80-65-50 --method quasistatic+load "
+                                  "--load-dir " +
+                                  q(nets) + " --curvatures 0.5,-2,1"));
+  EXPECT_EQ(c.exit_code, 2) << c.err;
+  EXPECT_NE(c.err.find("--curvatures: segment 1 (65 mm, curvature -2 1/m)"), std::string::npos)
+      << c.err;
+  // The same networks answer the goal that leaves that segment straight.
+  const auto straight =
+      test::run_command(pressures("--configuration 80-65-50 --method "
+                                  "quasistatic+load --load-dir " +
+                                  q(nets) + " --curvatures 0.5,0,1"));
+  EXPECT_EQ(straight.exit_code, 0) << straight.err;
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 // train sonar-scorer` trains from them, and bad sonar scenarios stop at validation with the line.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -126,8 +127,21 @@ TEST(ToolsSonarCli, TrainSonarScorerFromGeneratedLogs) {
   EXPECT_NE(r.out.find("validation average precision"), std::string::npos) << r.out;
   const est::FrameScorer scorer = est::FrameScorer::load(out.string());
   EXPECT_EQ(scorer.kind(), est::ScorerKind::kDctSvm);
-  // The weights carry the dataset's manifest hash.
-  EXPECT_EQ(scorer.data_hash(), tools::sha256_file(dir / "data" / "manifest.json"));
+  // The weights carry the hash of the logs read: "<relative path> <sha256>\n" a file, sorted.
+  std::vector<std::string> lines;
+  for (const char* sub : {"train", "validation"}) {
+    for (const auto& e : fs::recursive_directory_iterator(dir / "data" / sub)) {
+      if (e.is_regular_file()) {
+        lines.push_back(fs::relative(e.path(), dir / "data").generic_string() + " " +
+                        tools::sha256_file(e.path()) + "\n");
+      }
+    }
+  }
+  std::sort(lines.begin(), lines.end());
+  std::string list;
+  for (const auto& l : lines) list += l;
+  EXPECT_EQ(scorer.data_hash(), tools::sha256_hex(list));
+  EXPECT_NE(scorer.data_hash(), tools::sha256_file(dir / "data" / "manifest.json"));
   EXPECT_EQ(scorer.summary().train_frames, 82u);
   // The stream's frames score in [0, 1].
   const std::vector<SonarFrame> stream = io::read_sonar_image_log(dir / "data" / "stream");

@@ -488,6 +488,14 @@ int run_cli(int argc, char** argv) {
   } catch (const UsageError& e) {
     std::cerr << "statebench: " << e.what() << "\n";
     return 2;
+  } catch (const std::filesystem::filesystem_error& e) {
+    // A path the user gave that cannot be made, read or moved (a file where a folder belongs, no
+    // permission, a full disk): the user's to fix, named, not an internal error.
+    std::string paths = e.path1().string();
+    if (!e.path2().empty()) paths += " -> " + e.path2().string();
+    std::cerr << "statebench: error: " << (paths.empty() ? "" : paths + ": ") << e.code().message()
+              << " (" << e.what() << ")\n";
+    return 2;
   } catch (const std::exception& e) {
     std::cerr << "statebench: internal error: " << e.what() << "\n";
     return 3;

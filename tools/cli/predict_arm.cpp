@@ -117,8 +117,19 @@ struct Goal {
 std::vector<Goal> read_goals(const fs::path& file, int segments) {
   const io::CsvTable t = io::read_csv(file);
   std::vector<std::size_t> cols;
-  for (int s = 0; s < segments; ++s)
-    cols.push_back(t.column("curvature_per_m_" + std::to_string(s)));
+  for (int s = 0; s < segments; ++s) {
+    const std::string name = "curvature_per_m_" + std::to_string(s);
+    const std::size_t c = t.column(name);
+    const auto again =
+        std::find(t.header.begin() + static_cast<std::ptrdiff_t>(c) + 1, t.header.end(), name);
+    if (again != t.header.end()) {
+      throw InputError::at_line(
+          file.string(), t.header_line, 0,
+          "column '" + name + "' is given twice (fields " + std::to_string(c + 1) + " and " +
+              std::to_string(again - t.header.begin() + 1) + "); expected one column a segment");
+    }
+    cols.push_back(c);
+  }
   if (t.row_count() == 0) {
     throw InputError::at_line(file.string(), t.header_line, 1,
                               "a header and no goals; expected a row per goal");
@@ -131,6 +142,43 @@ std::vector<Goal> read_goals(const fs::path& file, int segments) {
     goals.push_back(std::move(g));
   }
   return goals;
+}
+
+// One goal's pressure per segment (u, signed: a negative one goes to the opposite actuator) and
+// actuator commands.
+struct GoalPressures {
+  std::vector<double> u_psi;
+  std::vector<double> commands_psi;
+};
+
+// ArmModels::actuator_goals_psi in two steps, to show each segment's pressure. A segment whose
+// models give no finite pressure, and every InputError of the models, is named with the goal's
+// file and line (or --curvatures).
+GoalPressures goal_pressures(const ArmModels& models, ArmMethod method, const std::string& name,
+                             const ArmConfiguration& config, const Goal& g,
+                             const est::softarm::PressureControlOptions& range) {
+  GoalPressures p;
+  try {
+    p.u_psi = models.segment_pressures_psi(method, config, g.curvature_per_m);
+  } catch (const InputError& e) {
+    throw InputError(g.where + ": " + e.what());
+  }
+  for (std::size_t s = 0; s < p.u_psi.size(); ++s) {
+    if (!std::isfinite(p.u_psi[s])) {
+      throw InputError(g.where + ": segment " + std::to_string(s) + " (" +
+                       std::to_string(config.segment_width_mm[s]) + " mm, curvature " +
+                       io::detail::to_text(g.curvature_per_m[s]) + " 1/m): " + name + " gives " +
+                       io::detail::to_text(p.u_psi[s]) +
+                       " psi; expected a finite pressure (is the goal far outside what the "
+                       "networks were trained on?)");
+    }
+  }
+  try {
+    p.commands_psi = actuator_goals_from_pressures(p.u_psi, range);
+  } catch (const InputError& e) {
+    throw InputError(g.where + ": " + e.what());
+  }
+  return p;
 }
 
 // A calibration sweep ramps the base's lift actuator to the relief and vents it while every other
@@ -162,7 +210,7 @@ void warn_unless_calibration_sweep(const ArmLog& log, const fs::path& file) {
 }  // namespace
 
 int predict_arm_configuration_command(const PredictArmConfigurationArgs& a) {
-  if (!a.out.empty()) refuse_overwrite(a.out, "--out " + a.out, a.force);
+  if (!a.out.empty()) check_output_file(a.out, "--out " + a.out, a.force);
   const est::ConfigClassifier clf = est::ConfigClassifier::load(a.weights);
   const std::vector<fs::path> files = log_files(a.logs);
   const std::vector<std::string>& classes = clf.class_names();
@@ -237,7 +285,7 @@ int predict_arm_configuration_command(const PredictArmConfigurationArgs& a) {
 }
 
 int predict_arm_pressures_command(const PredictArmPressuresArgs& a) {
-  if (!a.out.empty()) refuse_overwrite(a.out, "--out " + a.out, a.force);
+  if (!a.out.empty()) check_output_file(a.out, "--out " + a.out, a.force);
   const ArmMethod method = parse_pressure_method(a.method);
   const bool loaded = method != ArmMethod::kQuasistatic;
   if (loaded && a.load_dir.empty()) {
@@ -296,6 +344,12 @@ int predict_arm_pressures_command(const PredictArmPressuresArgs& a) {
 
   est::softarm::PressureControlOptions range;
   range.max_pressure_psi = a.max_psi;
+  // Every goal is answered before any is printed: a goal the models cannot answer stops the
+  // command with nothing shown or written.
+  std::vector<GoalPressures> answers;
+  for (const Goal& g : goals) {
+    answers.push_back(goal_pressures(models, method, a.method, config, g, range));
+  }
   std::printf("%s, %s, actuators %s%s%s\n", config.name.c_str(), a.method.c_str(),
               a.actuators.c_str(), loaded ? ", load networks " : "",
               loaded ? a.load_dir.c_str() : "");
@@ -308,10 +362,8 @@ int predict_arm_pressures_command(const PredictArmPressuresArgs& a) {
   std::size_t clamped = 0;
   for (std::size_t gi = 0; gi < goals.size(); ++gi) {
     const Goal& g = goals[gi];
-    // ArmModels::actuator_goals_psi in two steps, to show each segment's pressure.
-    const std::vector<double> u_psi =
-        models.segment_pressures_psi(method, config, g.curvature_per_m);
-    const std::vector<double> commands = actuator_goals_from_pressures(u_psi, range);
+    const std::vector<double>& u_psi = answers[gi].u_psi;
+    const std::vector<double>& commands = answers[gi].commands_psi;
     std::printf("goal %zu (%s)\n", gi, g.where.c_str());
     std::printf("  %-8s %-6s %-10s %12s %10s %12s %9s %14s\n", "segment", "width", "load state",
                 "kappa (1/m)", "P_qs (psi)", "P_load (psi)", "actuator", "command (psi)");

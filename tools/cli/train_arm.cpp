@@ -48,10 +48,51 @@ ArmLogFolders read_dataset_logs(const fs::path& data, const char* kind) {
 // The runner holds out a validation_fraction of 0.2 as every 5th tuple (control_experiments).
 constexpr std::size_t kLoadValidationEvery = 5;
 
+// The folders of `dir` that do not exist yet, made on construction and removed again (when still
+// empty) on destruction unless keep() was called: a failed write leaves no folder of its own.
+class NewFolders {
+ public:
+  explicit NewFolders(const fs::path& dir) {
+    std::error_code missing;
+    for (fs::path p = dir; !p.empty() && !fs::exists(p, missing); p = p.parent_path()) {
+      made_.insert(made_.begin(), p);
+      if (p.parent_path() == p) break;
+    }
+    for (const fs::path& p : made_) {
+      std::error_code ec;
+      fs::create_directory(p, ec);
+      if (ec) throw InputError::in_file(p.string(), "cannot make the folder: " + ec.message());
+    }
+  }
+  ~NewFolders() {
+    for (auto it = made_.rbegin(); it != made_.rend(); ++it) {
+      std::error_code ec;
+      fs::remove(*it, ec);  // only an empty folder goes
+    }
+  }
+  NewFolders(const NewFolders&) = delete;
+  NewFolders& operator=(const NewFolders&) = delete;
+  void keep() { made_.clear(); }
+
+ private:
+  std::vector<fs::path> made_;
+};
+
+// Written files not yet renamed into place: removed on destruction.
+struct PartialFiles {
+  std::vector<fs::path> paths;
+  ~PartialFiles() {
+    for (const fs::path& p : paths) {
+      std::error_code ec;
+      fs::remove(p, ec);
+    }
+  }
+};
+
 }  // namespace
 
 int train_arm_classifier_command(const TrainArmClassifierArgs& a) {
-  refuse_overwrite(a.out, "--out " + a.out, a.force);
+  check_output_file(a.out, "--out " + a.out, a.force);
   const est::ClassifierKind kind = est::parse_classifier_kind(a.kind, "--kind");
   const fs::path data = a.data;
   const ArmLogFolders recorded = read_dataset_logs(data, kArmCalibrationDir);
@@ -127,7 +168,9 @@ int train_arm_classifier_command(const TrainArmClassifierArgs& a) {
     std::printf("  %-14s %10s %10s %7zu\n", names[k].c_str(), percent(scores[k].precision).c_str(),
                 percent(scores[k].recall).c_str(), scores[k].support);
   }
+  NewFolders folders(fs::path(a.out).parent_path());
   clf.save(a.out);
+  folders.keep();
   std::printf("weights: %s (data SHA-256 %s)\n", a.out.c_str(), o.data_hash.c_str());
   std::fflush(stdout);
   return 0;
@@ -139,6 +182,7 @@ double TrainArmLoadArgs::effective_steady_window_s() const {
 }
 
 int train_arm_load_command(const TrainArmLoadArgs& a) {
+  check_output_folder(a.out_dir, "--out-dir " + a.out_dir);
   const fs::path data = a.data;
   const est::softarm::QuasistaticModel qs = read_quasistatic_model(
       data / kArmCharacterisationFile, "the actuator's characterisation table (docs/arm-log.md)");
@@ -183,14 +227,16 @@ int train_arm_load_command(const TrainArmLoadArgs& a) {
               "to train on, one to validate)");
     }
     outputs[w] = fs::path(a.out_dir) / load_network_file(inputs, w);
-    refuse_overwrite(outputs[w], "--out-dir " + a.out_dir + ": " + outputs[w].string(), a.force);
+    check_output_file(outputs[w], "--out-dir " + a.out_dir + ": " + outputs[w].string(), a.force);
   }
   std::vector<fs::path> files = all_files(sweeps);
   files.push_back(data / kArmCharacterisationFile);
   const std::string hash = data_hash(data, files);
-  fs::create_directories(a.out_dir);
 
+  // Every width is trained before any file is written, so a failure leaves OUT_DIR as it was.
   const RandomStream root(a.seed);
+  std::vector<est::LoadModel> models;
+  std::vector<std::string> reports;
   for (int w : widths) {
     const std::vector<std::string> states = est::load_states_for_width(configurations, w);
     est::LoadModelArchitecture arch;
@@ -212,14 +258,38 @@ int train_arm_load_command(const TrainArmLoadArgs& a) {
     for (const auto& s : validation[w]) qs_sum += s.delta_psi * s.delta_psi;
     std::string st;
     for (const auto& s : states) st += (st.empty() ? "" : ", ") + s;
-    m.save(outputs[w].string());
-    std::printf(
-        "%d mm (load states %s): %zu / %zu tuples, %d epochs (best %d), validation RMS %.3f psi "
-        "(quasistatic model alone %.3f psi) -> %s\n",
-        w, st.c_str(), train[w].size(), validation[w].size(), r.epochs_run, r.best_epoch,
-        r.validation_rms_psi, std::sqrt(qs_sum / static_cast<double>(validation[w].size())),
-        outputs[w].string().c_str());
+    char scores[256];
+    std::snprintf(scores, sizeof(scores),
+                  "%zu / %zu tuples, %d epochs (best %d), validation RMS %.3f psi (quasistatic "
+                  "model alone %.3f psi)",
+                  train[w].size(), validation[w].size(), r.epochs_run, r.best_epoch,
+                  r.validation_rms_psi,
+                  std::sqrt(qs_sum / static_cast<double>(validation[w].size())));
+    reports.push_back(std::to_string(w) + " mm (load states " + st + "): " + scores + " -> " +
+                      outputs[w].string() + "\n");
+    models.push_back(std::move(m));
   }
+
+  // Each network to "<file>.partial" (itself written atomically), then all renamed into place.
+  NewFolders folders(a.out_dir);
+  PartialFiles partials;
+  for (std::size_t i = 0; i < widths.size(); ++i) {
+    const fs::path partial = outputs[widths[i]].string() + ".partial";
+    models[i].save(partial.string());
+    partials.paths.push_back(partial);  // a save that failed left nothing (AtomicFile)
+  }
+  for (std::size_t i = 0; i < widths.size(); ++i) {
+    const fs::path& target = outputs[widths[i]];
+    std::error_code ec;
+    fs::rename(partials.paths[i], target, ec);
+    if (ec) {
+      throw InputError::in_file(target.string(),
+                                "cannot move the finished network in place: " + ec.message());
+    }
+  }
+  partials.paths.clear();
+  folders.keep();
+  for (const std::string& line : reports) std::fputs(line.c_str(), stdout);
   std::printf("data SHA-256 %s\n", hash.c_str());
   std::fflush(stdout);
   return 0;

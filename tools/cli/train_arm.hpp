@@ -7,13 +7,12 @@
 //   validation/<C>/*.csv    calibration sweeps to validate the classifier on
 //   training/<C>/*.csv      load-model training sweeps
 //   characterisation.csv    the actuator's blocked-force table (core/io/actuator_table.hpp)
-//   manifest.json           optional: when present, its SHA-256 is the weights' data hash
+//   manifest.json           optional, not read (statebench generate writes it)
 // Configuration folders are taken in sorted (byte) order of their names; that order is the
 // classifier's class order. Each folder name must be a configuration ("80-65-50") and every log
 // in it a log of that configuration. Logs are read in sorted order of their file names.
-// The data hash stored in the weights is the SHA-256 of DIR/manifest.json when there is one,
-// else the SHA-256 of the list of files read ("<path relative to DIR> <SHA-256 of the file>\n"
-// per file, sorted).
+// The data hash stored in the weights is the SHA-256 of the list of files read ("<path relative
+// to DIR> <SHA-256 of the file>\n" per file, sorted), so edited or added logs change it.
 #pragma once
 
 #include <cstdint>
@@ -36,8 +35,9 @@ struct TrainArmClassifierArgs {
 
 // Reads DIR/calibration and DIR/validation, stitches --train-sweeps sweeps per configuration
 // from the recorded ones, trains est::ConfigClassifier, prints per-configuration precision and
-// recall on the validation sweeps and writes the weights. Throws UsageError when --out exists
-// without --force or --kind is unknown, InputError naming the file (and line) for a missing
+// recall on the validation sweeps and writes the weights. Throws UsageError, before reading any
+// log, when --out exists without --force, is a folder or lies under a file or a folder this user
+// cannot write in, or when --kind is unknown; InputError naming the file (and line) for a missing
 // folder, a folder name that is not a configuration, fewer than 2 configurations, validation
 // configurations other than the calibration ones, an unreadable log or one of another
 // configuration than its folder. Returns 0.
@@ -70,9 +70,12 @@ struct TrainArmLoadArgs {
 // the pose-reading networks, arm_posed_load_<width>mm.pt, on the tuples whose pose mocap saw
 // whole). Prints per width the tuples, epochs and the validation RMS next to that of the
 // quasistatic model alone.
-// Throws UsageError when an output file exists without --force; InputError naming the file for
-// a missing or malformed table or log, a width with fewer than 2 tuples, or the errors of
-// train_arm_classifier_command's folders. Returns 0.
+// Trains every width before writing any file; the files are written as "<file>.partial" and
+// renamed into place only when all were written, so a failure leaves OUT_DIR as it was (and makes
+// no folder). Throws UsageError, before training, when an output file exists without --force or
+// is a folder, or when OUT_DIR is a file, lies under one or cannot be written in; InputError
+// naming the file for a missing or malformed table or log, a width with fewer than 2 tuples, or
+// the errors of train_arm_classifier_command's folders. Returns 0.
 int train_arm_load_command(const TrainArmLoadArgs& args);
 
 }  // namespace sb::tools

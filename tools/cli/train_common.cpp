@@ -4,8 +4,10 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 
 #include "core/error.hpp"
 #include "tools/generate/manifest.hpp"
@@ -15,8 +17,6 @@ namespace sb::tools {
 namespace fs = std::filesystem;
 
 std::string data_hash(const fs::path& data, const std::vector<fs::path>& files) {
-  const fs::path manifest = data / "manifest.json";
-  if (fs::is_regular_file(manifest)) return sha256_file(manifest);
   std::vector<std::string> lines;
   for (const fs::path& f : files) {
     lines.push_back(fs::relative(f, data).generic_string() + " " + sha256_file(f) + "\n");
@@ -36,6 +36,45 @@ std::string percent(double score) {
 
 void refuse_overwrite(const fs::path& file, const std::string& what, bool force) {
   if (fs::exists(file) && !force) throw UsageError(what + " exists; pass --force to replace it");
+}
+
+void check_output_folder(const fs::path& dir, const std::string& what) {
+  // The nearest part of dir that exists; status reports a path through a regular file (ENOTDIR)
+  // as not found, so the walk stops at that file.
+  fs::path at = dir.empty() ? fs::path(".") : dir;
+  fs::file_status st;
+  for (;;) {
+    std::error_code ec;
+    st = fs::status(at, ec);
+    if (st.type() != fs::file_type::not_found) {
+      if (ec) throw UsageError(what + ": cannot look at " + at.string() + ": " + ec.message());
+      break;
+    }
+    const fs::path up = at.parent_path();
+    if (!up.empty() && up != at) {
+      at = up;
+    } else if (at != ".") {
+      at = ".";
+    } else {
+      throw UsageError(what + ": the working folder no longer exists");
+    }
+  }
+  if (!fs::is_directory(st)) {
+    throw UsageError(what + ": " + at.string() +
+                     " is not a folder; name a folder, or a path that does not exist yet");
+  }
+  if (::access(at.c_str(), W_OK | X_OK) != 0) {
+    throw UsageError(what + ": cannot write in " + at.string() + ": " + std::strerror(errno));
+  }
+}
+
+void check_output_file(const fs::path& file, const std::string& what, bool force) {
+  std::error_code ec;
+  if (fs::is_directory(file, ec)) {
+    throw UsageError(what + " is a folder; name the file to write (a new path in it, say)");
+  }
+  refuse_overwrite(file, what, force);
+  check_output_folder(file.parent_path(), what);
 }
 
 learn::FitProgressCallback epoch_progress(const std::string& what, std::unique_ptr<Progress>& bar) {
