@@ -168,5 +168,34 @@ TEST(SoftarmLab, APosedNetworkExpectsAVentedLoadedSegmentToDroopWhereTheArmDoes)
       expected[0], r.curvature_per_m[0], r.curvature_per_m[1], s.curvature_per_m[1]);
 }
 
+TEST(SoftarmLab, AGoalBeyondTheReachPosesTheOthersNoFartherThanTheReach) {
+  // A base goal of 100 1/m is out of reach: the base stops short of it, so the posed networks of
+  // the other segments read it at most at the quasistatic reach, and their commands are those of
+  // a base goal at the reach (not full pressure on the wrong actuator).
+  const ArmLab lab = lab_of("softarm: {}\n");
+  ArmModels models;
+  const sim::ArmSpec& spec = lab.spec("80-65-50");
+  models.qs.emplace(est::softarm::ActuatorCurves(
+      sim::characterise_actuator(spec, sim::CharacterisationOptions{})));
+  for (int w : {80, 65, 50})
+    models.posed_load.emplace(
+        w, est::LoadModel::load((test::source_dir() / "models" / "weights" /
+                                 load_network_file(est::LoadModelInputs::kLoadStateAndPose, w))
+                                    .string()));
+  const ArmConfiguration c = parse_arm_configuration("80-65-50", "test");
+  const ArmMethod posed = ArmMethod::kQuasistaticPosedLoad;
+  const double reach = models.qs->max_curvature_per_m(0.080);
+  const std::vector<double> far = {100.0, 2.0, 1.0}, at_reach = {reach, 2.0, 1.0};
+  const std::vector<double> pose = models.expected_curvatures_per_m(posed, c, far, {});
+  EXPECT_EQ(pose[0], reach);
+  EXPECT_EQ(pose[1], 2.0);
+  const std::vector<double> a = models.actuator_goals_psi(posed, c, far, lab.drive.pressure);
+  const std::vector<double> b = models.actuator_goals_psi(posed, c, at_reach, lab.drive.pressure);
+  for (std::size_t i = 2; i < 6; ++i) EXPECT_EQ(a[i], b[i]) << i;
+  EXPECT_GT(a[2], 0.0);  // the 65 mm segment's lift actuator, for a goal of 2 1/m
+  EXPECT_EQ(a[3], 0.0);
+  EXPECT_EQ(a[0], 12.0);  // the base's own goal is clamped
+}
+
 }  // namespace
 }  // namespace sb::tools

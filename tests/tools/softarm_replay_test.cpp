@@ -311,6 +311,13 @@ TEST(SoftarmReplay, MissingLogsUnlistedConfigurationsAndBadLogsAreRejectedByName
                        "12 psi"),
             std::string::npos)
       << r.err;
+  // With a blank line above it (the reader skips it), the command is on line 8.
+  lines.insert(lines.begin() + 3, "");
+  write_lines(log, lines);
+  r = test::run_command(exe() + " run " + q(dir / "replay.yaml") + " --out " + q(dir / "runs") +
+                        " --set softarm.replay.drive=commands");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("sweep_0000.csv:8: command_psi_0 = 13 psi"), std::string::npos) << r.err;
 
   // A configuration the scenario does not list.
   fs::remove_all(dir / "logs");
