@@ -110,12 +110,8 @@ TEST(SoftarmLab, TheSettlingPressureLoopBringsEveryActuatorOfTheArmToItsGoal) {
               direct, settling);
 }
 
-TEST(SoftarmLab, APosedNetworkExpectsAVentedLoadedSegmentToDroopWhereTheArmDoes) {
-  // Only the 65 mm segment of 80-65-50 has a goal; the base and the tip are vented. The posed
-  // network reads the base's curvature as the tilt under the 65 mm segment, so it must expect the
-  // base's droop, not the straight line of a zero goal. The lab's default arms are the ones the
-  // shipped networks were trained on.
-  const ArmLab lab = lab_of("softarm: {}\n");
+// The quasistatic model of the lab's actuator and the shipped posed networks of 80-65-50's widths.
+ArmModels shipped_posed_models(const ArmLab& lab) {
   ArmModels models;
   const sim::ArmSpec& spec = lab.spec("80-65-50");
   models.qs.emplace(est::softarm::ActuatorCurves(
@@ -125,6 +121,16 @@ TEST(SoftarmLab, APosedNetworkExpectsAVentedLoadedSegmentToDroopWhereTheArmDoes)
         w, est::LoadModel::load((test::source_dir() / "models" / "weights" /
                                  load_network_file(est::LoadModelInputs::kLoadStateAndPose, w))
                                     .string()));
+  return models;
+}
+
+TEST(SoftarmLab, APosedNetworkExpectsAVentedLoadedSegmentToDroopWhereTheArmDoes) {
+  // Only the 65 mm segment of 80-65-50 has a goal; the base and the tip are vented. The posed
+  // network reads the base's curvature as the tilt under the 65 mm segment, so it must expect the
+  // base's droop, not the straight line of a zero goal. The lab's default arms are the ones the
+  // shipped networks were trained on.
+  const ArmLab lab = lab_of("softarm: {}\n");
+  const ArmModels models = shipped_posed_models(lab);
   const ArmConfiguration c = parse_arm_configuration("80-65-50", "test");
   const std::vector<double> goal = {0.0, 1.5, 0.0};
   const std::vector<bool> active = {false, true, false};
@@ -173,15 +179,7 @@ TEST(SoftarmLab, AGoalBeyondTheReachPosesTheOthersNoFartherThanTheReach) {
   // the other segments read it at most at the quasistatic reach, and their commands are those of
   // a base goal at the reach (not full pressure on the wrong actuator).
   const ArmLab lab = lab_of("softarm: {}\n");
-  ArmModels models;
-  const sim::ArmSpec& spec = lab.spec("80-65-50");
-  models.qs.emplace(est::softarm::ActuatorCurves(
-      sim::characterise_actuator(spec, sim::CharacterisationOptions{})));
-  for (int w : {80, 65, 50})
-    models.posed_load.emplace(
-        w, est::LoadModel::load((test::source_dir() / "models" / "weights" /
-                                 load_network_file(est::LoadModelInputs::kLoadStateAndPose, w))
-                                    .string()));
+  const ArmModels models = shipped_posed_models(lab);
   const ArmConfiguration c = parse_arm_configuration("80-65-50", "test");
   const ArmMethod posed = ArmMethod::kQuasistaticPosedLoad;
   const double reach = models.qs->max_curvature_per_m(0.080);
