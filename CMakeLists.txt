@@ -71,7 +71,7 @@ target_include_directories(statebench_core SYSTEM PRIVATE ${CSV_INCLUDE_DIR} ${O
 target_link_libraries(statebench_core
   PUBLIC Eigen3::Eigen
   PRIVATE yaml-cpp nlohmann_json::nlohmann_json fmt::fmt spdlog::spdlog TBB::tbb
-          ${CSV_LIBRARY} opencv_core opencv_imgproc opencv_imgcodecs)
+          ${CSV_LIBRARY} opencv_core opencv_imgproc opencv_imgcodecs OpenSSL::Crypto)
 statebench_warnings(statebench_core)
 
 # --- sim: everything that makes synthetic data --------------------------------------------------

@@ -26,6 +26,7 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 find_library(CSV_LIBRARY NAMES csv REQUIRED)
 find_path(CSV_INCLUDE_DIR NAMES csv.h REQUIRED)
 
@@ -45,7 +46,7 @@ target_compile_options(statebench_core_fuzz PRIVATE -fsanitize=fuzzer-no-link ${
 target_link_libraries(statebench_core_fuzz
   PUBLIC Eigen3::Eigen
   PRIVATE yaml-cpp nlohmann_json::nlohmann_json fmt::fmt spdlog::spdlog TBB::tbb
-          ${CSV_LIBRARY} opencv_core opencv_imgproc opencv_imgcodecs)
+          ${CSV_LIBRARY} opencv_core opencv_imgproc opencv_imgcodecs OpenSSL::Crypto)
 
 # --- one executable per target: fuzz/fuzz_<name>.cpp -> fuzz_<name> -----------------------------
 file(GLOB FUZZ_TARGET_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/fuzz_*.cpp")

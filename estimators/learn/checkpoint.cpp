@@ -6,6 +6,7 @@
 
 #include "core/error.hpp"
 #include "core/io/atomic_file.hpp"
+#include "core/io/sha256.hpp"
 
 namespace sb::learn {
 
@@ -13,6 +14,7 @@ namespace {
 
 constexpr const char* kMagic = "statebench-checkpoint 1";
 constexpr const char* kSizeKey = "tensor_bytes";
+constexpr const char* kDigestKey = "tensor_sha256";
 
 bool valid_key(const std::string& key) {
   if (key.empty()) return false;
@@ -48,7 +50,7 @@ double Checkpoint::number(const std::string& key) const {
 void write_checkpoint(const std::filesystem::path& path, const Checkpoint& checkpoint) {
   std::string header = std::string(kMagic) + "\n";
   for (const auto& [key, value] : checkpoint.meta) {
-    if (!valid_key(key) || key == kSizeKey) {
+    if (!valid_key(key) || key == kSizeKey || key == kDigestKey) {
       throw std::invalid_argument("checkpoint: key '" + key +
                                   "' is reserved or not [A-Za-z0-9_.-]+");
     }
@@ -57,7 +59,8 @@ void write_checkpoint(const std::filesystem::path& path, const Checkpoint& check
     }
     header += key + "=" + value + "\n";
   }
-  header += std::string(kSizeKey) + "=" + std::to_string(checkpoint.tensors.size()) + "\n\n";
+  header += std::string(kSizeKey) + "=" + std::to_string(checkpoint.tensors.size()) + "\n";
+  header += std::string(kDigestKey) + "=" + io::sha256_hex(checkpoint.tensors) + "\n\n";
   io::write_file_atomic(path, header + checkpoint.tensors);
 }
 
@@ -102,6 +105,16 @@ Checkpoint read_checkpoint(const std::filesystem::path& path) {
             " tensor bytes, the file holds " + std::to_string(have) + " (truncated or corrupt)");
   }
   out.tensors = bytes.substr(pos);
+  // Files written before the digest was recorded have none; every file written since has one.
+  const auto digest = out.meta.find(kDigestKey);
+  if (digest != out.meta.end()) {
+    if (io::sha256_hex(out.tensors) != digest->second) {
+      throw InputError::at_byte(file, pos,
+                                "the tensor bytes do not match the header's tensor_sha256 (the "
+                                "file is damaged)");
+    }
+    out.meta.erase(digest);
+  }
   return out;
 }
 

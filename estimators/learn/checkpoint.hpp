@@ -2,7 +2,8 @@
 //
 //   statebench-checkpoint 1\n
 //   key=value\n ...            (keys: [A-Za-z0-9_.-]+, values: any text without a newline)
-//   tensor_bytes=N\n           (written last by write_checkpoint)
+//   tensor_bytes=N\n           (written by write_checkpoint after the others)
+//   tensor_sha256=HEX\n        (the SHA-256 of the tensor bytes; files written before it have none)
 //   \n                         (blank line: end of the header)
 //   N bytes of tensors         (LibTorch's archive format, opaque here)
 //
@@ -16,7 +17,8 @@
 namespace sb::learn {
 
 struct Checkpoint {
-  std::map<std::string, std::string> meta;  // without tensor_bytes (added and checked here)
+  std::map<std::string, std::string> meta;  // without tensor_bytes and tensor_sha256 (added and
+                                            // checked here)
   std::string tensors;                      // opaque bytes from the network's save()
 
   // Value of a key. Throws InputError naming source and the key when it is missing.
@@ -32,7 +34,8 @@ struct Checkpoint {
 void write_checkpoint(const std::filesystem::path& path, const Checkpoint& checkpoint);
 
 // Throws InputError naming the file when it is missing, is not a statebench checkpoint, has a
-// malformed header line (with its line number) or is truncated (with the byte counts).
+// malformed header line (with its line number), is truncated (with the byte counts) or its tensor
+// bytes do not match their recorded SHA-256 (with the byte offset where they start).
 Checkpoint read_checkpoint(const std::filesystem::path& path);
 
 // As above, and throws InputError naming the file when its `format` key is not `format`:

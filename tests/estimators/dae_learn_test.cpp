@@ -1,11 +1,14 @@
 // The LibTorch-free parts of estimators/learn: the fit loop and the weights file header.
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <fstream>
 #include <string>
 #include <vector>
 
 #include "core/error.hpp"
+#include "core/io/atomic_file.hpp"
+#include "core/io/sha256.hpp"
 #include "estimators/learn/checkpoint.hpp"
 #include "estimators/learn/fit.hpp"
 #include "tests/support/test_paths.hpp"
@@ -72,6 +75,48 @@ TEST(EstimatorsDaeLearn, CheckpointRoundTripAndErrors) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("junk.pt:2"), std::string::npos) << e.what();
   }
+}
+
+TEST(EstimatorsDaeLearn, ADamagedTensorByteIsFoundByTheHeadersDigest) {
+  const auto dir = sb::test::scratch_dir("learn_checkpoint_digest");
+  Checkpoint ck;
+  ck.meta["kind"] = "test";
+  ck.tensors = std::string(4096, '\x5a');
+  const auto path = dir / "w.pt";
+  write_checkpoint(path, ck);
+  std::string bytes = io::read_file(path);
+  const std::size_t start = bytes.find("\n\n") + 2;
+  EXPECT_NE(bytes.find("tensor_sha256=" + io::sha256_hex(ck.tensors) + "\n"), std::string::npos);
+  // One byte of the tensors changed, the length kept: only the digest can tell.
+  bytes[start + 1000] = '\x5b';
+  std::ofstream(dir / "damaged.pt", std::ios::binary) << bytes;
+  try {
+    read_checkpoint(dir / "damaged.pt");
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("damaged.pt: byte " + std::to_string(start)),
+              std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("do not match the header's tensor_sha256"),
+              std::string::npos)
+        << e.what();
+  }
+  // A file written before the digest was recorded still reads.
+  std::string old = io::read_file(path);
+  const std::size_t line = old.find("tensor_sha256=");
+  old.erase(line, old.find('\n', line) + 1 - line);
+  std::ofstream(dir / "old.pt", std::ios::binary) << old;
+  EXPECT_EQ(read_checkpoint(dir / "old.pt").tensors, ck.tensors);
+  // Every shipped weights file carries its digest, and it holds.
+  int shipped = 0;
+  for (const auto& e :
+       std::filesystem::directory_iterator(sb::test::source_dir() / "models" / "weights")) {
+    if (e.path().extension() != ".pt") continue;
+    ++shipped;
+    EXPECT_NE(io::read_file(e.path()).find("\ntensor_sha256="), std::string::npos) << e.path();
+    EXPECT_NO_THROW(read_checkpoint(e.path())) << e.path();
+  }
+  EXPECT_GE(shipped, 14);
 }
 
 }  // namespace

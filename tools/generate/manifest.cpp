@@ -3,7 +3,6 @@
 #include <LinearMath/btScalar.h>
 #include <embree3/rtcore_config.h>
 #include <openssl/crypto.h>
-#include <openssl/evp.h>
 #include <yaml-cpp/yaml.h>
 
 #include <Eigen/Core>
@@ -15,55 +14,13 @@
 
 #include "core/error.hpp"
 #include "core/io/atomic_file.hpp"
+#include "core/io/sha256.hpp"
 
 namespace sb::tools {
 
-namespace {
+std::string sha256_hex(std::string_view bytes) { return io::sha256_hex(bytes); }
 
-struct Digest {
-  EVP_MD_CTX* ctx = EVP_MD_CTX_new();
-  Digest() {
-    if (!ctx || EVP_DigestInit_ex(ctx, EVP_sha256(), nullptr) != 1) {
-      throw std::runtime_error("OpenSSL: cannot start a SHA-256 digest");
-    }
-  }
-  ~Digest() { EVP_MD_CTX_free(ctx); }
-  void update(const void* data, std::size_t n) {
-    if (EVP_DigestUpdate(ctx, data, n) != 1) throw std::runtime_error("OpenSSL: digest failed");
-  }
-  std::string hex() {
-    unsigned char md[EVP_MAX_MD_SIZE];
-    unsigned int len = 0;
-    if (EVP_DigestFinal_ex(ctx, md, &len) != 1) throw std::runtime_error("OpenSSL: digest failed");
-    static const char* kHex = "0123456789abcdef";
-    std::string out;
-    for (unsigned i = 0; i < len; ++i) {
-      out += kHex[md[i] >> 4];
-      out += kHex[md[i] & 15];
-    }
-    return out;
-  }
-};
-
-}  // namespace
-
-std::string sha256_hex(std::string_view bytes) {
-  Digest d;
-  d.update(bytes.data(), bytes.size());
-  return d.hex();
-}
-
-std::string sha256_file(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError::in_file(path.string(), "cannot open for reading");
-  Digest d;
-  std::vector<char> buf(1 << 16);
-  while (in) {
-    in.read(buf.data(), static_cast<std::streamsize>(buf.size()));
-    d.update(buf.data(), static_cast<std::size_t>(in.gcount()));
-  }
-  return d.hex();
-}
+std::string sha256_file(const std::filesystem::path& path) { return io::sha256_file(path); }
 
 nlohmann::json library_versions() {
   return {
