@@ -125,7 +125,7 @@ TEST(SoftarmCurves, LinearLawIsExactAndTheTareRemovesAnOffset) {
 TEST(SoftarmCurves, ForceThatGrowsUnevenlyWithPressureNeverFallsBetweenRows) {
   // Rows at 0, 2, 4 and 12 psi of a push that grows with the cube of the pressure: the Hermite's
   // one-sided slope at 0 psi is negative there, so between 0 and 2 psi it would push less than
-  // the passive row (down to -0.1 N at zero strain). That interval is linear instead; the others
+  // the passive row (down to -3.6 mN at zero strain). That interval is linear instead; the others
   // stay cubic.
   sb::ActuatorCharacterisation t;
   t.length_m = kActuatorLengthM;
