@@ -269,6 +269,14 @@ std::size_t CsvTable::column(std::string_view name) const {
                               "no column named " + detail::quoted(name) + "; the header has " +
                                   (names.empty() ? std::string("no columns") : names));
   }
+  const auto again = std::find(it + 1, header.end(), name);
+  if (again != header.end()) {
+    throw InputError::at_line(source, header_line, 0,
+                              "column " + detail::quoted(name) + " is given twice (fields " +
+                                  std::to_string(it - header.begin() + 1) + " and " +
+                                  std::to_string(again - header.begin() + 1) +
+                                  "); which one is meant is not guessed");
+  }
   return static_cast<std::size_t>(it - header.begin());
 }
 

@@ -32,7 +32,7 @@ struct CsvTable {
   std::size_t column_count() const;
 
   // Index of the column named name (exact match). Throws InputError naming source and the header
-  // line when there is none.
+  // line when there is none, or when two columns have that name.
   std::size_t column(std::string_view name) const;
 
   // Field (row, col) as a double (nan and inf accepted). Throws InputError::at_line(source, line

@@ -66,6 +66,17 @@ TEST(IoCsv, NonNumberNamesTheLineAndField) {
       << missing;
 }
 
+TEST(IoCsv, AColumnNamedTwiceIsNotGuessed) {
+  const auto path = sb::test::scratch_dir("csv_twice") / "a.csv";
+  spit(path, "t,x,y,x\n0.1,2,3,4\n");
+  const sb::io::CsvTable t = sb::io::read_csv(path);
+  EXPECT_EQ(t.column("y"), 2u);
+  const std::string msg = input_error_of([&] { t.column("x"); });
+  EXPECT_EQ(msg, path.string() +
+                     ":1: column 'x' is given twice (fields 2 and 4); which one is meant is not "
+                     "guessed");
+}
+
 TEST(IoCsv, RaggedRowsAndBadQuotingNameTheLine) {
   const auto path = sb::test::scratch_dir("csv_bad") / "a.csv";
   spit(path, "a,b,c\n1,2,3\n4,5\n");

@@ -117,19 +117,8 @@ struct Goal {
 std::vector<Goal> read_goals(const fs::path& file, int segments) {
   const io::CsvTable t = io::read_csv(file);
   std::vector<std::size_t> cols;
-  for (int s = 0; s < segments; ++s) {
-    const std::string name = "curvature_per_m_" + std::to_string(s);
-    const std::size_t c = t.column(name);
-    const auto again =
-        std::find(t.header.begin() + static_cast<std::ptrdiff_t>(c) + 1, t.header.end(), name);
-    if (again != t.header.end()) {
-      throw InputError::at_line(
-          file.string(), t.header_line, 0,
-          "column '" + name + "' is given twice (fields " + std::to_string(c + 1) + " and " +
-              std::to_string(again - t.header.begin() + 1) + "); expected one column a segment");
-    }
-    cols.push_back(c);
-  }
+  for (int s = 0; s < segments; ++s)
+    cols.push_back(t.column("curvature_per_m_" + std::to_string(s)));  // refuses a name twice
   if (t.row_count() == 0) {
     throw InputError::at_line(file.string(), t.header_line, 1,
                               "a header and no goals; expected a row per goal");
