@@ -47,6 +47,67 @@ void AtomicFile::commit() {
   committed_ = true;
 }
 
+namespace {
+
+std::filesystem::path free_name(const std::filesystem::path& base) {
+  std::filesystem::path p = base.string() + ".previous";
+  for (int n = 1;
+       std::filesystem::symlink_status(p).type() != std::filesystem::file_type::not_found; ++n) {
+    p = base.string() + ".previous." + std::to_string(n);
+  }
+  return p;
+}
+
+}  // namespace
+
+void rename_all_or_none(const std::vector<StagedFile>& files) {
+  namespace fs = std::filesystem;
+  struct Done {
+    fs::path aside;  // empty: the target did not exist
+    bool placed = false;
+  };
+  std::vector<Done> done;
+  done.reserve(files.size());
+  const auto undo = [&] {
+    for (std::size_t i = done.size(); i-- > 0;) {
+      std::error_code ec;
+      if (done[i].placed) fs::rename(files[i].target, files[i].staged, ec);
+      if (!done[i].aside.empty()) fs::rename(done[i].aside, files[i].target, ec);
+    }
+  };
+  for (const StagedFile& f : files) {
+    done.emplace_back();
+    std::error_code ec;
+    const fs::file_type type = fs::symlink_status(f.target, ec).type();
+    if (type == fs::file_type::directory) {
+      undo();
+      throw InputError::in_file(f.target.string(),
+                                "is a folder, expected a file; nothing was replaced");
+    }
+    if (type != fs::file_type::not_found) {
+      const fs::path aside = free_name(f.target);
+      fs::rename(f.target, aside, ec);
+      if (ec) {
+        undo();
+        throw InputError::in_file(f.target.string(), "cannot move the old file aside: " +
+                                                         ec.message() + "; nothing was replaced");
+      }
+      done.back().aside = aside;
+    }
+    fs::rename(f.staged, f.target, ec);
+    if (ec) {
+      undo();
+      throw InputError::in_file(f.target.string(), "cannot move the finished file in place: " +
+                                                       ec.message() + "; nothing was replaced");
+    }
+    done.back().placed = true;
+  }
+  for (const Done& d : done) {
+    std::error_code ec;
+    if (!d.aside.empty()) fs::remove(d.aside, ec);
+  }
+}
+
 void write_file_atomic(const std::filesystem::path& path, std::string_view bytes) {
   AtomicFile f(path);
   f.stream().write(bytes.data(), static_cast<std::streamsize>(bytes.size()));

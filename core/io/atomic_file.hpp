@@ -9,6 +9,7 @@
 #include <fstream>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace sb::io {
 
@@ -32,6 +33,19 @@ class AtomicFile {
   std::ofstream out_;
   bool committed_ = false;
 };
+
+// One finished file (written whole, e.g. by an AtomicFile) and the target it replaces.
+struct StagedFile {
+  std::filesystem::path staged;
+  std::filesystem::path target;
+};
+
+// Renames every staged file onto its target, all or none. A target that exists is first moved
+// aside (to "<target>.previous", or ".previous.N" where that name is taken) and removed once every
+// file is in place. A target that is a folder is refused. If a rename fails, what was moved is put
+// back: the targets hold what they held before, the staged files are where they were, and an
+// InputError names the target that failed.
+void rename_all_or_none(const std::vector<StagedFile>& files);
 
 // Writes bytes to path through an AtomicFile.
 void write_file_atomic(const std::filesystem::path& path, std::string_view bytes);

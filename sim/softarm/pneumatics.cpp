@@ -43,6 +43,7 @@ Pneumatics::Pneumatics(const PneumaticsSpec& spec, int actuator_count)
                        (geom::kPi * std::pow(spec.tube_bore_m, 4))),
       accumulator_pa_(static_cast<std::size_t>(actuator_count), spec.atmosphere_pa),
       actuator_pa_(static_cast<std::size_t>(actuator_count), spec.atmosphere_pa),
+      bladder_m3_(static_cast<std::size_t>(actuator_count), 0.0),
       regulated_pa_(static_cast<std::size_t>(actuator_count),
                     std::numeric_limits<double>::quiet_NaN()) {
   // Manifold where pump flow (1 - g / stall) and relief flow (g - crack) / (full - crack) meet;
@@ -112,6 +113,7 @@ void Pneumatics::step(double dt_s, int substeps, const std::vector<ValveCommand>
         const double dm_act =
             dm_tube - limited(h * relief_flow(pact), pact, v_now, p_atm_, 0.0, rt_);
         pact = std::clamp((pact * v_now + rt_ * dm_act) / v_next, p_atm_, p_max_);
+        bladder_m3_[a] = v_next;
         continue;
       }
       double dm_acc = 0.0;
@@ -131,6 +133,7 @@ void Pneumatics::step(double dt_s, int substeps, const std::vector<ValveCommand>
       pacc = std::clamp(pacc + rt_ * dm_acc / va, p_atm_, p_max_);
       // Isothermal: the bladder's gas mass changes by dm_act while its volume changes.
       pact = std::clamp((pact * v_now + rt_ * dm_act) / v_next, p_atm_, p_max_);
+      bladder_m3_[a] = v_next;
     }
     manifold_pa_ = std::clamp(manifold_pa_ + rt_ * dm_manifold / vm, p_atm_, p_max_);
   }
@@ -161,6 +164,10 @@ bool Pneumatics::regulated(int actuator) const {
 
 double Pneumatics::actuator_psi(int actuator) const {
   return (actuator_pa_.at(static_cast<std::size_t>(actuator)) - p_atm_) / kPaPerPsi;
+}
+
+double Pneumatics::bladder_volume_m3(int actuator) const {
+  return bladder_m3_.at(static_cast<std::size_t>(actuator));
 }
 
 double Pneumatics::accumulator_psi(int actuator) const {

@@ -62,6 +62,10 @@ class Pneumatics {
   double actuator_psi(int actuator) const;
   double accumulator_psi(int actuator) const;
   double manifold_psi() const;
+  // The bladder volume (m^3) that actuator_psi refers to: where the last step's volume and rate
+  // took it (0 before the first step). The gas in the bladder is (actuator_psi + atmosphere) times
+  // this volume over R T.
+  double bladder_volume_m3(int actuator) const;
   // The ambient pressure (Pa, absolute) and the relief's bound on every gauge pressure (psi).
   double atmosphere_pa() const { return p_atm_; }
   double max_gauge_psi() const { return spec_.relief_full_psi; }
@@ -84,6 +88,7 @@ class Pneumatics {
   double pump_speed_ = 1.0;
   std::vector<double> accumulator_pa_;
   std::vector<double> actuator_pa_;
+  std::vector<double> bladder_m3_;
   std::vector<double> regulated_pa_;  // per actuator, absolute; NaN: the valve decides
 };
 

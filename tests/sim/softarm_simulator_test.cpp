@@ -119,6 +119,41 @@ TEST(SoftarmPneumatics, NoVolumeLeavesZeroToTwelvePsiEvenWhenCompressed) {
   }
 }
 
+// A held actuator's gas stays in its accumulator and bladder while the bladder's volume moves:
+// the gas is the pressure in the volume the step left it at (bladder_volume_m3), which is what the
+// simulator's axial balance starts from with soft tubes. In the step's starting volume it would
+// be off by the step's change, about 1e-3 of it here.
+TEST(SoftarmPneumatics, AHeldBladdersGasIsItsPressureInTheVolumeTheStepLeftIt) {
+  const PneumaticsSpec spec = arm("80-65-50").pneumatics;
+  Pneumatics pn(spec, 1);
+  std::vector<double> volume = {20e-6};
+  std::vector<double> rate = {0.0};
+  std::vector<ValveCommand> v = {ValveCommand::kInflate};
+  while (pn.actuator_psi(0) < 6.0) pn.step(1e-3, 4, v, volume, rate);
+  v[0] = ValveCommand::kHold;
+  const double atm = pn.atmosphere_pa();
+  const auto gas = [&] {  // times R T
+    return (pn.accumulator_psi(0) * kPaPerPsi + atm) * spec.accumulator_volume_m3 +
+           (pn.actuator_psi(0) * kPaPerPsi + atm) * pn.bladder_volume_m3(0);
+  };
+  pn.step(1e-3, 4, v, volume, rate);
+  const double held = gas();
+  RandomStream rng(7);
+  double start_volume_error = 0.0;
+  for (int i = 0; i < 2000; ++i) {
+    if (i % 50 == 0) rate[0] = rng.uniform(-2e-5, 2e-5);  // the plates pushed in and pulled out
+    const double start = volume[0];
+    pn.step(1e-3, 4, v, volume, rate);
+    volume[0] += rate[0] * 1e-3;  // where the step left it, the next step's start
+    ASSERT_NEAR(pn.bladder_volume_m3(0), volume[0], 1e-18);
+    ASSERT_LT(pn.actuator_psi(0), spec.relief_crack_psi);
+    ASSERT_NEAR(gas() / held, 1.0, 1e-12) << i;
+    const double at_start = (pn.actuator_psi(0) * kPaPerPsi + atm) * (start - volume[0]);
+    start_volume_error = std::max(start_volume_error, std::abs(at_start) / held);
+  }
+  EXPECT_GT(start_volume_error, 5e-4);
+}
+
 TEST(SoftarmPneumatics, TheManifoldStartsWhereThePumpAndTheReliefBalance) {
   PneumaticsSpec p = arm("80-65-50").pneumatics;
   const double crack = p.relief_crack_psi, width = p.relief_full_psi - crack;

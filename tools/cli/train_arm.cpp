@@ -15,6 +15,7 @@
 #include "core/error.hpp"
 #include "core/io/actuator_table.hpp"
 #include "core/io/arm_log.hpp"
+#include "core/io/atomic_file.hpp"
 #include "core/metrics/classification.hpp"
 #include "core/random/stream.hpp"
 #include "core/types/arm_configuration.hpp"
@@ -270,7 +271,8 @@ int train_arm_load_command(const TrainArmLoadArgs& a) {
     models.push_back(std::move(m));
   }
 
-  // Each network to "<file>.partial" (itself written atomically), then all renamed into place.
+  // Each network to "<file>.partial" (itself written atomically), then all renamed into place or
+  // none.
   NewFolders folders(a.out_dir);
   PartialFiles partials;
   for (std::size_t i = 0; i < widths.size(); ++i) {
@@ -278,15 +280,11 @@ int train_arm_load_command(const TrainArmLoadArgs& a) {
     models[i].save(partial.string());
     partials.paths.push_back(partial);  // a save that failed left nothing (AtomicFile)
   }
+  std::vector<io::StagedFile> staged;
   for (std::size_t i = 0; i < widths.size(); ++i) {
-    const fs::path& target = outputs[widths[i]];
-    std::error_code ec;
-    fs::rename(partials.paths[i], target, ec);
-    if (ec) {
-      throw InputError::in_file(target.string(),
-                                "cannot move the finished network in place: " + ec.message());
-    }
+    staged.push_back({partials.paths[i], outputs[widths[i]]});
   }
+  io::rename_all_or_none(staged);
   partials.paths.clear();
   folders.keep();
   for (const std::string& line : reports) std::fputs(line.c_str(), stdout);

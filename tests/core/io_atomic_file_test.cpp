@@ -1,0 +1,73 @@
+// Outputs that appear whole or not at all: one file (AtomicFile) and a set of files replaced
+// together (rename_all_or_none).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <map>
+#include <string>
+
+#include "core/io/atomic_file.hpp"
+#include "tests/core/io_test_support.hpp"
+#include "tests/support/test_paths.hpp"
+
+namespace fs = std::filesystem;
+using sb::io::StagedFile;
+
+TEST(IoAtomicFile, AWriterThatNeverCommitsLeavesTheOldFileAndNoPartial) {
+  const fs::path dir = sb::test::scratch_dir("atomic-uncommitted");
+  const fs::path target = dir / "out.txt";
+  sb::test::spit(target, "old");
+  {
+    sb::io::AtomicFile f(target);
+    f.stream() << "new, never committed";
+  }
+  EXPECT_EQ(sb::test::slurp(target), "old");
+  EXPECT_FALSE(fs::exists(target.string() + ".partial"));
+}
+
+TEST(IoAtomicFile, ASetOfFilesReplacesItsTargetsAndLeavesNothingAside) {
+  const fs::path dir = sb::test::scratch_dir("atomic-set");
+  sb::test::spit(dir / "a", "old a");
+  sb::test::spit(dir / "a.previous", "the user's own file");  // the aside name is taken
+  sb::test::spit(dir / "a.new", "new a");
+  sb::test::spit(dir / "b.new", "new b");  // b does not exist yet
+  sb::io::rename_all_or_none({{dir / "a.new", dir / "a"}, {dir / "b.new", dir / "b"}});
+  const std::map<std::string, std::string> expected = {
+      {"a", "new a"}, {"a.previous", "the user's own file"}, {"b", "new b"}};
+  EXPECT_EQ(sb::test::file_tree(dir), expected);
+}
+
+TEST(IoAtomicFile, AFailedRenameInTheMiddlePutsEveryTargetBack) {
+  const fs::path dir = sb::test::scratch_dir("atomic-undo");
+  sb::test::spit(dir / "a", "old a");
+  sb::test::spit(dir / "a.new", "new a");
+  sb::test::spit(dir / "b", "old b");  // its staged file is gone: the rename onto b fails after
+                                       // a has been replaced and b moved aside
+  sb::test::spit(dir / "c", "old c");
+  sb::test::spit(dir / "c.new", "new c");
+  const std::map<std::string, std::string> before = sb::test::file_tree(dir);
+  const std::string error = sb::test::input_error_of([&] {
+    sb::io::rename_all_or_none(
+        {{dir / "a.new", dir / "a"}, {dir / "b.new", dir / "b"}, {dir / "c.new", dir / "c"}});
+  });
+  EXPECT_NE(error.find((dir / "b").string()), std::string::npos) << error;
+  EXPECT_NE(error.find("cannot move the finished file in place"), std::string::npos) << error;
+  EXPECT_NE(error.find("nothing was replaced"), std::string::npos) << error;
+  EXPECT_EQ(sb::test::file_tree(dir), before);
+}
+
+TEST(IoAtomicFile, AFolderInATargetsPlaceIsNeverMovedOrReplaced) {
+  const fs::path dir = sb::test::scratch_dir("atomic-folder");
+  sb::test::spit(dir / "a", "old a");
+  sb::test::spit(dir / "a.new", "new a");
+  fs::create_directories(dir / "b");
+  sb::test::spit(dir / "b" / "kept", "the user's file");
+  sb::test::spit(dir / "b.new", "new b");
+  const std::map<std::string, std::string> before = sb::test::file_tree(dir);
+  const std::string error = sb::test::input_error_of([&] {
+    sb::io::rename_all_or_none({{dir / "a.new", dir / "a"}, {dir / "b.new", dir / "b"}});
+  });
+  EXPECT_NE(error.find("is a folder"), std::string::npos) << error;
+  EXPECT_EQ(sb::test::file_tree(dir), before);
+  EXPECT_FALSE(fs::exists(dir / "b.previous"));
+}
