@@ -25,19 +25,31 @@ double record_period(const ArmSimulator& sim, double rate_hz) {
   return 1.0 / (rate_hz > 0.0 ? rate_hz : sim.options().mocap_rate_hz);
 }
 
-// True when actuator a's reading has moved by less than 0.01 psi over the last 0.25 s of the log:
-// the line has reached the relief (inflating) or the atmosphere within the sensor's offset
-// (venting), so waiting longer for a threshold would not help.
-bool stalled(const ArmLog& log, std::size_t a) {
+// True when actuator a's reading has moved by less than 0.01 psi over the last 0.25 s of the log
+// and stands within 0.01 psi of the highest reading of the phase that began at phase_start_s
+// (rising) or of its lowest (falling): the line has reached the relief (inflating) or the
+// atmosphere within the sensor's offset (venting), so waiting longer for a threshold would not
+// help. The reading must stand at the phase's extreme because a slower pump's line dips while
+// the bladder draws the air the accumulator took first, and on its way up comes back level with
+// where it stood 0.25 s before. The window stays within the phase.
+bool stalled(const ArmLog& log, std::size_t a, double phase_start_s, bool rising) {
   constexpr double kWindow_s = 0.25;
   constexpr double kChange_psi = 0.01;
   const ArmSample& now = log.samples.back();
+  const double p = now.pressure_psi[a];
+  bool window_full = false;
+  double then = p;
+  double extreme = p;
   for (auto it = log.samples.rbegin(); it != log.samples.rend(); ++it) {
-    if (now.stamp_s - it->stamp_s >= kWindow_s) {
-      return std::abs(now.pressure_psi[a] - it->pressure_psi[a]) < kChange_psi;
+    if (it->stamp_s < phase_start_s) break;
+    const double q = it->pressure_psi[a];
+    extreme = rising ? std::max(extreme, q) : std::min(extreme, q);
+    if (!window_full && now.stamp_s - it->stamp_s >= kWindow_s) {
+      window_full = true;
+      then = q;
     }
   }
-  return false;
+  return window_full && std::abs(p - then) < kChange_psi && std::abs(p - extreme) < kChange_psi;
 }
 
 }  // namespace
@@ -60,15 +72,21 @@ ArmLog calibration_sweep(ArmSimulator& sim, const SweepOptions& o) {
   const double start = sim.time_s();
   enum class Phase { kLead, kInflate, kVent, kTail } phase = Phase::kLead;
   double tail_start = 0.0;
+  double phase_stamp_s = 0.0;  // the stamp of the phase's first sample
   log.samples.push_back(sim.sample());
   while (sim.time_s() - start < o.max_duration_s) {
     const double t = sim.time_s() - start;
     const double reading = log.samples.back().pressure_psi[0];
+    const double stamp = log.samples.back().stamp_s;
     if (phase == Phase::kLead && t >= o.lead_s) {
       phase = Phase::kInflate;
-    } else if (phase == Phase::kInflate && (reading >= o.top_psi || stalled(log, 0))) {
+      phase_stamp_s = stamp;
+    } else if (phase == Phase::kInflate &&
+               (reading >= o.top_psi || stalled(log, 0, phase_stamp_s, true))) {
       phase = Phase::kVent;
-    } else if (phase == Phase::kVent && (reading <= o.bottom_psi || stalled(log, 0))) {
+      phase_stamp_s = stamp;
+    } else if (phase == Phase::kVent &&
+               (reading <= o.bottom_psi || stalled(log, 0, phase_stamp_s, false))) {
       phase = Phase::kTail;
       tail_start = t;
     } else if (phase == Phase::kTail && t >= tail_start + o.tail_s) {

@@ -46,6 +46,30 @@ TEST(SoftarmCalibrationSweep, CoversTheWholeRangeAndTheBaseRisesSteadily) {
   EXPECT_GT(k.back() - k.front(), 3.5);
 }
 
+// A slower pump still sweeps the whole range. While the bladder draws the air the accumulator
+// took first, the line dips, and on its way up it comes back level with where it stood 0.25 s
+// before: on the lab's segments (arm seed 1) at 0.5 and 0.6 of full speed that was taken for the
+// relief, and the sweep vented again at about 5 psi.
+TEST(SoftarmCalibrationSweep, ASlowerPumpStillSweepsTheWholeRange) {
+  const ArmSpec spec = arm("80-65-50");
+  const ArmSimOptions o;
+  const auto model = std::make_shared<const ArmModel>(
+      spec, o, draw_instance(spec, o.links_per_segment, RandomStream(1).substream("softarm/arm")));
+  for (const double speed : {0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0}) {
+    for (const double lead : {0.2, 0.5}) {
+      ArmSimulator sim(model, o, RandomStream(21));
+      SweepOptions sweep;
+      sweep.pump_speed = speed;
+      sweep.lead_s = lead;
+      const ArmLog log = calibration_sweep(sim, sweep);
+      double top = 0.0;
+      for (const auto& s : log.samples) top = std::max(top, s.pressure_psi[0]);
+      EXPECT_GT(top, 11.5) << "pump speed " << speed << ", lead " << lead << " s";
+      EXPECT_LT(log.samples.back().pressure_psi[0], 0.5);
+    }
+  }
+}
+
 TEST(SoftarmCalibrationSweep, BatchesAreTheSameOnAnyThreadCountAndSweepsDiffer) {
   ArmSimOptions o;
   o.links_per_segment = 4;

@@ -195,5 +195,57 @@ TEST(SoftarmLab, AGoalBeyondTheReachPosesTheOthersNoFartherThanTheReach) {
   EXPECT_EQ(a[0], 12.0);  // the base's own goal is clamped
 }
 
+// softarm.calibration_sweep draws each sweep's pump speed and lead from a stream of its own: a
+// slower pump inflates longer, the lead moves the inflation's start, and the sensors' noise is the
+// noise of the same sweep without the draws.
+TEST(SoftarmLab, CalibrationSweepsDrawTheirPumpSpeedAndLeadWhenAsked) {
+  const std::string cfg = "80-65-50";
+  const ArmLab alike = lab_of("softarm: {configurations: [80-65-50]}\n");
+  const ArmLab varied = lab_of(
+      "softarm: {configurations: [80-65-50], calibration_sweep: {pump_speed_min: 0.4, "
+      "lead_jitter_s: 0.3}}\n");
+  const std::size_t n = 4;
+  const std::vector<ArmLog> a = simulate_calibration_sweeps(alike, cfg, "test", 0, n);
+  const std::vector<ArmLog> b = simulate_calibration_sweeps(varied, cfg, "test", 0, n);
+  // The time of the first sample that inflates, and how long the inflation lasts.
+  const auto inflation = [](const ArmLog& log) {
+    double start = -1.0;
+    double end = -1.0;
+    for (const ArmSample& s : log.samples) {
+      if (s.command_psi[0] > 0.0) {
+        if (start < 0.0) start = s.stamp_s;
+        end = s.stamp_s;
+      }
+    }
+    return std::pair<double, double>(start - log.samples.front().stamp_s, end - start);
+  };
+  const double frame = 1.0 / 120.0;
+  std::vector<std::pair<double, double>> speed_and_length;
+  for (std::size_t i = 0; i < n; ++i) {
+    RandomStream draws = varied.stream("test", cfg, i).substream("calibration_sweep");
+    const double speed = draws.uniform(0.4, 1.0);
+    const double lead = 0.2 + draws.uniform(0.0, 0.3);
+    const auto [start_a, length_a] = inflation(a[i]);
+    const auto [start_b, length_b] = inflation(b[i]);
+    // The phase turns on the first sample at or after the lead; the next sample carries its
+    // command.
+    EXPECT_GE(start_a, 0.2) << i;
+    EXPECT_LE(start_a, 0.2 + 2.0 * frame) << i;
+    EXPECT_GE(start_b, lead) << i;
+    EXPECT_LE(start_b, lead + 2.0 * frame) << i;
+    speed_and_length.emplace_back(speed, length_b);
+    if (speed < 0.9) {
+      EXPECT_GT(length_b, 1.05 * length_a) << i << " at pump speed " << speed;
+    }
+    EXPECT_EQ(a[i].samples.front().pressure_psi, b[i].samples.front().pressure_psi) << i;
+  }
+  std::sort(speed_and_length.begin(), speed_and_length.end());
+  for (std::size_t i = 1; i < n; ++i) {
+    EXPECT_GE(speed_and_length[i - 1].second, speed_and_length[i].second)
+        << "a slower pump inflates at least as long";
+  }
+  EXPECT_LT(speed_and_length.front().first, 0.9);  // the draws include a slow pump
+}
+
 }  // namespace
 }  // namespace sb::tools

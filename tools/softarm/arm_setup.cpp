@@ -27,6 +27,18 @@ void add_arm_lab_schema(scenario::Section& a) {
   s.add_bool("sensor_noise", true, "pressure and marker noise");
   s.add_bool("marker_dropouts", true, "occasional marker dropouts");
   s.add_bool("hinge_friction", true, "dry friction at the hinges");
+  scenario::Section& w = a.add_section(
+      "calibration_sweep",
+      "how the lab records its calibration sweeps (sim::calibration_sweep); the defaults run every "
+      "sweep alike, differing only by sensor noise");
+  w.add_float("pump_speed_min", 1.0, "",
+              "each sweep's pump speed is drawn uniformly from [pump_speed_min, 1], as a board's "
+              "PWM and supply differ from sweep to sweep; 1: every sweep at full speed")
+      .range(0.05, 1.0);
+  w.add_float("lead_jitter_s", 0.0, "s",
+              "each sweep waits 0.2 s plus a time drawn uniformly from [0, lead_jitter_s] "
+              "before it inflates, as an operator's timing differs")
+      .range(0.0, 10.0);
   scenario::Section& c = a.add_section("control", "the on/off valve loops (estimators/softarm)");
   c.add_float("rate_hz", 100.0, "hz", "valve decisions per second").range(1.0, 10000.0);
   c.add_float("duration_s", 4.0, "s", "time given to reach a goal").range(0.01, 600.0);
@@ -120,6 +132,9 @@ ArmLab make_arm_lab(const scenario::Value& a, const RandomStream& root) {
   lab.sim.sensor_noise = s.at("sensor_noise").as_bool();
   lab.sim.marker_dropouts = s.at("marker_dropouts").as_bool();
   lab.sim.hinge_friction = s.at("hinge_friction").as_bool();
+  const scenario::Value& w = a.at("calibration_sweep");
+  lab.sweep_pump_speed_min = w.at("pump_speed_min").as_double();
+  lab.sweep_lead_jitter_s = w.at("lead_jitter_s").as_double();
   const scenario::Value& c = a.at("control");
   lab.drive.control_rate_hz = c.at("rate_hz").as_double();
   lab.drive.duration_s = c.at("duration_s").as_double();
@@ -175,9 +190,17 @@ std::vector<ArmLog> simulate(const ArmLab& lab, const std::string& configuration
 std::vector<ArmLog> simulate_calibration_sweeps(const ArmLab& lab, const std::string& configuration,
                                                 const std::string& purpose, std::size_t first,
                                                 std::size_t count) {
+  const bool varied = lab.sweep_pump_speed_min < 1.0 || lab.sweep_lead_jitter_s > 0.0;
   return simulate(lab, configuration, purpose, first, count,
-                  [](sim::ArmSimulator& arm, const RandomStream&) {
-                    return sim::calibration_sweep(arm, sim::SweepOptions{});
+                  [&lab, varied](sim::ArmSimulator& arm, const RandomStream& stream) {
+                    sim::SweepOptions o;
+                    if (varied) {
+                      // A stream of its own, so the sensors' noise is the same as without.
+                      RandomStream draws = stream.substream("calibration_sweep");
+                      o.pump_speed = draws.uniform(lab.sweep_pump_speed_min, 1.0);
+                      o.lead_s += draws.uniform(0.0, lab.sweep_lead_jitter_s);
+                    }
+                    return sim::calibration_sweep(arm, o);
                   });
 }
 

@@ -42,6 +42,10 @@ struct ArmLab {
   sim::ArmSimOptions sim;
   ArmDriveOptions drive;
   int threads = 2;
+  // softarm.calibration_sweep: each calibration sweep's pump speed from [min, 1] and its lead
+  // from [0.2, 0.2 + jitter] s; 1 and 0: every sweep alike.
+  double sweep_pump_speed_min = 1.0;
+  double sweep_lead_jitter_s = 0.0;
   std::uint64_t arm_seed = 1;  // softarm.arm_seed: which segments were built (arms)
   RandomStream root{0};
 
@@ -62,7 +66,8 @@ ArmLab make_arm_lab(const scenario::Value& softarm, const RandomStream& root);
 ArmLab with_arm_seed(const ArmLab& lab, std::uint64_t arm_seed);
 
 // `count` calibration sweeps of a configuration, numbers first .. first + count - 1 of `purpose`,
-// simulated in parallel, each on its own freshly built arm.
+// simulated in parallel, each on its own freshly built arm, with the pump speed and lead the
+// lab's calibration_sweep draws (from the run's stream, substream "calibration_sweep").
 std::vector<ArmLog> simulate_calibration_sweeps(const ArmLab& lab, const std::string& configuration,
                                                 const std::string& purpose, std::size_t first,
                                                 std::size_t count);
