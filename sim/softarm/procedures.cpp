@@ -26,30 +26,25 @@ double record_period(const ArmSimulator& sim, double rate_hz) {
 }
 
 // True when actuator a's reading has moved by less than 0.01 psi over the last 0.25 s of the log
-// and stands within 0.01 psi of the highest reading of the phase that began at phase_start_s
-// (rising) or of its lowest (falling): the line has reached the relief (inflating) or the
-// atmosphere within the sensor's offset (venting), so waiting longer for a threshold would not
-// help. The reading must stand at the phase's extreme because a slower pump's line dips while
-// the bladder draws the air the accumulator took first, and on its way up comes back level with
-// where it stood 0.25 s before. The window stays within the phase.
-bool stalled(const ArmLog& log, std::size_t a, double phase_start_s, bool rising) {
+// and stands within 0.01 psi of `extreme`, the highest reading of the phase that began at
+// phase_start_s (inflating) or its lowest (venting): the line has reached the relief or the
+// atmosphere within the sensor's offset, so waiting longer for a threshold would not help. The
+// reading must stand at the phase's extreme because a slower pump's line dips while the bladder
+// draws the air the accumulator took first, and on its way up comes back level with where it
+// stood 0.25 s before. The window stays within the phase.
+bool stalled(const ArmLog& log, std::size_t a, double phase_start_s, double extreme) {
   constexpr double kWindow_s = 0.25;
   constexpr double kChange_psi = 0.01;
   const ArmSample& now = log.samples.back();
   const double p = now.pressure_psi[a];
-  bool window_full = false;
-  double then = p;
-  double extreme = p;
+  if (std::abs(p - extreme) >= kChange_psi) return false;
   for (auto it = log.samples.rbegin(); it != log.samples.rend(); ++it) {
-    if (it->stamp_s < phase_start_s) break;
-    const double q = it->pressure_psi[a];
-    extreme = rising ? std::max(extreme, q) : std::min(extreme, q);
-    if (!window_full && now.stamp_s - it->stamp_s >= kWindow_s) {
-      window_full = true;
-      then = q;
+    if (it->stamp_s < phase_start_s) return false;
+    if (now.stamp_s - it->stamp_s >= kWindow_s) {
+      return std::abs(p - it->pressure_psi[a]) < kChange_psi;
     }
   }
-  return window_full && std::abs(p - then) < kChange_psi && std::abs(p - extreme) < kChange_psi;
+  return false;
 }
 
 }  // namespace
@@ -73,20 +68,24 @@ ArmLog calibration_sweep(ArmSimulator& sim, const SweepOptions& o) {
   enum class Phase { kLead, kInflate, kVent, kTail } phase = Phase::kLead;
   double tail_start = 0.0;
   double phase_stamp_s = 0.0;  // the stamp of the phase's first sample
+  double extreme = 0.0;        // the phase's highest reading (inflating) or lowest (venting)
   log.samples.push_back(sim.sample());
   while (sim.time_s() - start < o.max_duration_s) {
     const double t = sim.time_s() - start;
     const double reading = log.samples.back().pressure_psi[0];
     const double stamp = log.samples.back().stamp_s;
+    extreme = phase == Phase::kInflate ? std::max(extreme, reading) : std::min(extreme, reading);
     if (phase == Phase::kLead && t >= o.lead_s) {
       phase = Phase::kInflate;
       phase_stamp_s = stamp;
+      extreme = reading;
     } else if (phase == Phase::kInflate &&
-               (reading >= o.top_psi || stalled(log, 0, phase_stamp_s, true))) {
+               (reading >= o.top_psi || stalled(log, 0, phase_stamp_s, extreme))) {
       phase = Phase::kVent;
       phase_stamp_s = stamp;
+      extreme = reading;
     } else if (phase == Phase::kVent &&
-               (reading <= o.bottom_psi || stalled(log, 0, phase_stamp_s, false))) {
+               (reading <= o.bottom_psi || stalled(log, 0, phase_stamp_s, extreme))) {
       phase = Phase::kTail;
       tail_start = t;
     } else if (phase == Phase::kTail && t >= tail_start + o.tail_s) {
