@@ -181,22 +181,36 @@ LogReplay replay_log(ArmSimulator& sim, const ArmLog& recorded, const ReplayOpti
   return out;
 }
 
+namespace {
+
+void check_batch_options(const SweepBatchOptions& options) {
+  if (!(options.pump_speed_min > 0.0 && options.pump_speed_min <= options.sweep.pump_speed) ||
+      !(options.lead_jitter_s >= 0.0) || options.threads < 0) {
+    throw std::invalid_argument("calibration_sweeps: bad batch options");
+  }
+}
+
+}  // namespace
+
+SweepOptions draw_sweep_options(const SweepBatchOptions& options, RandomStream& draws) {
+  check_batch_options(options);
+  SweepOptions o = options.sweep;
+  o.pump_speed = draws.uniform(options.pump_speed_min, options.sweep.pump_speed);
+  o.lead_s += draws.uniform(0.0, options.lead_jitter_s);
+  return o;
+}
+
 std::vector<ArmLog> calibration_sweeps(const std::shared_ptr<const ArmModel>& arm,
                                        const ArmSimOptions& sim_options, int count,
                                        const SweepBatchOptions& options,
                                        const RandomStream& stream) {
   if (count < 0) throw std::invalid_argument("calibration_sweeps: count must be >= 0");
-  if (!(options.pump_speed_min > 0.0 && options.pump_speed_min <= options.sweep.pump_speed) ||
-      options.lead_jitter_s < 0.0 || options.threads < 0) {
-    throw std::invalid_argument("calibration_sweeps: bad batch options");
-  }
+  check_batch_options(options);  // before any sweep runs
   std::vector<ArmLog> logs(static_cast<std::size_t>(count));
   const auto run = [&](int i) {
     RandomStream s = stream.substream("sweep/" + std::to_string(i));
     RandomStream draws = s.substream("procedure");
-    SweepOptions o = options.sweep;
-    o.pump_speed = draws.uniform(options.pump_speed_min, options.sweep.pump_speed);
-    o.lead_s += draws.uniform(0.0, options.lead_jitter_s);
+    const SweepOptions o = draw_sweep_options(options, draws);
     ArmSimulator sim(arm, sim_options, s.substream("sim"));
     logs[static_cast<std::size_t>(i)] = calibration_sweep(sim, o);
   };

@@ -51,6 +51,10 @@ struct SweepBatchOptions {
   int threads = 2;
 };
 
+// One sweep's options in a batch: the pump speed and the lead drawn from `draws` as above (the pump
+// speed first). Throws std::invalid_argument for bad batch options.
+SweepOptions draw_sweep_options(const SweepBatchOptions& options, RandomStream& draws);
+
 // `count` calibration sweeps of one built arm (compiled once, shared by all workers), sweep i
 // with its own simulator on stream.substream("sweep/<i>") (noise, dropouts, the draws above).
 // The result is the same for any thread count.

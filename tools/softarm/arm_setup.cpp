@@ -190,16 +190,17 @@ std::vector<ArmLog> simulate(const ArmLab& lab, const std::string& configuration
 std::vector<ArmLog> simulate_calibration_sweeps(const ArmLab& lab, const std::string& configuration,
                                                 const std::string& purpose, std::size_t first,
                                                 std::size_t count) {
-  const bool varied = lab.sweep_pump_speed_min < 1.0 || lab.sweep_lead_jitter_s > 0.0;
+  sim::SweepBatchOptions batch;
+  batch.pump_speed_min = lab.sweep_pump_speed_min;
+  batch.lead_jitter_s = lab.sweep_lead_jitter_s;
+  const bool varied = batch.pump_speed_min < 1.0 || batch.lead_jitter_s > 0.0;
   return simulate(lab, configuration, purpose, first, count,
-                  [&lab, varied](sim::ArmSimulator& arm, const RandomStream& stream) {
-                    sim::SweepOptions o;
-                    if (varied) {
-                      // A stream of its own, so the sensors' noise is the same as without.
-                      RandomStream draws = stream.substream("calibration_sweep");
-                      o.pump_speed = draws.uniform(lab.sweep_pump_speed_min, 1.0);
-                      o.lead_s += draws.uniform(0.0, lab.sweep_lead_jitter_s);
-                    }
+                  [&batch, varied](sim::ArmSimulator& arm, const RandomStream& stream) {
+                    // The draws take a stream of their own, so the sensors' noise is the same as
+                    // without them.
+                    RandomStream draws = stream.substream("calibration_sweep");
+                    const sim::SweepOptions o =
+                        varied ? sim::draw_sweep_options(batch, draws) : sim::SweepOptions{};
                     return sim::calibration_sweep(arm, o);
                   });
 }
