@@ -97,7 +97,6 @@ ArmSimulator::ArmSimulator(std::shared_ptr<const ArmModel> model, const ArmSimOp
   pressure_psi_.assign(static_cast<std::size_t>(actuators), 0.0);
   previous_strain_.assign(static_cast<std::size_t>(actuators), 0.0);
   volume_m3_.assign(static_cast<std::size_t>(actuators), 0.0);
-  gas_volume_m3_.assign(static_cast<std::size_t>(actuators), 0.0);
   volume_rate_m3_per_s_.assign(static_cast<std::size_t>(actuators), 0.0);
   friction_torque_.assign(static_cast<std::size_t>(layout.link_count()), 0.0);
   pressure_clock_ = SensorClock(options.pressure_rate_hz, options.physics_dt_s);
@@ -198,10 +197,7 @@ void ArmSimulator::apply_actuator_forces(bool bladders_follow) {
     // Each bladder's gas as the pneumatics' step left it: its pressure in the volume the step
     // carried it to (the step's start plus its rate over the step), not the start's volume, which
     // would count that change twice.
-    for (int a = 0; a < m->nu; ++a) {
-      gas_volume_m3_[static_cast<std::size_t>(a)] = pneumatics_.bladder_volume_m3(a);
-    }
-    extension_.solve_with_bladders(laws_, bending_strain_, gas_volume_m3_,
+    extension_.solve_with_bladders(laws_, bending_strain_, pneumatics_.bladder_volumes_m3(),
                                    pneumatics_.atmosphere_pa(), pneumatics_.max_gauge_psi(),
                                    pressure);
   } else {

@@ -225,7 +225,6 @@ class ArmSimulator {
   std::vector<double> pressure_psi_;     // scratch: the actuators' gauge pressures
   std::vector<double> volume_m3_;
   std::vector<double> volume_rate_m3_per_s_;
-  std::vector<double> gas_volume_m3_;  // the volumes the pneumatics' pressures refer to
   std::vector<double> friction_torque_;
 
   long long steps_ = 0;

@@ -66,6 +66,7 @@ class Pneumatics {
   // took it (0 before the first step). The gas in the bladder is (actuator_psi + atmosphere) times
   // this volume over R T.
   double bladder_volume_m3(int actuator) const;
+  const std::vector<double>& bladder_volumes_m3() const { return bladder_m3_; }
   // The ambient pressure (Pa, absolute) and the relief's bound on every gauge pressure (psi).
   double atmosphere_pa() const { return p_atm_; }
   double max_gauge_psi() const { return spec_.relief_full_psi; }
