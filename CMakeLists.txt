@@ -43,6 +43,8 @@ find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 # MuJoCo's headers include libqhull_r (DESIGN.md section 3): libqhull-dev is a dependency.
 find_package(mujoco 2.2 REQUIRED)
 find_package(Ceres 2.1 REQUIRED)
+# Header-only Boost.Math: the bracketed root finder of the soft-arm quasistatic model.
+find_package(Boost 1.74 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(TINYOBJ REQUIRED IMPORTED_TARGET tinyobjloader)
 find_library(CSV_LIBRARY NAMES csv REQUIRED)
@@ -87,7 +89,7 @@ statebench_sources(ESTIMATOR_SOURCES estimators)
 add_library(statebench_estimators STATIC ${ESTIMATOR_SOURCES})
 target_link_libraries(statebench_estimators PUBLIC statebench_core
                       PRIVATE nanoflann::nanoflann TBB::tbb ${PCL_LIBRARIES} torch DNNL::dnnl Ceres::ceres
-                              opencv_core opencv_imgproc opencv_ml)
+                              Boost::headers opencv_core opencv_imgproc opencv_ml)
 # PCL and LibTorch headers stay inside the estimator sources that need them (compile time).
 target_include_directories(statebench_estimators SYSTEM PRIVATE ${PCL_INCLUDE_DIRS}
                            ${OpenCV_INCLUDE_DIRS})

@@ -37,8 +37,8 @@ target_link_libraries(statebench_dae_bench PRIVATE statebench_estimators)
 # The staged soft-arm simulator: real-time factor of the 3-segment arm and calibration-sweep
 # generation on 2 threads (sim/softarm, issue 5 "Targets: Speed").
 add_executable(statebench_softarm_bench softarm_bench.cpp)
-target_link_libraries(statebench_softarm_bench PRIVATE statebench_sim mujoco::mujoco TBB::tbb
-                      benchmark::benchmark_main)
+target_link_libraries(statebench_softarm_bench PRIVATE statebench_sim statebench_estimators
+                      mujoco::mujoco TBB::tbb benchmark::benchmark_main)
 target_compile_definitions(statebench_softarm_bench PRIVATE STATEBENCH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 statebench_warnings(statebench_softarm_bench)
 

@@ -11,6 +11,8 @@
 // BM_CalibrationSweeps generates N sweeps per configuration of the three seed configurations on 2
 // threads and extrapolates to the classification experiment's 2,250 (target <= 120 s), from the
 // wall time and, for a shared machine, from the CPU time spread over the 2 threads.
+// BM_QuasistaticForward and BM_QuasistaticInverse time the quasistatic model (estimators/softarm)
+// on the table of the simulated actuator test: kappa for P, and u = P_qs(kappa, t), per call.
 #include <benchmark/benchmark.h>
 #include <mujoco/mujoco.h>
 #include <time.h>
@@ -21,6 +23,7 @@
 #include <memory>
 #include <string>
 
+#include "estimators/softarm/quasistatic.hpp"
 #include "sim/softarm/procedures.hpp"
 
 namespace {
@@ -353,5 +356,39 @@ void BM_CalibrationSweeps(benchmark::State& state) {
   state.counters["extrapolated_2250_2cores_s"] = cpu / 2.0 / sweeps * 2250.0;
 }
 BENCHMARK(BM_CalibrationSweeps)->Arg(16)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
+
+// The quasistatic model of the runners: the shipped actuator's table from the simulated test.
+const sb::est::softarm::QuasistaticModel& quasistatic_model() {
+  static const sb::est::softarm::QuasistaticModel qs = [] {
+    const ArmSpec spec = load_arm_spec(kModels, "80-65-50", "bench");
+    return sb::est::softarm::QuasistaticModel(
+        sb::est::softarm::ActuatorCurves(characterise_actuator(spec, CharacterisationOptions{})));
+  }();
+  return qs;
+}
+
+// 64 pressures across 0.1-12 psi on the 80 mm segment, one forward solve each.
+void BM_QuasistaticForward(benchmark::State& state) {
+  const auto& qs = quasistatic_model();
+  int i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(qs.curvature_per_m(0.1 + 11.9 * (i % 64) / 63.0, 0.08));
+    ++i;
+  }
+}
+BENCHMARK(BM_QuasistaticForward)->Unit(benchmark::kMicrosecond);
+
+// 64 curvatures across the 80 mm segment's reach, both signs, one inverse each.
+void BM_QuasistaticInverse(benchmark::State& state) {
+  const auto& qs = quasistatic_model();
+  const double reach = qs.max_curvature_per_m(0.08);
+  int i = 0;
+  for (auto _ : state) {
+    const double k = reach * (-0.98 + 1.96 * (i % 64) / 63.0);
+    benchmark::DoNotOptimize(qs.pressure_psi(k, 0.08));
+    ++i;
+  }
+}
+BENCHMARK(BM_QuasistaticInverse)->Unit(benchmark::kMicrosecond);
 
 }  // namespace

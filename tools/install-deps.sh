@@ -12,7 +12,7 @@ packages=(
   libpcl-dev libtorch-dev libdnnl-dev libnanoflann-dev
   # oneDNN's CMake package looks for OpenCL (its GPU runtime), which it only recommends
   ocl-icd-opencl-dev
-  libmujoco-dev libqhull-dev libceres-dev
+  libmujoco-dev libqhull-dev libceres-dev libboost-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   clang libclang-rt-14-dev
 )

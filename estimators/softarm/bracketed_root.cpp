@@ -1,13 +1,24 @@
 #include "estimators/softarm/bracketed_root.hpp"
 
+#include <algorithm>
+#include <boost/math/policies/policy.hpp>
+#include <boost/math/tools/toms748_solve.hpp>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <stdexcept>
 #include <utility>
 
 namespace sb::est::softarm {
 
-// Brent (1973), "Algorithms for minimization without derivatives", chapter 4 (zeroin).
+namespace {
+
+// The bracket is checked before Boost sees it; anything Boost still objects to throws.
+using Policy = boost::math::policies::policy<
+    boost::math::policies::domain_error<boost::math::policies::throw_on_error>>;
+
+}  // namespace
+
 double bracketed_root(const std::function<double(double)>& f, double a, double b, double fa,
                       double fb, const BracketOptions& options) {
   if (fa == 0.0) return a;
@@ -15,57 +26,36 @@ double bracketed_root(const std::function<double(double)>& f, double a, double b
   if ((fa > 0.0) == (fb > 0.0)) {
     throw std::invalid_argument("bracketed_root: f(a) and f(b) have the same sign");
   }
-  constexpr double kEps = std::numeric_limits<double>::epsilon();
-  double c = a, fc = fa;
-  double d = b - a, e = d;
-  for (int it = 0; it < options.max_iterations; ++it) {
-    if ((fb > 0.0) == (fc > 0.0)) {
-      c = a;
-      fc = fa;
-      d = e = b - a;
-    }
-    if (std::abs(fc) < std::abs(fb)) {
-      a = b;
-      b = c;
-      c = a;
-      fa = fb;
-      fb = fc;
-      fc = fa;
-    }
-    const double tol = 2.0 * kEps * std::abs(b) + 0.5 * options.x_tolerance;
-    const double m = 0.5 * (c - b);
-    if (std::abs(m) <= tol || fb == 0.0) break;
-    if (std::abs(e) >= tol && std::abs(fa) > std::abs(fb)) {
-      double p = 0.0, q = 0.0;
-      const double s = fb / fa;
-      if (a == c) {
-        p = 2.0 * m * s;  // secant
-        q = 1.0 - s;
-      } else {
-        const double qa = fa / fc, r = fb / fc;  // inverse quadratic interpolation
-        p = s * (2.0 * m * qa * (qa - r) - (b - a) * (r - 1.0));
-        q = (qa - 1.0) * (r - 1.0) * (s - 1.0);
-      }
-      if (p > 0.0) {
-        q = -q;
-      } else {
-        p = -p;
-      }
-      if (2.0 * p < std::min(3.0 * m * q - std::abs(tol * q), std::abs(e * q))) {
-        e = d;
-        d = p / q;
-      } else {
-        d = e = m;
-      }
-    } else {
-      d = e = m;
-    }
-    a = b;
-    fa = fb;
-    b += std::abs(d) > tol ? d : (m > 0.0 ? tol : -tol);
-    fb = f(b);
+  if (b < a) {
+    std::swap(a, b);
+    std::swap(fa, fb);
   }
-  return std::abs(fb) <= std::abs(fc) ? b : c;
+  // Boost's final bracket has at each end the last point it evaluated on that side of the root:
+  // keep their values, so that the end with the smaller |f| is picked without evaluating f again.
+  double lo = a, flo = fa, hi = b, fhi = fb;  // lo on f(a)'s side of the root, hi on f(b)'s
+  const auto g = [&](double x) {
+    const double v = f(x);
+    if (v != 0.0 && (v > 0.0) == (fa > 0.0)) {
+      lo = x;
+      flo = v;
+    } else {
+      hi = x;
+      fhi = v;
+    }
+    return v;
+  };
+  constexpr double kEps = std::numeric_limits<double>::epsilon();
+  const auto small_enough = [&](double x0, double x1) {
+    return std::abs(x1 - x0) <=
+           4.0 * kEps * std::max(std::abs(x0), std::abs(x1)) + options.x_tolerance;
+  };
+  std::uintmax_t evaluations = static_cast<std::uintmax_t>(std::max(options.max_iterations, 1));
+  const auto [x0, x1] =
+      boost::math::tools::toms748_solve(g, a, b, fa, fb, small_enough, evaluations, Policy());
+  if (x0 == x1) return x0;  // f is 0 there
+  const double f0 = x0 == lo ? flo : f(x0);
+  const double f1 = x1 == hi ? fhi : f(x1);
+  return std::abs(f0) <= std::abs(f1) ? x0 : x1;
 }
 
 double root_or_closest_end(const std::function<double(double)>& f, double a, double b, double fa,

@@ -27,10 +27,12 @@
 //
 // Solution: in the strains x = eps_P >= 0, y = eps_E <= 0 the moment balance times kappa reads
 // x F_P(x) + y F_E(y) = 0 and the width drops out, so kappa t = x - y is a function of P alone and
-// h_P = t x / (x - y). The solver nests three bracketed Brent searches (no starting guess, cannot
-// diverge): the energy balance gives y(x) on [0, x*] (x* where W_P = U_P), and the moment balance
-// changes sign on that interval. Cost with a 13 x 61 table on the 2-core development machine:
-// about 25 us forward, 0.11 ms inverse (a bracketed search over pressure of forward solves).
+// h_P = t x / (x - y). The solver nests three bracketed root searches (Boost.Math's TOMS 748,
+// bracketed_root.hpp; no starting guess, cannot diverge): the energy balance gives y(x) on [0, x*]
+// (x* where W_P = U_P), and the moment balance changes sign on that interval. Cost on the table of
+// the simulated actuator test, one core of the 2-core development machine: about 13 us forward,
+// 85 us inverse (a bracketed search over pressure of forward solves; BM_QuasistaticForward and
+// BM_QuasistaticInverse in bench/softarm_bench.cpp).
 #pragma once
 
 #include "estimators/softarm/actuator_curves.hpp"

@@ -11,9 +11,12 @@
 
 #include <cmath>
 #include <functional>
+#include <limits>
+#include <stdexcept>
 
 #include "core/error.hpp"
 #include "estimators/softarm/actuator_curves.hpp"
+#include "estimators/softarm/bracketed_root.hpp"
 #include "estimators/softarm/pchip.hpp"
 #include "estimators/softarm/quasistatic.hpp"
 #include "tests/estimators/softarm_tables.hpp"
@@ -391,7 +394,7 @@ TEST(SoftarmQuasistatic, TinyPressuresAndCurvaturesStayAccurate) {
     worst_ratio = std::max(worst_ratio, std::abs(k / p - slope) / slope);
     worst_back = std::max(worst_back, std::abs(q.pressure_psi(k, 0.05) - p) / p);
   }
-  // Measured: 6.8e-5 (at 1e-12 psi, strains of 1e-14) and 1.5e-9.
+  // Measured: 6.8e-5 (at 1e-12 psi, strains of 1e-14) and 5.8e-9.
   EXPECT_LT(worst_ratio, 1e-4);
   EXPECT_LT(worst_back, 1e-6);
   std::printf("tiny pressures: kappa / P constant to %.2g, inverse round trip to %.2g\n",
@@ -441,6 +444,47 @@ TEST(SoftarmQuasistatic, InvalidArgumentsNameTheValue) {
               QuasistaticModel m(ActuatorCurves(sb::test::tabulate(sb::test::linear_force_n)), o);
             }).find("max_pressure_psi 15 psi is outside the characterised (0, 12] psi"),
             std::string::npos);
+}
+
+// The bracketed search under the quasistatic model (Boost.Math's TOMS 748 with our calling
+// convention): round-off roots whichever way the bracket is given, a tolerance that is honoured,
+// and a same-sign bracket refused, or answered by its nearer end where round-off may have spoilt
+// it.
+TEST(SoftarmBracketedRoot, FindsTheRootToRoundOffInEitherOrderAndRefusesASameSignBracket) {
+  using sb::est::softarm::bracketed_root;
+  using sb::est::softarm::BracketOptions;
+  using sb::est::softarm::root_or_closest_end;
+  int calls = 0;
+  const auto f = [&](double x) {
+    ++calls;
+    return std::exp(x) - 2.0;
+  };
+  const double ln2 = std::log(2.0);
+  const double up = bracketed_root(f, 0.0, 3.0, f(0.0), f(3.0));
+  const double down = bracketed_root(f, 3.0, 0.0, f(3.0), f(0.0));
+  EXPECT_LE(std::abs(up - ln2), 2.0 * std::numeric_limits<double>::epsilon());
+  EXPECT_LE(std::abs(down - ln2), 2.0 * std::numeric_limits<double>::epsilon());
+  // The fifth power of x - 0.37: flat at its root, the hard case for interpolation, still found
+  // to round-off within the default 200 evaluations.
+  const auto flat = [](double x) { return std::pow(x - 0.37, 5); };
+  EXPECT_NEAR(bracketed_root(flat, 0.0, 1.0, flat(0.0), flat(1.0)), 0.37, 1e-15);
+  // A tolerance of 1e-3 stops the search far sooner than round-off.
+  calls = 0;
+  const double coarse = bracketed_root(f, 0.0, 3.0, f(0.0), f(3.0), BracketOptions{1e-3, 200});
+  const int coarse_calls = calls;
+  calls = 0;
+  bracketed_root(f, 0.0, 3.0, f(0.0), f(3.0));
+  EXPECT_NEAR(coarse, ln2, 1e-3);
+  EXPECT_LT(coarse_calls, calls);
+  // An end that is a root is returned as it is.
+  EXPECT_EQ(bracketed_root(f, ln2, 3.0, 0.0, f(3.0)), ln2);
+  // The same sign at both ends: the caller's bracket is wrong.
+  EXPECT_THROW(bracketed_root(f, 1.0, 3.0, f(1.0), f(3.0)), std::invalid_argument);
+  // root_or_closest_end never throws: with no sign change it answers the end with the smaller |f|.
+  EXPECT_EQ(root_or_closest_end(f, 1.0, 3.0, f(1.0), f(3.0)), 1.0);
+  EXPECT_EQ(root_or_closest_end(f, 3.0, 1.0, f(3.0), f(1.0)), 1.0);
+  EXPECT_LE(std::abs(root_or_closest_end(f, 3.0, 0.0, f(3.0), f(0.0)) - ln2),
+            2.0 * std::numeric_limits<double>::epsilon());
 }
 
 }  // namespace
