@@ -1,6 +1,11 @@
 #include "core/io/atomic_file.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <atomic>
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
 #include <sstream>
 
@@ -8,8 +13,7 @@
 
 namespace sb::io {
 
-AtomicFile::AtomicFile(std::filesystem::path target, bool binary)
-    : target_(std::move(target)), partial_(target_.string() + ".partial") {
+AtomicFile::AtomicFile(std::filesystem::path target, bool binary) : target_(std::move(target)) {
   if (target_.has_parent_path()) {
     std::error_code ec;
     std::filesystem::create_directories(target_.parent_path(), ec);
@@ -18,10 +22,31 @@ AtomicFile::AtomicFile(std::filesystem::path target, bool binary)
                                                       " (check that every parent is a folder)");
     }
   }
+  // A name of its own, created with O_EXCL so that no file already there is opened, truncated or
+  // replaced; mode 0666 under the umask, as the target would get.
+  static std::atomic<unsigned> counter{0};
+  int fd = -1;
+  std::string name;
+  for (int attempt = 0; fd < 0; ++attempt) {
+    char tag[32];
+    std::snprintf(tag, sizeof tag, ".%x-%x.partial", static_cast<unsigned>(::getpid()),
+                  counter.fetch_add(1));
+    name = target_.string() + tag;
+    fd = ::open(name.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (fd < 0 && (errno != EEXIST || attempt == 1000)) {
+      throw InputError::in_file(target_.string(),
+                                std::string("cannot open for writing: ") + std::strerror(errno));
+    }
+  }
+  ::close(fd);
+  partial_ = name;
   out_.open(partial_, binary ? std::ios::binary | std::ios::trunc : std::ios::trunc);
   if (!out_) {
+    const int err = errno;
+    std::error_code ec;
+    std::filesystem::remove(partial_, ec);
     throw InputError::in_file(target_.string(),
-                              std::string("cannot open for writing: ") + std::strerror(errno));
+                              std::string("cannot open for writing: ") + std::strerror(err));
   }
 }
 

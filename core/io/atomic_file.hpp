@@ -1,8 +1,9 @@
 // Output files that appear whole or not at all.
 //
-// Writers stream into "<target>.partial" and rename it onto the target on commit(). If the writer
-// throws, or commit() is never reached, the destructor removes the partial file, so a failed write
-// leaves no half-written output behind.
+// Writers stream into a partial file beside the target, "<target>.<pid>-<n>.partial", a name of
+// its own (created exclusively, so no file that is already there is ever opened or replaced), and
+// rename it onto the target on commit(). If the writer throws, or commit() is never reached, the
+// destructor removes the partial file, so a failed write leaves no half-written output behind.
 #pragma once
 
 #include <filesystem>

@@ -186,7 +186,9 @@ RpeResult relative_pose_error_distance(const Trajectory& estimate, const Traject
   // d is non-decreasing, so the end of the segment only moves forward with its start.
   std::size_t j = 0;
   for (std::size_t i = 0; i < d.size(); ++i) {
-    j = std::max(j, i);
+    // A segment ends at a later pose, even for a delta_m below the path's round-off (where
+    // d[i] + delta_m == d[i]).
+    j = std::max(j, i + 1);
     while (j < d.size() && d[j] < d[i] + delta_m) ++j;
     if (j == d.size()) break;
     first.push_back(i);

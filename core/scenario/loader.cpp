@@ -62,6 +62,16 @@ Value read_recursive(const std::filesystem::path& path, std::vector<std::filesys
             path.string(), name->origin().line, name->origin().column,
             "included file '" + name->text() + "' is a folder; expected a YAML file");
       }
+      // A cycle is named at the include entry that closes it.
+      std::error_code canonical_ec;
+      auto canonical_target = std::filesystem::weakly_canonical(target, canonical_ec);
+      if (canonical_ec) canonical_target = target.lexically_normal();
+      if (std::find(stack.begin(), stack.end(), canonical_target) != stack.end()) {
+        std::string chain;
+        for (const auto& p : stack) chain += p.filename().string() + " -> ";
+        throw InputError::at_line(path.string(), name->origin().line, name->origin().column,
+                                  "include cycle: " + chain + canonical_target.filename().string());
+      }
       merged = merge(merged, read_recursive(target, stack, files));
     }
     doc.erase("include");
@@ -110,6 +120,13 @@ void apply_override(Value& root, const std::string& assignment) {
   if (std::all_of(text.begin(), text.end(),
                   [](char c) { return std::isspace(static_cast<unsigned char>(c)); })) {
     throw usage("no value after '='");
+  }
+  // YAML's null (parse_yaml would make it an empty map, as it does an empty file).
+  std::string bare = text;
+  bare.erase(0, bare.find_first_not_of(" \t"));
+  bare.erase(bare.find_last_not_of(" \t") + 1);
+  if (bare == "~" || bare == "null" || bare == "Null" || bare == "NULL") {
+    throw usage("'" + bare + "' is YAML's null; give the key a value (for an empty text, '\"\"')");
   }
   Value value = parse_yaml(text, label);
   const Origin key_origin{label, 1, 0};

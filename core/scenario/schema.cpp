@@ -370,6 +370,16 @@ const Key* Section::find(const std::string& name) const {
   return nullptr;
 }
 
+namespace {
+
+// Where a key left out of `document` would go: the map's own place in its file, or the default
+// origin for a section that is itself left out everywhere above.
+Origin document_origin(const Value& document) {
+  return document.origin().file.empty() ? kDefaultOrigin : document.origin();
+}
+
+}  // namespace
+
 Value validate(const Value& document, const Section& schema, const std::string& context) {
   const std::string where = context.empty() ? "the top level" : "'" + context + "'";
   if (!document.is_map() && !document.is_null()) {
@@ -412,12 +422,16 @@ Value validate(const Value& document, const Section& schema, const std::string& 
                 kDefaultOrigin);
       }
     } else if (key.type == KeyType::List) {
-      out.set(key.name, Value::sequence(kDefaultOrigin), kDefaultOrigin);
+      out.set(key.name, Value::sequence(document_origin(document)), kDefaultOrigin);
     } else if (key.required) {
       throw error_at(document.origin(),
                      "missing required key '" + key.name + "' in " + where + " (" + key.doc + ")");
     } else if (key.default_value) {
-      out.set(key.name, *key.default_value, kDefaultOrigin);
+      // A default that a runner finds unusable is reported where the key would go: at the map
+      // that lacks it.
+      Value d = *key.default_value;
+      d.set_origin(document_origin(document));
+      out.set(key.name, std::move(d), kDefaultOrigin);
     }
   }
   return out;

@@ -6,6 +6,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <vector>
 
 #include "core/error.hpp"
 #include "core/io/atomic_file.hpp"
@@ -244,7 +245,18 @@ std::string Value::where() const {
 Value parse_yaml(const std::string& text, const std::string& file) {
   YAML::Node root;
   try {
-    root = YAML::Load(text);
+    // One document a file: a second one ("---") would otherwise be dropped unread.
+    const std::vector<YAML::Node> documents = YAML::LoadAll(text);
+    for (std::size_t i = 1; i < documents.size(); ++i) {
+      if (documents[i].IsNull()) continue;  // a '---' with nothing after it
+      const YAML::Mark m = documents[i].Mark();
+      throw InputError::at_line(
+          file, m.line >= 0 ? static_cast<std::size_t>(m.line) + 1 : 0,
+          m.column >= 0 ? static_cast<std::size_t>(m.column) + 1 : 0,
+          "a second YAML document: these files hold one, and a second would go unread (remove "
+          "the '---' before it)");
+    }
+    if (!documents.empty()) root = documents.front();
   } catch (const YAML::Exception& e) {
     throw InputError::at_line(file, static_cast<std::size_t>(e.mark.line) + 1,
                               static_cast<std::size_t>(e.mark.column) + 1, e.msg);

@@ -22,7 +22,28 @@ TEST(IoAtomicFile, AWriterThatNeverCommitsLeavesTheOldFileAndNoPartial) {
     f.stream() << "new, never committed";
   }
   EXPECT_EQ(sb::test::slurp(target), "old");
-  EXPECT_FALSE(fs::exists(target.string() + ".partial"));
+  const std::map<std::string, std::string> expected = {{"out.txt", "old"}};
+  EXPECT_EQ(sb::test::file_tree(dir), expected);  // no partial file of any name
+}
+
+TEST(IoAtomicFile, AFileThatHasThePartialNameAlreadyIsNeverOpenedOrReplaced) {
+  // "<target>.partial" was once the fixed name of the partial file, opened with truncation and
+  // renamed away: a user's file of that name was lost on every write.
+  const fs::path dir = sb::test::scratch_dir("atomic-taken");
+  const fs::path target = dir / "out.txt";
+  sb::test::spit(dir / "out.txt.partial", "the user's own file");
+  {
+    sb::io::AtomicFile f(target);
+    f.stream() << "new";
+    f.commit();
+  }
+  {
+    sb::io::AtomicFile f(target);
+    f.stream() << "never committed";
+  }
+  const std::map<std::string, std::string> expected = {{"out.txt", "new"},
+                                                       {"out.txt.partial", "the user's own file"}};
+  EXPECT_EQ(sb::test::file_tree(dir), expected);
 }
 
 TEST(IoAtomicFile, ASetOfFilesReplacesItsTargetsAndLeavesNothingAside) {

@@ -255,6 +255,18 @@ TEST(MetricsRpe, DistanceStepOnUnevenSpacing) {
   EXPECT_EQ(relative_pose_error_distance(gt, gt, 3.5).translation_m.count, 0u);
 }
 
+TEST(MetricsRpe, ADistanceBelowThePathsRoundOffStillPairsEachPoseWithALaterOne) {
+  // d[i] + 1e-300 == d[i]: every pose once paired with itself (5 pairs of zero motion).
+  Trajectory gt;
+  for (double x : {0.0, 0.3, 1.5, 1.6, 3.0}) gt.push_back(x, at(x));
+  const RpeResult r = relative_pose_error_distance(gt, gt, 1e-300);
+  ASSERT_EQ(r.errors.size(), 4u);
+  for (std::size_t k = 0; k < 4; ++k) {
+    EXPECT_EQ(r.first_index[k], k);
+    EXPECT_EQ(r.last_index[k], k + 1);
+  }
+}
+
 TEST(MetricsRpe, RejectsBadInput) {
   const JumpCase c;
   EXPECT_THROW(relative_pose_error_frames(c.est, c.gt, 0), std::invalid_argument);

@@ -387,7 +387,7 @@ TEST_F(ArmCli, UnwritableOutputsAreRefusedBeforeTraining) {
 TEST_F(ArmCli, AFailedLoadRunLeavesTheOutDirAsItWas) {
   ASSERT_EQ(generated_->exit_code, 0) << generated_->err;
   // Files of an earlier run, and a folder where the third width's (50 mm) network would be
-  // assembled: that write fails once the first two widths are done.
+  // staged: the run is refused before it trains, and nothing of the folder's is touched.
   const fs::path out = dir() / "load_all_or_nothing";
   fs::create_directories(out / "arm_load_50mm.pt.partial");
   io::write_file_atomic(out / "arm_load_50mm.pt.partial" / "in_the_way.txt", "x\n");

@@ -1,6 +1,7 @@
 // End-to-end tests of the statebench executable: exit codes, messages, and the numbers it reports.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -356,6 +357,138 @@ TEST_F(CliRun, SetReplacesAKeyAsTheFileWould) {
     EXPECT_NE(r.err.find(says), std::string::npos) << set << ": " << r.err;
     EXPECT_FALSE(std::filesystem::exists(dir / "bad")) << set;
   }
+}
+
+TEST(CliEvalTraj, TrajectoriesOfDifferentLengthsOrBadOptionsAreBadInput) {
+  const auto dir = test::scratch_dir("cli-eval-lengths");
+  const std::string lines = io::read_file(kitti07());
+  std::ofstream(dir / "three.txt")
+      << lines.substr(0, lines.find('\n', lines.find('\n', lines.find('\n') + 1) + 1) + 1);
+  std::ofstream(dir / "two.txt") << lines.substr(0, lines.find('\n', lines.find('\n') + 1) + 1);
+  // Paired by index, 2 poses against 3 was an internal error (exit 3) naming no file.
+  auto r = test::run_command(exe() + " eval traj --gt " + q(dir / "three.txt") + " --est " +
+                             q(dir / "two.txt") + " --out " + q(dir / "m.json"));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find((dir / "two.txt").string() + " has 2 poses and " +
+                       (dir / "three.txt").string() + " 3"),
+            std::string::npos)
+      << r.err;
+  // Numbers the metrics cannot use are usage errors, before anything is read.
+  for (const std::string& bad :
+       {std::string("--by-stamp --max-dt-s -1"), std::string("--max-dt-s nan"),
+        std::string("--rpe-step-m nan"), std::string("--rpe-step-frames 0")}) {
+    r = test::run_command(exe() + " eval traj --gt " + q(kitti07()) + " --est " + q(kitti07()) +
+                          " " + bad + " --out " + q(dir / "m.json"));
+    EXPECT_EQ(r.exit_code, 2) << bad << ": " << r.err;
+    EXPECT_NE(r.err.find(bad.substr(bad.rfind("--"), bad.rfind(' ') - bad.rfind("--"))),
+              std::string::npos)
+        << bad << ": " << r.err;
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir / "m.json"));
+}
+
+TEST(CliBasics, WholeNumbersAreDecimalAndNeverWrapped) {
+  const auto dir = test::scratch_dir("cli-decimal");
+  // CLI11 alone read 010 as octal (8) and -1 as the largest unsigned value.
+  const std::string run =
+      exe() + " -q run " + q(test::source_dir() / "scenarios" / "ci" / "kitti07_identity.yaml");
+  auto r = test::run_command(run + " --seed 010 --out " + q(dir / "runs"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto folder = only_subfolder(only_subfolder(dir / "runs"));
+  EXPECT_NE(io::read_file(folder / "scenario.resolved.yaml").find("\nseed: 10\n"),
+            std::string::npos);
+  for (const std::string& bad : {std::string("--seed 0x10"), std::string("--seed abc")}) {
+    r = test::run_command(run + " " + bad + " --out " + q(dir / "other"));
+    EXPECT_EQ(r.exit_code, 2) << bad;
+    EXPECT_NE(r.err.find("is not a whole number (decimal digits only)"), std::string::npos)
+        << bad << ": " << r.err;
+  }
+  r = test::run_command(exe() + " train dae --data " + q(dir) + " --out " + q(dir / "w.pt") +
+                        " --epochs 0");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--epochs: 0 is below the smallest allowed, 1"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "other"));
+}
+
+TEST_F(CliRun, ScenarioFilesHoldOneDocumentAndANameThatCanNameAFolder) {
+  const auto dir = test::scratch_dir("cli-run-docs");
+  const std::string base = "include: " + scenario("kitti07_identity.yaml").string() + "\n";
+  std::ofstream(dir / "two.yaml") << base << "---\nseed: 99\n";
+  std::ofstream(dir / "long.yaml") << base << "name: " << std::string(201, 'x') << "\n";
+  std::ofstream(dir / "dots.yaml") << base << "name: '..'\n";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"two.yaml", "two.yaml:3:1: a second YAML document"},
+      {"long.yaml", "long.yaml:2:7: 'name' must name a folder"},
+      {"dots.yaml", "dots.yaml:2:7: 'name' must name a folder"}};
+  for (const auto& [file, message] : cases) {
+    const auto r = test::run_command(exe() + " validate " + q(dir / file));
+    EXPECT_EQ(r.exit_code, 2) << file;
+    EXPECT_NE(r.err.find(message), std::string::npos) << file << ": " << r.err;
+  }
+  // A null --set value is named as such, not as "a map".
+  const auto r = test::run_command(exe() + " validate " + q(scenario("kitti07_identity.yaml")) +
+                                   " --set seed=~");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("'~' is YAML's null"), std::string::npos) << r.err;
+  // An include cycle is named at the include entry that closes it.
+  std::ofstream(dir / "a.yaml") << "include: b.yaml\nname: a\n";
+  std::ofstream(dir / "b.yaml") << "include: a.yaml\n";
+  const auto cycle = test::run_command(exe() + " validate " + q(dir / "a.yaml"));
+  EXPECT_EQ(cycle.exit_code, 2);
+  EXPECT_NE(cycle.err.find("b.yaml:1:10: include cycle: a.yaml -> b.yaml -> a.yaml"),
+            std::string::npos)
+      << cycle.err;
+}
+
+TEST_F(CliRun, AJunitPathThatCannotBeWrittenIsRefusedBeforeTheRun) {
+  const auto dir = test::scratch_dir("cli-run-junit");
+  std::ofstream(dir / "afile") << "mine\n";
+  const auto r =
+      test::run_command(exe() + " run " + q(scenario("kitti07_identity.yaml")) + " --out " +
+                        q(dir / "runs") + " --junit " + q(dir / "afile" / "j.xml"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find((dir / "afile").string() + " is not a folder"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "runs"));
+  EXPECT_EQ(io::read_file(dir / "afile"), "mine\n");
+}
+
+TEST_F(CliRun, JunitStaysWellFormedAndEvalGatesSeesOnlyTheRunsMetrics) {
+  const auto dir = test::scratch_dir("cli-run-junit-text");
+  // A gate metric with a control character (from a YAML escape): XML 1.0 allows it nowhere.
+  std::ofstream(dir / "c.yaml") << "include: " << scenario("kitti07_identity.yaml").string()
+                                << "\nname: ctl\nevaluate:\n  gates:\n"
+                                   "    - {metric: \"ate.\\x01rmse_m\", max: 1}\n";
+  auto r = test::run_command(exe() + " -q run " + q(dir / "c.yaml") + " --out " + q(dir / "runs") +
+                             " --junit " + q(dir / "j.xml"));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  const std::string xml = io::read_file(dir / "j.xml");
+  EXPECT_EQ(std::count_if(xml.begin(), xml.end(),
+                          [](char c) {
+                            return static_cast<unsigned char>(c) < 0x20 && c != '\n' && c != '\t' &&
+                                   c != '\r';
+                          }),
+            0);
+  EXPECT_NE(xml.find("ate.?rmse_m"), std::string::npos) << xml;
+  // metrics.json carries the run's "scenario" and "gates" blocks; gates never read them, in a run
+  // or in eval gates.
+  const auto m = only_subfolder(only_subfolder(dir / "runs")) / "metrics.json";
+  r = test::run_command(exe() + " eval gates " + q(scenario("kitti07_identity.yaml")) +
+                        " --metrics " + q(m) +
+                        " --set 'evaluate.gates=[{metric: scenario.seed, max: 1e30}]'");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("gate metric 'scenario.seed' is not a metric of this run"),
+            std::string::npos)
+      << r.err;
+  // A metric that is there but not a number says so.
+  nlohmann::json j = read_json(m);
+  j["ate"]["rmse_m"] = "0.1";
+  io::write_file_atomic(dir / "typed.json", j.dump());
+  r = test::run_command(exe() + " eval gates " + q(scenario("kitti07_identity.yaml")) +
+                        " --metrics " + q(dir / "typed.json"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("gate metric 'ate.rmse_m' is a string in the run's metrics, not a number"),
+            std::string::npos)
+      << r.err;
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 
 #include "core/io/atomic_file.hpp"
 #include "core/io/csv.hpp"
+#include "core/io/nclt.hpp"
 #include "core/report/canvas.hpp"
 #include "estimators/learn/runtime.hpp"
 #include "tests/support/test_paths.hpp"
@@ -290,6 +291,42 @@ TEST(ToolsOdometry, TrainDaeOnTheFirstFractionOfEachFolder) {
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_NE(r.err.find("--network"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir / "w3.pt"));
+}
+
+TEST(ToolsOdometry, AnNcltSourceNamesWhatIsWrongWithItsFiles) {
+  const fs::path dir = test::scratch_dir("odometry-nclt-bad");
+  fs::create_directories(dir / "vs");
+  PointCloud cloud;
+  for (int i = 0; i < 50; ++i) cloud.push_back(Eigen::Vector3f(1.0f + 0.1f * i, 2.0f, 0.5f));
+  io::write_nclt_sync_scan(dir / "vs" / "1300000001000000.bin", cloud);
+  write(dir / "empty.csv", "");
+  const auto scenario = [&](const std::string& name, const std::string& nclt) {
+    write(dir / name, "name: nclt-bad\nrunner: odometry\nodometry:\n  source:\n    kind: nclt\n" +
+                          nclt + "  protocol: sequential\n  methods: [plane-icp]\n");
+    return test::run_command(exe() + " -q run " + q(dir / name) + " --out " + q(dir / "runs"));
+  };
+  // A ground truth with no pose crashed the run (front() of an empty trajectory).
+  auto r = scenario("empty.yaml", "    nclt: {velodyne_sync_dir: vs, ground_truth: empty.csv}\n");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find((dir / "empty.csv").string() + ": holds no ground-truth pose"),
+            std::string::npos)
+      << r.err;
+  // A scan not named by its time stamp was an internal error (std::stod).
+  Trajectory gt;
+  gt.push_back(1300000000.0, geom::Pose::Identity());
+  gt.push_back(1300000002.0, geom::Pose::Identity());
+  io::write_nclt_ground_truth(dir / "gt.csv", gt);
+  io::write_nclt_sync_scan(dir / "vs" / "scan_extra.bin", cloud);
+  r = scenario("named.yaml", "    nclt: {velodyne_sync_dir: vs, ground_truth: gt.csv}\n");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find((dir / "vs" / "scan_extra.bin").string() + ": is not named <utime>.bin"),
+            std::string::npos)
+      << r.err;
+  // A folder left at its default is named by its key, at the section that lacks it.
+  r = scenario("unset.yaml", "    nclt: {ground_truth: gt.csv}\n");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("unset.yaml:6:11: 'velodyne_sync_dir' is not set"), std::string::npos)
+      << r.err;
 }
 
 }  // namespace

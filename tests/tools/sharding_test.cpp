@@ -301,10 +301,80 @@ TEST(ToolsSharding, BadShardOptionsAndMismatchedShardsAreRefused) {
   const auto other_resume =
       test::run_command(exe() + " generate " + q(other) + " --out " + q(dir / "a0") + " --resume");
   EXPECT_EQ(other_resume.exit_code, 2);
-  EXPECT_NE(other_resume.err.find("was made by another scenario, seed, build or sharding"),
+  EXPECT_NE(other_resume.err.find(
+                "was made by another scenario, seed, build, output options or sharding"),
             std::string::npos)
       << other_resume.err;
   EXPECT_TRUE(fs::exists(dir / "a0" / "manifest.json"));
+}
+
+TEST(ToolsSharding, OutputOptionsStrayFilesAndLyingShardBlocksAreRefused) {
+  const fs::path dir = test::scratch_dir("shard-strict");
+  const fs::path sc = lidar_scenario(dir, 3, 4);
+  const auto gen = [&](const std::string& args) {
+    return test::run_command("env -u SLURM_ARRAY_TASK_ID -u JOB_COMPLETION_INDEX " + exe() +
+                             " -q generate " + q(sc) + " " + args);
+  };
+  // A trailing separator names the folder itself: it was assembled inside it as "a/.partial".
+  ASSERT_EQ(gen("--out " + q(dir.string() + "/a/")).exit_code, 0);
+  EXPECT_TRUE(fs::exists(dir / "a" / "manifest.json"));
+  EXPECT_FALSE(fs::exists(dir / "a" / ".partial"));
+
+  // --resume with other output options would mix .label and .npy labels: refused, untouched.
+  fs::copy(dir / "a", dir / "b", fs::copy_options::recursive);
+  auto r = gen("--out " + q(dir / "b") + " --resume --labels npy");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("header.outputs.labels differs"), std::string::npos) << r.err;
+  EXPECT_EQ(difference(dir / "a", dir / "b"), "");
+
+  // A repair never deletes or lists a file generate did not make.
+  flip_byte(dir / "b" / "velodyne" / "000001.bin", 100);
+  std::ofstream(dir / "b" / "velodyne" / "notes.txt") << "mine\n";
+  r = gen("--out " + q(dir / "b") + " --resume");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("holds 1 file its manifest.json does not list (" +
+                       (dir / "b" / "velodyne" / "notes.txt").string()),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(io::read_file(dir / "b" / "velodyne" / "notes.txt"), "mine\n");
+  EXPECT_FALSE(fs::exists(dir / "b.partial"));
+
+  // Shards of other output options do not merge.
+  ASSERT_EQ(gen("--out " + q(dir / "s0") + " --shard-count 2 --shard-index 0").exit_code, 0);
+  ASSERT_EQ(gen("--out " + q(dir / "s1") + " --shard-count 2 --shard-index 1 --ply").exit_code, 0);
+  r = test::run_command(exe() + " merge " + q(dir / "s0") + " " + q(dir / "s1") + " --out " +
+                        q(dir / "m"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("'outputs' differs"), std::string::npos) << r.err;
+
+  // A shard block that claims an index beyond its count (merge crashed on it), or a count far
+  // beyond the shards given (merge ran out of memory), is bad input.
+  ASSERT_EQ(gen("--out " + q(dir / "t1") + " --shard-count 2 --shard-index 1").exit_code, 0);
+  nlohmann::json m = nlohmann::json::parse(io::read_file(dir / "t1" / "manifest.json"));
+  m["shard"]["index"] = 7;
+  io::write_file_atomic(dir / "t1" / "manifest.json", m.dump(2));
+  r = test::run_command(exe() + " merge " + q(dir / "s0") + " " + q(dir / "t1") + " --out " +
+                        q(dir / "m"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("t1/manifest.json: \"shard\" is not a shard generate makes: index 7 of "
+                       "count 2"),
+            std::string::npos)
+      << r.err;
+  ASSERT_EQ(
+      gen("--out " + q(dir / "huge") + " --shard-count 100000000000 --shard-index 1").exit_code, 0);
+  r = test::run_command(exe() + " merge " + q(dir / "huge") + " --out " + q(dir / "m"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("shard 0 of 100000000000 is missing"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "m"));
+
+  // Shard options are decimal whole numbers: -1 wrapped to the largest count, 010 was shard 8.
+  r = gen("--out " + q(dir / "neg") + " --shard-count -1 --shard-index 0");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--shard-count: '-1' is not a whole number"), std::string::npos) << r.err;
+  r = gen("--out " + q(dir / "ten") + " --shard-count 12 --shard-index 010");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(io::read_file(dir / "ten" / "manifest.json"))["shard"]["index"],
+            10);
 }
 
 }  // namespace

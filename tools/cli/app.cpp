@@ -5,6 +5,8 @@
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <optional>
@@ -27,6 +29,45 @@
 namespace sb::tools {
 
 namespace {
+
+// Whole numbers on the command line are decimal digits: CLI11 reads 010 as octal and 0x3 as hex,
+// and an unsigned option takes -1 as its largest value. Leading zeros are dropped (010 is 10, as
+// `seed: 010` in a scenario), and the number must be at least `min`.
+CLI::Validator whole_number(unsigned long long min) {
+  return CLI::Validator(
+      [min](std::string& s) -> std::string {
+        if (s.empty() || s.find_first_not_of("0123456789") != std::string::npos) {
+          return "'" + s + "' is not a whole number (decimal digits only)";
+        }
+        const std::size_t nz = s.find_first_not_of('0');
+        s = nz == std::string::npos ? "0" : s.substr(nz);
+        if (s.size() < 20 && std::stoull(s) < min) {
+          return s + " is below the smallest allowed, " + std::to_string(min);
+        }
+        return "";
+      },
+      min == 0 ? "WHOLE NUMBER" : "WHOLE NUMBER >= " + std::to_string(min));
+}
+
+// A folder named on the command line, without a trailing separator: "out/" names "out", whose
+// "out.partial" is assembled beside it, not inside it.
+std::filesystem::path folder_argument(const std::string& text) {
+  std::filesystem::path p = std::filesystem::path(text).lexically_normal();
+  if (p.filename().empty() && p.has_relative_path()) p = p.parent_path();
+  return p;
+}
+
+// A finite number > 0 (CLI::PositiveNumber lets nan and inf through).
+const CLI::Validator kFinitePositive(
+    [](std::string& s) -> std::string {
+      char* end = nullptr;
+      const double v = std::strtod(s.c_str(), &end);
+      if (s.empty() || *end != '\0' || !std::isfinite(v) || !(v > 0.0)) {
+        return "'" + s + "' is not a finite number > 0";
+      }
+      return "";
+    },
+    "NUMBER > 0");
 
 int validate_files(const std::vector<std::string>& files, const std::vector<std::string>& sets) {
   for (const auto& f : files) {
@@ -61,6 +102,11 @@ int eval_traj(const EvalTrajArgs& a) {
   }
   const Trajectory gt = load_trajectory({a.format, a.gt, a.gt_times, a.calib});
   const Trajectory est = load_trajectory({a.format, a.est, a.est_times, a.calib});
+  if (!a.by_stamp && est.size() != gt.size()) {
+    throw InputError(a.est + " has " + std::to_string(est.size()) + " poses and " + a.gt + " " +
+                     std::to_string(gt.size()) +
+                     "; pairing by index needs as many of each (or pass --by-stamp)");
+  }
   TrajectoryEvalOptions options;
   options.rpe_step_frames = a.rpe_step_frames;
   options.rpe_step_m = a.rpe_step_m;
@@ -81,6 +127,7 @@ void add_seed_option(CLI::App& command, std::optional<std::int64_t>& seed) {
       .add_option("--seed", seed,
                   "root seed in place of the scenario's `seed:`; the run's "
                   "scenario.resolved.yaml records it")
+      ->transform(whole_number(0))
       ->check(CLI::Range(std::int64_t{0}, std::int64_t{9'200'000'000'000'000'000}));
 }
 
@@ -137,13 +184,14 @@ int run_cli(int argc, char** argv) {
       ->check(CLI::IsMember(alignment_names()))
       ->capture_default_str();
   traj->add_option("--rpe-step-frames", et.rpe_step_frames, "RPE frame step")
-      ->check(CLI::PositiveNumber)
+      ->transform(whole_number(1))
       ->capture_default_str();
   traj->add_option("--rpe-step-m", et.rpe_step_m, "RPE distance step, metres")
-      ->check(CLI::PositiveNumber)
+      ->check(kFinitePositive)
       ->capture_default_str();
   traj->add_flag("--by-stamp", et.by_stamp, "pair poses by time stamp instead of by index");
   traj->add_option("--max-dt-s", et.max_dt_s, "largest stamp difference when pairing by stamp")
+      ->check(kFinitePositive)
       ->capture_default_str();
   traj->add_option("--out", et.out, "where metrics.json goes")->capture_default_str();
   traj->add_flag("--force", et.force, "replace an existing --out file");
@@ -197,10 +245,13 @@ int run_cli(int argc, char** argv) {
   std::optional<std::size_t> shard_index;
   std::size_t shard_count = 1;
   bool resume = false;
-  generate->add_option("--shard-index", shard_index,
-                       "the shard to make, from 0 (default: SLURM_ARRAY_TASK_ID, then "
-                       "JOB_COMPLETION_INDEX)");
+  generate
+      ->add_option("--shard-index", shard_index,
+                   "the shard to make, from 0 (default: SLURM_ARRAY_TASK_ID, then "
+                   "JOB_COMPLETION_INDEX)")
+      ->transform(whole_number(0));
   generate->add_option("--shard-count", shard_count, "split the dataset into this many shards")
+      ->transform(whole_number(0))
       ->capture_default_str();
   generate->add_flag("--resume", resume,
                      "continue DIR.partial, or verify DIR, making only missing or corrupt units");
@@ -234,14 +285,23 @@ int run_cli(int argc, char** argv) {
       ->add_option("--width", td.width,
                    "channels of the first stage (default: the network's own, 32, 8 or 16)")
       ->check(CLI::Range(2, 64));
-  train_dae->add_option("--epochs", td.epochs, "most epochs")->capture_default_str();
+  train_dae->add_option("--epochs", td.epochs, "most epochs")
+      ->transform(whole_number(1))
+      ->capture_default_str();
   train_dae->add_option("--patience", td.patience, "early stopping patience")
+      ->transform(whole_number(1))
       ->capture_default_str();
-  train_dae->add_option("--lr", td.learning_rate, "Adam learning rate")->capture_default_str();
+  train_dae->add_option("--lr", td.learning_rate, "Adam learning rate")
+      ->check(kFinitePositive)
+      ->capture_default_str();
   train_dae->add_option("--seed", td.seed, "seed of noise, shuffling and weights")
+      ->transform(whole_number(0))
       ->capture_default_str();
-  train_dae->add_option("--threads", td.threads, "CPU threads")->capture_default_str();
+  train_dae->add_option("--threads", td.threads, "CPU threads")
+      ->transform(whole_number(1))
+      ->capture_default_str();
   train_dae->add_option("--max-scans", td.max_scans, "at most this many scans a folder (0: all)")
+      ->transform(whole_number(0))
       ->capture_default_str();
   train_dae
       ->add_option("--first-fraction", td.first_fraction,
@@ -277,18 +337,19 @@ int run_cli(int argc, char** argv) {
   train_clf
       ->add_option("--train-sweeps", tc.train_sweeps,
                    "training sweeps per configuration, stitched from the recorded ones")
-      ->check(CLI::PositiveNumber)
+      ->transform(whole_number(1))
       ->capture_default_str();
   train_clf->add_option("--epochs", tc.epochs, "most epochs")
-      ->check(CLI::PositiveNumber)
+      ->transform(whole_number(1))
       ->capture_default_str();
   train_clf->add_option("--patience", tc.patience, "early stopping patience")
-      ->check(CLI::PositiveNumber)
+      ->transform(whole_number(1))
       ->capture_default_str();
   train_clf->add_option("--seed", tc.seed, "seed of stitching, weights and shuffling")
+      ->transform(whole_number(0))
       ->capture_default_str();
   train_clf->add_option("--threads", tc.threads, "CPU threads")
-      ->check(CLI::PositiveNumber)
+      ->transform(whole_number(1))
       ->capture_default_str();
   train_clf->add_flag("--force", tc.force, "replace an existing --out file");
 
@@ -303,14 +364,16 @@ int run_cli(int argc, char** argv) {
       ->required();
   train_load->add_option("--out-dir", tl.out_dir, "folder for arm_load_<width>mm.pt")->required();
   train_load->add_option("--epochs", tl.epochs, "most epochs")
-      ->check(CLI::PositiveNumber)
+      ->transform(whole_number(1))
       ->capture_default_str();
   train_load->add_option("--patience", tl.patience, "early stopping patience")
-      ->check(CLI::PositiveNumber)
+      ->transform(whole_number(1))
       ->capture_default_str();
-  train_load->add_option("--seed", tl.seed, "seed of weights and shuffling")->capture_default_str();
+  train_load->add_option("--seed", tl.seed, "seed of weights and shuffling")
+      ->transform(whole_number(0))
+      ->capture_default_str();
   train_load->add_option("--threads", tl.threads, "CPU threads")
-      ->check(CLI::PositiveNumber)
+      ->transform(whole_number(1))
       ->capture_default_str();
   train_load
       ->add_option("--steady-window-s", tl.steady_window_s,
@@ -342,21 +405,22 @@ int run_cli(int argc, char** argv) {
       ->check(CLI::IsMember({"atrous", "cnn2", "cnn3", "dct-svm"}))
       ->capture_default_str();
   train_sonar->add_option("--epochs", ts.epochs, "most epochs")
-      ->check(CLI::PositiveNumber)
+      ->transform(whole_number(1))
       ->capture_default_str();
   train_sonar->add_option("--patience", ts.patience, "early stopping patience")
-      ->check(CLI::PositiveNumber)
+      ->transform(whole_number(1))
       ->capture_default_str();
   train_sonar->add_option("--batch-size", ts.batch_size, "frames per Adam step")
-      ->check(CLI::PositiveNumber)
+      ->transform(whole_number(1))
       ->capture_default_str();
   train_sonar->add_option("--learning-rate", ts.learning_rate, "Adam step size")
-      ->check(CLI::PositiveNumber)
+      ->check(kFinitePositive)
       ->capture_default_str();
   train_sonar->add_option("--seed", ts.seed, "seed of weights, shuffling and mirroring")
+      ->transform(whole_number(0))
       ->capture_default_str();
   train_sonar->add_option("--threads", ts.threads, "CPU threads")
-      ->check(CLI::PositiveNumber)
+      ->transform(whole_number(1))
       ->capture_default_str();
   train_sonar->add_flag("--force", ts.force, "replace an existing --out file");
 
@@ -467,14 +531,14 @@ int run_cli(int argc, char** argv) {
     if (predict_psi->parsed()) return predict_arm_pressures_command(pp);
     if (generate->parsed()) {
       go.scenario = go_scenario;
-      go.out = go_out;
+      go.out = folder_argument(go_out);
       go.timestamps = !no_timestamps;
       go.shard = resolve_shard(shard_index, shard_count, resume);
       return generate_dataset(go);
     }
     if (merge->parsed()) {
       std::vector<std::filesystem::path> shards(merge_shards.begin(), merge_shards.end());
-      return merge_datasets(shards, merge_out);
+      return merge_datasets(shards, folder_argument(merge_out));
     }
     if (run->parsed()) {
       for (const auto& p : run_paths) ro.scenarios.emplace_back(p);

@@ -229,6 +229,13 @@ int train_arm_load_command(const TrainArmLoadArgs& a) {
     }
     outputs[w] = fs::path(a.out_dir) / load_network_file(inputs, w);
     check_output_file(outputs[w], "--out-dir " + a.out_dir + ": " + outputs[w].string(), a.force);
+    // Each network is staged as "<file>.partial" until all of them are put in place (below). A
+    // path of that name that is already there is somebody's: it is never replaced.
+    const fs::path staged = outputs[w].string() + ".partial";
+    if (fs::symlink_status(staged).type() != fs::file_type::not_found) {
+      throw InputError::in_file(staged.string(),
+                                "exists, where train arm-load stages its network: move it away");
+    }
   }
   std::vector<fs::path> files = all_files(sweeps);
   files.push_back(data / kArmCharacterisationFile);

@@ -74,6 +74,11 @@ Trajectory load_trajectory(const TrajectorySource& source) {
 
 TrajectoryEvaluation evaluate_trajectory(const Trajectory& estimate, const Trajectory& ground_truth,
                                          const TrajectoryEvalOptions& options) {
+  if (!options.associate_by_stamp && estimate.size() != ground_truth.size()) {
+    throw InputError("the estimate has " + std::to_string(estimate.size()) +
+                     " poses and the ground truth " + std::to_string(ground_truth.size()) +
+                     "; pairing by index needs as many of each (or pair them by time stamp)");
+  }
   const metrics::Association pairs =
       options.associate_by_stamp
           ? metrics::associate_by_stamp(estimate, ground_truth, options.max_dt_s)

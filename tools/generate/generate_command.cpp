@@ -79,9 +79,20 @@ int generate_dataset(const GenerateOptions& o) {
   const std::string resolved_yaml = scenario::to_yaml(sc.resolved);
 
   DatasetPlan plan;
-  plan.header = {{"scenario", sc.name},     {"scenario_sha256", sha256_hex(resolved_yaml)},
-                 {"seed", sc.seed},         {"sensor", setup->lidar->spec().name},
-                 {"sweeps", setup->sweeps}, {"libraries", library_versions()}};
+  plan.header = {{"scenario", sc.name},
+                 {"scenario_sha256", sha256_hex(resolved_yaml)},
+                 {"seed", sc.seed},
+                 {"sensor", setup->lidar->spec().name},
+                 {"sweeps", setup->sweeps},
+                 {"libraries", library_versions()},
+                 // What the output options make: --resume and merge refuse a dataset made with
+                 // others instead of mixing both kinds of file.
+                 {"outputs",
+                  {{"labels", o.labels},
+                   {"timestamps", o.timestamps},
+                   {"ply", o.ply},
+                   {"nclt", o.nclt},
+                   {"figures", o.figures}}}};
   plan.units = setup->sweeps;
   plan.unit_name = "sweeps";
   plan.write_common = [&](const std::filesystem::path& dir) {

@@ -6,7 +6,10 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <set>
+#include <string>
 #include <system_error>
+#include <vector>
 
 #include "core/error.hpp"
 #include "core/io/atomic_file.hpp"
@@ -184,7 +187,7 @@ struct Assembly {
 void check_identity(const nlohmann::json& want, const nlohmann::json& have, const fs::path& where) {
   const std::string d = first_difference(want, have);
   if (!d.empty()) {
-    throw UsageError(where.string() + " was made by another scenario, seed, build or sharding (" +
+    throw UsageError(where.string() + " was made by another scenario, seed, build, output options or sharding (" +
                      d + " differs); --resume continues only the same generation");
   }
 }
@@ -306,6 +309,32 @@ GenerationResult generate_sharded(const DatasetPlan& plan, const fs::path& out,
         for (const auto& [k, v] : r.totals) result.totals[k] += v;
       }
       return result;
+    }
+    // A repair remakes units and writes the manifest anew. A file the manifest does not list was
+    // not made by generate: it would be deleted with its unit's folder, or listed as part of the
+    // dataset. Refuse instead, and touch nothing.
+    std::set<std::string> listed{"manifest.json"};
+    for (const FileEntry& f : manifest_files(manifest, (out / "manifest.json").string())) {
+      listed.insert(f.path);
+    }
+    std::vector<std::string> strays;
+    for (const auto& e : fs::recursive_directory_iterator(out)) {
+      if (e.is_directory()) continue;
+      const std::string rel = fs::relative(e.path(), out).generic_string();
+      if (!listed.count(rel)) strays.push_back(rel);
+    }
+    if (!strays.empty()) {
+      std::sort(strays.begin(), strays.end());
+      std::string names;
+      for (std::size_t i = 0; i < strays.size() && i < 5; ++i) {
+        names += (i ? ", " : "") + (out / strays[i]).string();
+      }
+      if (strays.size() > 5) names += " and " + std::to_string(strays.size() - 5) + " more";
+      throw UsageError(out.string() + " needs repair, but holds " + std::to_string(strays.size()) +
+                       " file" + (strays.size() == 1 ? "" : "s") +
+                       " its manifest.json does not list (" + names +
+                       "); generate --resume repairs only what it made: move " +
+                       (strays.size() == 1 ? "it" : "them") + " away and run again");
     }
     spdlog::info("{}: repairing a finished dataset", out.string());
     fs::rename(out, partial);

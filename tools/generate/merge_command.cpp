@@ -65,6 +65,16 @@ Shard read_shard(const fs::path& dir) {
       throw InputError::in_file(manifest_path.string(),
                                 "\"shard\" needs index, count, first, last, units and summed");
     }
+    // The block must describe the shard generate makes: index I of N >= 1 holding the units
+    // shard_range gives.
+    if (s.count < 1 || s.index >= s.count ||
+        shard_range(s.units, s.index, s.count) != std::make_pair(s.first, s.last)) {
+      throw InputError::in_file(
+          manifest_path.string(),
+          "\"shard\" is not a shard generate makes: index " + std::to_string(s.index) +
+              " of count " + std::to_string(s.count) + " with units [" + std::to_string(s.first) +
+              ", " + std::to_string(s.last) + ") of " + std::to_string(s.units));
+    }
   }
   for (const FileEntry& f : s.files) {
     if (!is_record(f.path)) continue;
@@ -133,7 +143,7 @@ int merge_datasets(const std::vector<fs::path>& shard_dirs, const fs::path& out)
     shards.push_back(read_shard(d));
   }
   const Shard& ref = shards.front();
-  std::vector<const Shard*> by_index(ref.count, nullptr);
+  std::map<std::size_t, const Shard*> by_index;  // a shard block may claim any count
   for (const Shard& s : shards) {
     const std::string d = first_difference(ref.identity, s.identity);
     if (!d.empty()) {
@@ -145,14 +155,14 @@ int merge_datasets(const std::vector<fs::path>& shard_dirs, const fs::path& out)
                        std::to_string(s.count) + " but " + ref.dir.string() + " is one of " +
                        std::to_string(ref.count));
     }
-    if (by_index[s.index]) {
-      throw UsageError("shard " + std::to_string(s.index) + " is given twice: " +
-                       by_index[s.index]->dir.string() + " and " + s.dir.string());
+    const auto [it, added] = by_index.emplace(s.index, &s);
+    if (!added) {
+      throw UsageError("shard " + std::to_string(s.index) +
+                       " is given twice: " + it->second->dir.string() + " and " + s.dir.string());
     }
-    by_index[s.index] = &s;
   }
-  for (std::size_t i = 0; i < by_index.size(); ++i) {
-    if (!by_index[i]) {
+  for (std::size_t i = 0; i < ref.count; ++i) {
+    if (!by_index.count(i)) {
       throw UsageError("shard " + std::to_string(i) + " of " + std::to_string(ref.count) +
                        " is missing; merge needs every shard");
     }
@@ -190,10 +200,10 @@ int merge_datasets(const std::vector<fs::path>& shard_dirs, const fs::path& out)
   fs::create_directories(partial);
   std::map<std::string, FileEntry> known;
   std::map<std::string, std::uint64_t> totals;
-  for (const Shard* s : by_index) {
+  for (const auto& [index, s] : by_index) {
     for (const FileEntry& f : s->files) {
       const bool shared = !s->unit_files.count(f.path);
-      if (shared && s != by_index.front()) continue;
+      if (shared && index != 0) continue;
       if (known.count(f.path)) {
         throw UsageError((s->dir / f.path).string() + " is also in another shard");
       }

@@ -102,7 +102,9 @@ int generate_sonar_dataset(const ScenarioFile& sc, const GenerateOptions& o) {
                  {"sensor", lab.spec.name},
                  {"train_passes", train},
                  {"validation_passes", val},
-                 {"libraries", library_versions()}};
+                 {"libraries", library_versions()},
+                 // --resume and merge refuse a dataset made with other output options.
+                 {"outputs", {{"figures", o.figures}}}};
   plan.units = 1 + train + val;
   plan.unit_name = "passes";
   plan.write_common = [&](const std::filesystem::path& dir) {

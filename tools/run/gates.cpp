@@ -104,9 +104,15 @@ std::vector<GateResult> evaluate_gates(const scenario::Value& gates,
     if (const auto* v = g.find("max")) r.max = v->as_double();
     const nlohmann::json* value = find_metric(metrics, r.metric);
     if (!value || !(value->is_number() || value->is_null())) {
-      std::string msg = "gate metric '" + r.metric + "' is not a metric of this run";
-      const std::string near = scenario::nearest(r.metric, metric_names(metrics));
-      if (!near.empty()) msg += "; did you mean '" + near + "'?";
+      std::string msg;
+      if (value) {
+        msg = "gate metric '" + r.metric + "' is a " + value->type_name() +
+              " in the run's metrics, not a number";
+      } else {
+        msg = "gate metric '" + r.metric + "' is not a metric of this run";
+        const std::string near = scenario::nearest(r.metric, metric_names(metrics));
+        if (!near.empty()) msg += "; did you mean '" + near + "'?";
+      }
       r.error = InputError::at_line(metric.origin().file, metric.origin().line,
                                     metric.origin().column, msg)
                     .what();

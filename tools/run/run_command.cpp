@@ -127,9 +127,9 @@ ScenarioOutcome run_one(const ScenarioFile& sc, const std::filesystem::path& run
   outcome.name = sc.name;
   outcome.runner = sc.runner->name();
   const auto start = std::chrono::steady_clock::now();
-  outcome.dir = new_folder(run_dir, sc.name);
   spdlog::info("scenario {} ({}): running", sc.name, sc.runner->name());
   try {
+    outcome.dir = new_folder(run_dir, sc.name);
     io::write_file_atomic(
         outcome.dir / "scenario.resolved.yaml",
         "# resolved from " + sc.path.filename().string() + "\n" + scenario::to_yaml(sc.resolved));
@@ -157,7 +157,8 @@ ScenarioOutcome run_one(const ScenarioFile& sc, const std::filesystem::path& run
     }
   } catch (const InputError& e) {
     // No half-written scenario folder: what failed leaves nothing behind.
-    std::filesystem::remove_all(outcome.dir);
+    std::error_code ec;
+    if (!outcome.dir.empty()) std::filesystem::remove_all(outcome.dir, ec);
     outcome.status = "error";
     outcome.message = e.what();
     spdlog::error("{}", e.what());
@@ -170,6 +171,17 @@ ScenarioOutcome run_one(const ScenarioFile& sc, const std::filesystem::path& run
   return outcome;
 }
 
+// Text for an XML attribute: escaped as HTML is, and without the control characters that XML 1.0
+// allows nowhere, not even as character references (each becomes '?').
+std::string xml_text(const std::string& text) {
+  std::string out = report::html_escape(text);
+  for (char& c : out) {
+    const auto u = static_cast<unsigned char>(c);
+    if (u < 0x20 && c != '\t' && c != '\n' && c != '\r') c = '?';
+  }
+  return out;
+}
+
 std::string junit_xml(const std::vector<ScenarioOutcome>& outcomes) {
   std::size_t tests = 0, failures = 0, errors = 0;
   std::string body;
@@ -179,19 +191,18 @@ std::string junit_xml(const std::vector<ScenarioOutcome>& outcomes) {
     std::size_t e = 0;
     if (o.status == "error" && !o.kept) {
       ++e;
-      cases += "    <testcase classname=\"" + report::html_escape(o.name) + "\" name=\"run\">\n";
-      cases +=
-          "      <error message=\"" + report::html_escape(o.message) + "\"/>\n    </testcase>\n";
+      cases += "    <testcase classname=\"" + xml_text(o.name) + "\" name=\"run\">\n";
+      cases += "      <error message=\"" + xml_text(o.message) + "\"/>\n    </testcase>\n";
     }
     for (const auto& g : o.gates) {
-      cases += "    <testcase classname=\"" + report::html_escape(o.name) + "\" name=\"" +
-               report::html_escape(g.metric) + "\">\n";
+      cases += "    <testcase classname=\"" + xml_text(o.name) + "\" name=\"" + xml_text(g.metric) +
+               "\">\n";
       if (!g.error.empty()) {
         ++e;
-        cases += "      <error message=\"" + report::html_escape(g.error) + "\"/>\n";
+        cases += "      <error message=\"" + xml_text(g.error) + "\"/>\n";
       } else if (!g.passed) {
         ++f;
-        cases += "      <failure message=\"" + report::html_escape(g.describe()) + "\"/>\n";
+        cases += "      <failure message=\"" + xml_text(g.describe()) + "\"/>\n";
       }
       cases += "    </testcase>\n";
     }
@@ -201,9 +212,9 @@ std::string junit_xml(const std::vector<ScenarioOutcome>& outcomes) {
     errors += e;
     char time[32];
     std::snprintf(time, sizeof(time), "%.3f", o.seconds);
-    body += "  <testsuite name=\"" + report::html_escape(o.name) + "\" tests=\"" +
-            std::to_string(n) + "\" failures=\"" + std::to_string(f) + "\" errors=\"" +
-            std::to_string(e) + "\" time=\"" + time + "\">\n" + cases + "  </testsuite>\n";
+    body += "  <testsuite name=\"" + xml_text(o.name) + "\" tests=\"" + std::to_string(n) +
+            "\" failures=\"" + std::to_string(f) + "\" errors=\"" + std::to_string(e) +
+            "\" time=\"" + time + "\">\n" + cases + "  </testsuite>\n";
   }
   return "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites name=\"statebench\" tests=\"" +
          std::to_string(tests) + "\" failures=\"" + std::to_string(failures) + "\" errors=\"" +
@@ -232,9 +243,25 @@ report::Table summary_table(const std::vector<ScenarioOutcome>& outcomes,
 
 int run_scenarios(const RunOptions& options) {
   if (options.scenarios.empty()) throw UsageError("run needs at least one scenario file");
-  if (!options.junit.empty() && std::filesystem::exists(options.junit) && !options.force) {
-    throw UsageError("--junit " + options.junit.string() +
-                     " exists; pass --force to replace it, or choose another path");
+  if (!options.junit.empty()) {
+    namespace fs = std::filesystem;
+    const fs::path& j = options.junit;
+    if (fs::is_directory(j))
+      throw UsageError("--junit " + j.string() + " is a folder; name a file");
+    if (fs::exists(j) && !options.force) {
+      throw UsageError("--junit " + j.string() +
+                       " exists; pass --force to replace it, or choose another path");
+    }
+    // Its nearest existing parent must be a folder, or the file could only fail after the run.
+    for (fs::path p = fs::absolute(j).parent_path(); !p.empty(); p = p.parent_path()) {
+      if (fs::exists(p)) {
+        if (!fs::is_directory(p)) {
+          throw UsageError("--junit " + j.string() + ": " + p.string() + " is not a folder");
+        }
+        break;
+      }
+      if (p == p.parent_path()) break;
+    }
   }
   // Every file is checked before anything runs or is written.
   std::vector<ScenarioFile> scenarios;
@@ -250,7 +277,6 @@ int run_scenarios(const RunOptions& options) {
   summary.write_markdown(run_dir / "summary.md");
   const std::string junit = junit_xml(outcomes);
   io::write_file_atomic(run_dir / "junit.xml", junit);
-  if (!options.junit.empty()) io::write_file_atomic(options.junit, junit);
 
   std::cout << summary.to_markdown() << "\n";
   for (const auto& o : outcomes) {
@@ -271,6 +297,9 @@ int run_scenarios(const RunOptions& options) {
       std::cout << "report: " << (o.dir / "report.html").string() << "\n";
     }
   }
+  std::cout.flush();
+  // After the results are out: a --junit that cannot be written still leaves them on stdout.
+  if (!options.junit.empty()) io::write_file_atomic(options.junit, junit);
 
   int code = 0;
   for (const auto& o : outcomes) {
@@ -300,7 +329,12 @@ int eval_gates(const std::filesystem::path& scenario, const std::filesystem::pat
     spdlog::warn("{} is of scenario '{}', {} is '{}'", metrics_path.string(),
                  name->get<std::string>(), scenario.string(), sc.name);
   }
-  const auto gates = evaluate_gates(*sc.resolved.find_path("evaluate.gates"), metrics);
+  // The gates see what a run's gates see: its metrics, without the "scenario" and "gates" blocks
+  // that `run` adds to metrics.json after evaluating them.
+  nlohmann::json measured = metrics;
+  measured.erase("scenario");
+  measured.erase("gates");
+  const auto gates = evaluate_gates(*sc.resolved.find_path("evaluate.gates"), measured);
   int code = 0;
   for (const auto& g : gates) {
     if (!g.error.empty()) {

@@ -10,6 +10,8 @@ namespace sb::tools {
 
 namespace {
 
+constexpr std::size_t kMaxNameBytes = 200;
+
 std::string join(const std::vector<std::string>& items) {
   std::string out;
   for (std::size_t i = 0; i < items.size(); ++i) out += (i ? ", " : "") + items[i];
@@ -65,14 +67,22 @@ ScenarioFile load_scenario(const std::filesystem::path& path, std::optional<std:
   runner->check(out.resolved);
   out.name = out.resolved.at("name").as_string();
   out.seed = static_cast<std::uint64_t>(out.resolved.at("seed").as_int());
+  const auto& name_origin = out.resolved.at("name").origin();
   for (char c : out.name) {
     if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.')) {
-      const auto& o = out.resolved.at("name").origin();
-      throw InputError::at_line(o.file, o.line, o.column,
+      throw InputError::at_line(name_origin.file, name_origin.line, name_origin.column,
                                 "'name' may hold letters, digits, '-', '_' and '.' only (it names "
                                 "a folder); got '" +
                                     out.name + "'");
     }
+  }
+  // The run folder's subfolder: a name of its own, short enough for any file system (255 bytes a
+  // name, with room for the "-N" a repeated name gets).
+  if (out.name.empty() || out.name == "." || out.name == ".." || out.name.size() > kMaxNameBytes) {
+    throw InputError::at_line(name_origin.file, name_origin.line, name_origin.column,
+                              "'name' must name a folder: not empty, '.' or '..', and at most " +
+                                  std::to_string(kMaxNameBytes) + " characters; got '" +
+                                  out.name.substr(0, 40) + (out.name.size() > 40 ? "...'" : "'"));
   }
   return out;
 }

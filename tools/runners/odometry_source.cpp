@@ -18,10 +18,12 @@ InputError error_at(const scenario::Value& v, const std::string& msg) {
   return InputError::at_line(v.origin().file, v.origin().line, v.origin().column, msg);
 }
 
-std::vector<std::filesystem::path> bin_files(const scenario::Value& dir_value) {
+std::vector<std::filesystem::path> bin_files(const scenario::Value& dir_value,
+                                             const std::string& key) {
   const std::filesystem::path dir = dir_value.as_string();
-  if (dir.empty() || !std::filesystem::is_directory(dir)) {
-    throw error_at(dir_value, "'" + dir.string() + "' is not a folder of .bin scans");
+  if (dir.empty()) throw error_at(dir_value, "'" + key + "' is not set: a folder of .bin scans");
+  if (!std::filesystem::is_directory(dir)) {
+    throw error_at(dir_value, key + " '" + dir.string() + "' is not a folder of .bin scans");
   }
   std::vector<std::filesystem::path> files;
   for (const auto& e : std::filesystem::directory_iterator(dir)) {
@@ -35,7 +37,7 @@ std::vector<std::filesystem::path> bin_files(const scenario::Value& dir_value) {
 LidarSequence load_kitti(const scenario::Value& k, std::size_t first, std::size_t count) {
   LidarSequence seq;
   seq.name = "kitti";
-  const auto files = bin_files(k.at("velodyne_dir"));
+  const auto files = bin_files(k.at("velodyne_dir"), "velodyne_dir");
   if (k.at("poses").as_string().empty()) {
     throw error_at(k, "a KITTI source needs 'poses' (the ground truth)");
   }
@@ -61,14 +63,24 @@ LidarSequence load_kitti(const scenario::Value& k, std::size_t first, std::size_
 LidarSequence load_nclt(const scenario::Value& n, std::size_t first, std::size_t count) {
   LidarSequence seq;
   seq.name = "nclt";
-  const auto files = bin_files(n.at("velodyne_sync_dir"));
-  if (n.at("ground_truth").as_string().empty()) {
+  const auto files = bin_files(n.at("velodyne_sync_dir"), "velodyne_sync_dir");
+  const std::string gt_path = n.at("ground_truth").as_string();
+  if (gt_path.empty()) {
     throw error_at(n, "an NCLT source needs 'ground_truth' (the ground-truth CSV)");
   }
-  const Trajectory gt = io::read_nclt_ground_truth(n.at("ground_truth").as_string());
+  const Trajectory gt = io::read_nclt_ground_truth(gt_path);
+  if (gt.size() == 0) throw InputError::in_file(gt_path, "holds no ground-truth pose");
   const std::size_t end = count == 0 ? files.size() : std::min(files.size(), first + count);
   for (std::size_t i = first; i < end; ++i) {
-    const double t = 1e-6 * std::stod(files[i].stem().string());
+    // velodyne_sync scans are named by their time stamp, <utime>.bin in microseconds.
+    const std::string stem = files[i].stem().string();
+    if (stem.empty() || stem.size() > 19 ||
+        stem.find_first_not_of("0123456789") != std::string::npos) {
+      throw InputError::in_file(files[i].string(),
+                                "is not named <utime>.bin (a time stamp in microseconds), as "
+                                "NCLT's velodyne_sync scans are");
+    }
+    const double t = 1e-6 * static_cast<double>(std::stoull(stem));
     if (t < gt.stamps_s.front() || t > gt.stamps_s.back()) continue;  // outside the ground truth
     seq.scans.push_back(io::read_nclt_sync_scan(files[i]));
     seq.ground_truth.push_back(t, gt.at(t));
