@@ -12,6 +12,42 @@ namespace {
 using detail::Line;
 using detail::LineCursor;
 using detail::Token;
+
+// KITTI prints 6 to 9 significant digits, so the rotation blocks of real files are orthonormal to
+// about 1e-6. A thousand times that still tells round-off from a block that is no rotation at all
+// (zeros, a scaled identity, a projection matrix), which the SVD projection would otherwise turn
+// into some rotation without a word.
+constexpr double kRotationTolerance = 1e-3;
+
+// Empty when the rotation block R of a row-major 3x4 matrix is a rotation up to the printed
+// precision; else how it fails to be one, for the caller to put in its message.
+std::string rotation_problem(const double* m) {
+  Eigen::Matrix3d R;
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) R(r, c) = m[4 * r + c];
+  }
+  const double off = (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
+  if (!(off <= kRotationTolerance)) {
+    return "max |R^T R - I| = " + detail::to_text(off) + ", expected at most " +
+           detail::to_text(kRotationTolerance);
+  }
+  const double det = R.determinant();
+  if (!(det > 0.0)) {
+    return "det(R) = " + detail::to_text(det) + " (a reflection), expected +1";
+  }
+  return {};
+}
+
+// The error about entry key of calib, at the entry's line when the calib was read from a file (a
+// KittiCalib filled in code has no lines).
+InputError calib_error(const KittiCalib& calib, const std::string& key,
+                       const std::string& message) {
+  const auto it = calib.lines.find(key);
+  if (it == calib.lines.end()) {
+    return InputError::in_file(calib.source, "'" + key + ":' " + message);
+  }
+  return InputError::at_line(calib.source, it->second, 0, "'" + key + ":' " + message);
+}
 }  // namespace
 
 PointCloud read_kitti_scan(const std::filesystem::path& path) {
@@ -70,6 +106,12 @@ std::vector<geom::Pose> read_kitti_poses(const std::filesystem::path& path) {
     double m[12];
     for (std::size_t k = 0; k < 12; ++k) {
       m[k] = detail::finite_double_at(file, line, tokens[first + k], "a finite pose entry");
+    }
+    const std::string problem = rotation_problem(m);
+    if (!problem.empty()) {
+      throw InputError::at_line(
+          file, line.number, tokens[first].column,
+          "the rotation block R (pose entries 1-3, 5-7, 9-11) is not a rotation: " + problem);
     }
     poses.push_back(geom::from_3x4(m));
   }
@@ -140,6 +182,11 @@ geom::Pose KittiCalib::pose(const std::string& key) const {
     throw InputError::in_file(source, "'" + key + ":' holds " + std::to_string(it->second.size()) +
                                           " numbers, expected 12 (row-major 3x4)");
   }
+  const std::string problem = rotation_problem(it->second.data());
+  if (!problem.empty()) {
+    throw calib_error(*this, key,
+                      "is not a rigid transform [R | t]: R is not a rotation: " + problem);
+  }
   return geom::from_3x4(it->second.data());
 }
 
@@ -152,6 +199,8 @@ geom::Pose KittiCalib::velo_to_cam() const {
     const auto& R = r->second;
     const auto& T = t->second;
     const double m[12] = {R[0], R[1], R[2], T[0], R[3], R[4], R[5], T[1], R[6], R[7], R[8], T[2]};
+    const std::string problem = rotation_problem(m);
+    if (!problem.empty()) throw calib_error(*this, "R", "is not a rotation: " + problem);
     return geom::from_3x4(m);
   }
   throw InputError::in_file(source,
@@ -191,6 +240,7 @@ KittiCalib read_kitti_calib(const std::filesystem::path& path) {
       values.push_back(v);
     }
     calib.entries[key] = std::move(values);
+    calib.lines[key] = line.number;
   }
   return calib;
 }

@@ -35,8 +35,9 @@ void write_kitti_scan(const std::filesystem::path& path, const PointCloud& cloud
 // Reads KITTI poses: one pose a line, 12 numbers of the row-major 3x4 matrix [R | t] (t in
 // metres), or 13 numbers whose first (a frame index or time) is ignored. Blank lines and lines
 // starting with '#' are skipped. Matrices are kept as read (not re-orthonormalised; see
-// geom::orthonormalize). Throws InputError::at_line on a malformed or non-finite number or a line
-// with another count of numbers.
+// geom::orthonormalize). Throws InputError::at_line on a malformed or non-finite number, a line
+// with another count of numbers, or a rotation block R that is not a rotation to the printed
+// precision (max |R^T R - I| above 1e-3, or det(R) <= 0).
 std::vector<geom::Pose> read_kitti_poses(const std::filesystem::path& path);
 
 // Writes 12 numbers a line in %.9e format (10 significant digits, the KITTI devkit layout);
@@ -55,14 +56,17 @@ void write_kitti_times(const std::filesystem::path& path, const std::vector<doub
 struct KittiCalib {
   std::string source;                                  // the file it was read from
   std::map<std::string, std::vector<double>> entries;  // key (without ':') -> numbers in order
+  std::map<std::string, std::size_t> lines;            // key -> the line its numbers came from
 
-  // The 12-number entry key as a pose. Throws InputError naming source when the key is missing or
-  // does not hold 12 numbers.
+  // The 12-number entry key as a rigid transform. Throws InputError naming source when the key is
+  // missing or does not hold 12 numbers, and naming its line when the rotation block is not a
+  // rotation (as read_kitti_poses checks it; a projection matrix P0..P3 is no pose).
   geom::Pose pose(const std::string& key) const;
 
   // Velodyne-to-camera-0 transform Tr (p_cam = Tr * p_velo): the entry "Tr", else
   // "Tr_velo_to_cam", else the raw files' R (9 numbers) and T (3). Throws InputError naming source
-  // when none is there. LIDAR-frame poses are Tr^-1 * P * Tr (Trajectory::conjugated).
+  // when none is there, and naming the line of Tr, Tr_velo_to_cam or R when its rotation is not a
+  // rotation. LIDAR-frame poses are Tr^-1 * P * Tr (Trajectory::conjugated).
   geom::Pose velo_to_cam() const;
 };
 

@@ -160,6 +160,8 @@ Trajectory read_nclt_ground_truth(const std::filesystem::path& path) {
   detail::LineCursor lines(text);
   Line line;
   static const char* const kNames[7] = {"utime", "x", "y", "z", "roll", "pitch", "heading"};
+  std::size_t previous_line = 0;
+  std::string previous_utime;
   while (lines.next(line)) {
     if (detail::blank_or_comment(line.text)) continue;
     detail::split_delimited(line.text, ',', fields);
@@ -187,6 +189,18 @@ Trajectory read_nclt_ground_truth(const std::filesystem::path& path) {
     const double stamp_s = detail::parse_uint64(fields[0].text, utime)
                                ? static_cast<double>(utime) * 1e-6
                                : v[0] * 1e-6;
+    // Associating by stamp needs time order; a utime that goes back (or repeats) is a merged or
+    // mis-sorted file, refused here where its line is still known. Strict, as the KITTI times are.
+    // Distinct microsecond counts stay distinct and ordered as seconds (1 us is above the ulp of
+    // any stamp before the year 2200), so comparing the seconds is exact.
+    if (!traj.stamps_s.empty() && !(stamp_s > traj.stamps_s.back())) {
+      throw InputError::at_line(
+          file, line.number, fields[0].column,
+          "utime " + std::string(fields[0].text) + " is not after the previous " + previous_utime +
+              " (line " + std::to_string(previous_line) + "); expected strictly increasing utimes");
+    }
+    previous_line = line.number;
+    previous_utime = std::string(fields[0].text);
     geom::Pose pose = geom::Pose::Identity();
     pose.linear() = geom::from_euler_rpy(v[4], v[5], v[6]);
     pose.translation() = Eigen::Vector3d(v[1], v[2], v[3]);

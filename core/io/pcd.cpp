@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -38,8 +39,13 @@ struct Header {
   std::size_t data_offset = 0;  // first byte after the DATA line
   std::size_t data_line = 0;
   std::size_t fields_line = 0;
-  std::size_t points_line = 0;
+  // Where the point count came from, for messages: "POINTS (line 10)", "WIDTH (line 6)" or
+  // "WIDTH * HEIGHT (lines 6 and 7)" when there is no POINTS line.
+  std::string count_key;
+  std::string count_lines;
 };
+
+std::string count_origin(const Header& h) { return h.count_key + " (" + h.count_lines + ")"; }
 
 Attribute attribute_from_name(std::string_view n) {
   if (n == "x") return Attribute::x;
@@ -87,7 +93,10 @@ Header parse_header(const std::string& file, std::string_view bytes) {
   bool have_fields = false, have_size = false, have_type = false;
   bool have_width = false, have_points = false;
   std::uint64_t width = 0, height = 1;
-  std::size_t type_line = 0, size_line = 0;
+  std::size_t type_line = 0, size_line = 0, width_line = 0, height_line = 0, points_line = 0;
+  // Line of each key met so far. A second FIELDS would silently replace the first and leave the
+  // SIZE and TYPE read for it describing other fields, so every key may appear once.
+  std::map<std::string, std::size_t, std::less<>> seen;
   while (true) {
     if (!lines.next(line)) {
       throw InputError::at_line(file, std::max<std::size_t>(line.number, 1), 0,
@@ -97,6 +106,16 @@ Header parse_header(const std::string& file, std::string_view bytes) {
     if (detail::blank_or_comment(line.text)) continue;
     detail::split_whitespace(line.text, tok);
     const std::string_view key = tok[0].text;
+    // COLUMNS is the old name of FIELDS: both name the same list.
+    const std::string_view same = key == "COLUMNS" ? std::string_view("FIELDS") : key;
+    const auto before = seen.find(same);
+    if (before != seen.end()) {
+      throw InputError::at_line(file, line.number, tok[0].column,
+                                std::string(key) + " repeats the " + std::string(same) +
+                                    " of line " + std::to_string(before->second) +
+                                    "; expected each header key once");
+    }
+    seen.emplace(std::string(same), line.number);
     if (key == "VERSION") {
       static const char* const kVersions[] = {".5", ".6", ".7", "0.5", "0.6", "0.7"};
       bool ok = tok.size() == 2;
@@ -170,12 +189,14 @@ Header parse_header(const std::string& file, std::string_view bytes) {
       if (key == "WIDTH") {
         width = v;
         have_width = true;
+        width_line = line.number;
       } else if (key == "HEIGHT") {
         height = v;
+        height_line = line.number;
       } else {
         h.points = v;
         have_points = true;
-        h.points_line = line.number;
+        points_line = line.number;
       }
     } else if (key == "VIEWPOINT") {
       if (tok.size() != 8) {
@@ -225,7 +246,7 @@ Header parse_header(const std::string& file, std::string_view bytes) {
     if (!have_points) {
       h.points = width * height;
     } else if (width * height != h.points) {
-      throw InputError::at_line(file, h.points_line, 0,
+      throw InputError::at_line(file, points_line, 0,
                                 "POINTS " + std::to_string(h.points) + " differs from WIDTH * " +
                                     "HEIGHT = " + std::to_string(width) + " * " +
                                     std::to_string(height) + "; expected them equal");
@@ -233,6 +254,16 @@ Header parse_header(const std::string& file, std::string_view bytes) {
   } else if (!have_points) {
     throw InputError::at_line(file, h.data_line, 0,
                               "header has neither POINTS nor WIDTH; expected the point count");
+  }
+  if (have_points) {
+    h.count_key = "POINTS";
+    h.count_lines = "line " + std::to_string(points_line);
+  } else if (height_line == 0) {
+    h.count_key = "WIDTH";
+    h.count_lines = "line " + std::to_string(width_line);
+  } else {
+    h.count_key = "WIDTH * HEIGHT";
+    h.count_lines = "lines " + std::to_string(width_line) + " and " + std::to_string(height_line);
   }
 
   bool mapped[8] = {};
@@ -278,11 +309,21 @@ void read_binary(const std::string& file, const std::string& bytes, const Header
   const std::size_t available = bytes.size() - h.data_offset;
   if (h.points > available / h.stride) {
     throw InputError::at_byte(file, bytes.size(),
-                              "data ends here, but POINTS (line " + std::to_string(h.points_line) +
-                                  ") declares " + std::to_string(h.points) + " points of " +
+                              "data ends here, but " + count_origin(h) + " declares " +
+                                  std::to_string(h.points) + " points of " +
                                   std::to_string(h.stride) + " bytes from byte " +
                                   std::to_string(h.data_offset) + "; the file holds " +
                                   std::to_string(available / h.stride) + " points");
+  }
+  // Bytes past the declared points mean the header and the data disagree (a stale POINTS, a
+  // wrong SIZE, two files run together); reading only the first part would hide that.
+  const std::size_t end = h.data_offset + static_cast<std::size_t>(h.points) * h.stride;
+  if (end != bytes.size()) {
+    throw InputError::at_byte(file, end,
+                              std::to_string(bytes.size() - end) + " bytes of data after the " +
+                                  std::to_string(h.points) + " points of " +
+                                  std::to_string(h.stride) + " bytes that " + count_origin(h) +
+                                  " declares; expected the file to end here");
   }
   std::vector<detail::RecordField> fields;
   for (const auto& f : h.fields) fields.push_back({&f.name, f.scalar, f.attribute, f.offset});
@@ -296,12 +337,11 @@ void read_ascii(const std::string& file, const std::string& bytes, const Header&
   const std::size_t available = bytes.size() - h.data_offset;
   const std::size_t most = (available + 1) / (2 * h.values);
   if (h.points > most) {
-    throw InputError::at_byte(file, bytes.size(),
-                              "data ends here, but POINTS (line " + std::to_string(h.points_line) +
-                                  ") declares " + std::to_string(h.points) + " ascii points of " +
-                                  std::to_string(h.values) + " values from byte " +
-                                  std::to_string(h.data_offset) + "; the file holds at most " +
-                                  std::to_string(most));
+    throw InputError::at_byte(
+        file, bytes.size(),
+        "data ends here, but " + count_origin(h) + " declares " + std::to_string(h.points) +
+            " ascii points of " + std::to_string(h.values) + " values from byte " +
+            std::to_string(h.data_offset) + "; the file holds at most " + std::to_string(most));
   }
   const std::size_t n = static_cast<std::size_t>(h.points);
   cloud.resize(n);
@@ -314,8 +354,8 @@ void read_ascii(const std::string& file, const std::string& bytes, const Header&
       if (!lines.next(line)) {
         throw InputError::at_line(file, line.number, 0,
                                   "file ends after " + std::to_string(i) + " of " +
-                                      std::to_string(n) + " points (POINTS, line " +
-                                      std::to_string(h.points_line) + ")");
+                                      std::to_string(n) + " points (" + h.count_key + ", " +
+                                      h.count_lines + ")");
       }
       detail::split_whitespace(line.text, tok);
     } while (tok.empty());
@@ -335,6 +375,15 @@ void read_ascii(const std::string& file, const std::string& bytes, const Header&
                                       "', got " + detail::quoted(t.text));
       }
     }
+  }
+  // As for binary data, a line past the declared points means the header and the data disagree.
+  // Blank lines (a trailing newline or two) carry no data and are allowed.
+  while (lines.next(line)) {
+    detail::split_whitespace(line.text, tok);
+    if (tok.empty()) continue;
+    throw InputError::at_line(file, line.number, tok[0].column,
+                              "a data line after the " + std::to_string(n) + " points that " +
+                                  count_origin(h) + " declares; expected no more points");
   }
 }
 

@@ -30,9 +30,11 @@ void write_pcd(const std::filesystem::path& path, const PointCloud& cloud,
 // (seconds), ring, label; fields with COUNT > 1 and unknown names are skipped. NaN points of
 // organised clouds are kept. Throws InputError for DATA binary_compressed (LZF, not supported:
 // convert with `pcl_convert_pcd_ascii_binary IN OUT 1`), an unknown key or TYPE letter (naming the
-// header line and column), SIZE/TYPE/COUNT lists that do not match FIELDS, a missing x, y or z,
-// POINTS != WIDTH * HEIGHT, and a POINTS count that needs more bytes than the file holds (checked
-// before anything is allocated).
+// header line and column), a header key given twice (FIELDS and COLUMNS count as one), SIZE/TYPE/
+// COUNT lists that do not match FIELDS, a missing x, y or z, POINTS != WIDTH * HEIGHT, a POINTS
+// count that needs more bytes than the file holds (checked before anything is allocated), and
+// data past the declared points (binary: naming the byte offset where it starts; ascii: the first
+// line that is not blank).
 PointCloud read_pcd(const std::filesystem::path& path);
 
 }  // namespace sb::io

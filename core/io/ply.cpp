@@ -28,9 +28,10 @@ struct Header {
   std::uint64_t vertex_count = 0;
   std::size_t vertex_line = 0;  // header line of "element vertex"
   std::vector<Property> properties;
-  std::size_t stride = 0;       // bytes of one binary vertex
-  std::size_t data_offset = 0;  // first byte after end_header
-  std::size_t last_line = 0;    // line number of end_header
+  std::size_t stride = 0;              // bytes of one binary vertex
+  std::size_t data_offset = 0;         // first byte after end_header
+  std::size_t last_line = 0;           // line number of end_header
+  bool elements_after_vertex = false;  // some element (faces, ...) is declared after the vertices
 };
 
 bool scalar_from_name(std::string_view s, Scalar& type) {
@@ -133,6 +134,7 @@ Header parse_header(const std::string& file, std::string_view bytes) {
             "expected 'element <name> <count>', got " + detail::quoted(line.text));
       }
       ++element_index;
+      if (element_index > 0) h.elements_after_vertex = true;
       if (element_index == 0) {
         if (tok[1].text != "vertex") {
           throw InputError::at_line(
@@ -211,6 +213,17 @@ void read_binary(const std::string& file, const std::string& bytes, const Header
             " bytes from byte " + std::to_string(h.data_offset) + "; the file holds " +
             std::to_string(available / h.stride) + " vertices");
   }
+  // With no element declared after the vertices, bytes past them belong to nothing the header
+  // describes: a vertex count or a property list that is wrong, or two files run together.
+  const std::size_t end = h.data_offset + static_cast<std::size_t>(h.vertex_count) * h.stride;
+  if (!h.elements_after_vertex && end != bytes.size()) {
+    throw InputError::at_byte(
+        file, end,
+        std::to_string(bytes.size() - end) + " bytes of data after the " +
+            std::to_string(h.vertex_count) + " vertices of " + std::to_string(h.stride) +
+            " bytes declared in the header (line " + std::to_string(h.vertex_line) +
+            "), and the header declares no element after them; expected the file to end here");
+  }
   std::vector<detail::RecordField> fields;
   for (const auto& p : h.properties) fields.push_back({&p.name, p.type, p.attribute, p.offset});
   detail::decode_records(file, bytes, h.data_offset, h.stride,
@@ -262,6 +275,19 @@ void read_ascii(const std::string& file, const std::string& bytes, const Header&
                                       "', got " + detail::quoted(tok[k].text));
       }
     }
+  }
+  // As for binary data: with no element after the vertices, a further line is data the header
+  // does not describe. Blank lines (a trailing newline or two) carry no data and are allowed.
+  if (h.elements_after_vertex) return;
+  while (lines.next(line)) {
+    detail::split_whitespace(line.text, tok);
+    if (tok.empty()) continue;
+    throw InputError::at_line(file, line.number, tok[0].column,
+                              "a data line after the " + std::to_string(n) +
+                                  " vertices declared in the header (line " +
+                                  std::to_string(h.vertex_line) +
+                                  "), and the header declares no element after them; expected "
+                                  "no more data");
   }
 }
 

@@ -25,8 +25,10 @@ void write_ply(const std::filesystem::path& path, const PointCloud& cloud);
 // The vertex element must be the first element; later elements (faces, ...) are ignored.
 // Throws InputError for binary_big_endian, a list property in the vertex element, a missing x, y
 // or z, an unknown type or keyword (naming the header line), a value that does not fit its
-// attribute (e.g. a negative ring), and a vertex count that needs more bytes than the file holds
-// (naming the byte offset where the data ends; checked before anything is allocated).
+// attribute (e.g. a negative ring), a vertex count that needs more bytes than the file holds
+// (naming the byte offset where the data ends; checked before anything is allocated), and, when
+// no element is declared after the vertices, data past them (binary: naming the byte offset where
+// it starts; ascii: the first line that is not blank).
 PointCloud read_ply(const std::filesystem::path& path);
 
 }  // namespace sb::io

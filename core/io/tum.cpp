@@ -23,6 +23,7 @@ Trajectory read_tum(const std::filesystem::path& path) {
                                        "a finite qy",
                                        "a finite qz",
                                        "a finite qw"};
+  std::size_t previous_line = 0;
   while (lines.next(line)) {
     if (detail::blank_or_comment(line.text)) continue;
     detail::split_whitespace(line.text, tokens);
@@ -33,6 +34,17 @@ Trajectory read_tum(const std::filesystem::path& path) {
     }
     double v[8];
     for (int k = 0; k < 8; ++k) v[k] = detail::finite_double_at(file, line, tokens[k], kWhat[k]);
+    // Associating by stamp and interpolating need time order; a stamp that goes back (or repeats)
+    // is a merged or mis-sorted file, refused here where its line is still known. Strict, as the
+    // KITTI times are.
+    if (!traj.stamps_s.empty() && !(v[0] > traj.stamps_s.back())) {
+      throw InputError::at_line(file, line.number, tokens[0].column,
+                                "time " + detail::to_text(v[0]) + " s is not after the previous " +
+                                    detail::to_text(traj.stamps_s.back()) + " s (line " +
+                                    std::to_string(previous_line) +
+                                    "); expected strictly increasing times");
+    }
+    previous_line = line.number;
     Eigen::Quaterniond q(v[7], v[4], v[5], v[6]);  // Eigen's constructor takes w first
     const double norm = q.norm();
     if (!(norm >= 0.9 && norm <= 1.1)) {

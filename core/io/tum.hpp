@@ -11,7 +11,8 @@ namespace sb::io {
 // Reads a TUM trajectory. Each quaternion is normalised; one whose norm lies outside [0.9, 1.1]
 // is rejected as a likely column mix-up. Lines are kept in file order (not sorted). Throws
 // InputError::at_line naming the line and column on a malformed or non-finite number, a line
-// with another count of numbers than 8, or a quaternion far from unit norm.
+// with another count of numbers than 8, a quaternion far from unit norm, or a time that is not
+// after the one before it (times must be strictly increasing).
 Trajectory read_tum(const std::filesystem::path& path);
 
 // Writes a "# timestamp tx ty tz qx qy qz qw" comment line, then one pose a line, every number in

@@ -171,6 +171,82 @@ TEST(IoKitti, TrajectoryStampsFromTimesOrTenHertz) {
   EXPECT_NE(msg.find("holds 5 times, expected one per pose"), std::string::npos) << msg;
 }
 
+TEST(IoKitti, EveryRealPoseFileAndCalibReads) {
+  // The rotation check must let the printed round-off of real files through: every ground-truth
+  // pose of sequences 00-08 and every Tr of the calib files.
+  static const std::size_t kLines[] = {4541, 1101, 4661, 801, 271, 2761, 1101, 1101, 4071};
+  for (int seq = 0; seq <= 8; ++seq) {
+    const std::string name = "0" + std::to_string(seq);
+    const auto traj =
+        sb::io::read_kitti_trajectory(kPoses / (name + ".txt"), kPoses / (name + "_times.txt"));
+    EXPECT_EQ(traj.size(), kLines[seq]) << name;
+  }
+  EXPECT_EQ(sb::io::read_kitti_trajectory(kSeq07 / "poses_seq07_subset.txt").size(), 5u);
+  const auto groups = sb::io::read_kitti_calib(kPoses / "calib_Tr_velo_to_cam.txt");
+  for (const char* key : {"Tr_00_02", "Tr_03", "Tr_04_10"}) {
+    const sb::geom::Pose Tr = groups.pose(key);
+    EXPECT_NEAR(Tr.linear().determinant(), 1.0, 1e-6) << key;
+  }
+  EXPECT_NEAR(sb::io::read_kitti_calib(kSeq07 / "calib.txt").velo_to_cam().linear().determinant(),
+              1.0, 1e-6);
+}
+
+TEST(IoKitti, PoseWhoseRotationBlockIsNoRotationNamesItsLine) {
+  const auto path = sb::test::scratch_dir("kitti_not_rotation") / "p.txt";
+  const std::string good = "1 0 0 0 0 1 0 0 0 0 1 0\n";
+  // All zeros and 2 * I were once projected onto some rotation by the SVD without a word.
+  spit(path, good + "0 0 0 1 0 0 0 2 0 0 0 3\n");
+  std::string msg = input_error_of([&] { sb::io::read_kitti_poses(path); });
+  EXPECT_NE(
+      msg.find(path.string() + ":2:1: the rotation block R (pose entries 1-3, 5-7, 9-11) is not a "
+                               "rotation: max |R^T R - I| = 1, expected at most 0.001"),
+      std::string::npos)
+      << msg;
+  spit(path, good + good + "2 0 0 0 0 2 0 0 0 0 2 0\n");
+  msg = input_error_of([&] { sb::io::read_kitti_trajectory(path); });
+  EXPECT_NE(msg.find(path.string() + ":3:1: the rotation block R (pose entries 1-3, 5-7, 9-11) "
+                                     "is not a rotation: max |R^T R - I| = 3"),
+            std::string::npos)
+      << msg;
+  // Orthonormal but a reflection; with a leading frame index the column is the first entry's.
+  spit(path, "000000 1 0 0 0 0 1 0 0 0 0 -1 0\n");
+  msg = input_error_of([&] { sb::io::read_kitti_poses(path); });
+  EXPECT_NE(msg.find(path.string() + ":1:8: the rotation block R (pose entries 1-3, 5-7, 9-11) "
+                                     "is not a rotation: det(R) = -1 (a reflection), expected +1"),
+            std::string::npos)
+      << msg;
+  // Just past the tolerance is refused; round-off well within it is kept as printed.
+  spit(path, "1.0011 0 0 0 0 1 0 0 0 0 1 0\n");
+  msg = input_error_of([&] { sb::io::read_kitti_poses(path); });
+  EXPECT_NE(msg.find(path.string() + ":1:1: the rotation block R"), std::string::npos) << msg;
+  spit(path, "0.9999995 0 0 0 0 1.0000004 0 0 0 0 1 0\n");
+  EXPECT_EQ(sb::io::read_kitti_poses(path).at(0).linear()(0, 0), 0.9999995);
+}
+
+TEST(IoKitti, CalibTransformWhoseRotationIsNoRotationNamesItsLine) {
+  const auto path = sb::test::scratch_dir("kitti_calib_not_rotation") / "calib.txt";
+  spit(path,
+       "P0: 7.18e+02 0 6.07e+02 0 0 7.18e+02 1.85e+02 0 0 0 1 0\n"
+       "Tr: 0 0 0 1 0 0 0 2 0 0 0 3\n");
+  const auto calib = sb::io::read_kitti_calib(path);
+  std::string msg = input_error_of([&] { (void)calib.velo_to_cam(); });
+  EXPECT_NE(msg.find(path.string() + ":2: 'Tr:' is not a rigid transform [R | t]: R is not a "
+                                     "rotation: max |R^T R - I| = 1"),
+            std::string::npos)
+      << msg;
+  // A projection matrix is no rigid transform either.
+  msg = input_error_of([&] { (void)calib.pose("P0"); });
+  EXPECT_NE(msg.find(path.string() + ":1: 'P0:' is not a rigid transform"), std::string::npos)
+      << msg;
+  // The raw files' R and T: a reflection in R names R's line.
+  spit(path, "calib_time: 15-Mar-2012 11:37:16\nT: 1 2 3\nR: 1 0 0 0 -1 0 0 0 1\n");
+  msg = input_error_of([&] { (void)sb::io::read_kitti_calib(path).velo_to_cam(); });
+  EXPECT_NE(msg.find(path.string() + ":3: 'R:' is not a rotation: det(R) = -1"), std::string::npos)
+      << msg;
+  spit(path, "T: 1 2 3\nR: 0 -1 0 0 0 -1 1 0 0\n");
+  EXPECT_EQ(sb::io::read_kitti_calib(path).velo_to_cam().translation(), Eigen::Vector3d(1, 2, 3));
+}
+
 TEST(IoKitti, FailedWritesLeaveNoFile) {
   const auto dir = sb::test::scratch_dir("kitti_fail");
   spit(dir / "plain", "x");

@@ -173,6 +173,31 @@ TEST(IoNclt, GroundTruthSkipsNanRowsAndBuildsPosesFromEuler) {
   EXPECT_NEAR(rpy.z(), 1.5, 1e-12);
 }
 
+TEST(IoNclt, GroundTruthUtimeNotAfterThePreviousNamesItsLine) {
+  const auto path = sb::test::scratch_dir("nclt_gt_order") / "gt.csv";
+  // A stamp that goes back would later fail associate_by_stamp as an internal error. The NaN row
+  // is skipped, so the row before line 4 is line 2.
+  spit(path,
+       "1335704127812909,1.5,-2.25,0.125,0.01,-0.02,1.5\n"
+       "1335704127822909,1.6,-2.35,0.13,0.02,-0.03,1.5\n"
+       "1335704127832909,nan,nan,nan,nan,nan,nan\n"
+       "1335704127817909,1.7,-2.45,0.14,0.02,-0.03,1.5\n");
+  std::string msg = input_error_of([&] { sb::io::read_nclt_ground_truth(path); });
+  EXPECT_NE(msg.find(path.string() +
+                     ":4:1: utime 1335704127817909 is not after the previous 1335704127822909 "
+                     "(line 2); expected strictly increasing utimes"),
+            std::string::npos)
+      << msg;
+  // A repeated utime is refused as well, as the KITTI times reader refuses a repeated time.
+  spit(path,
+       "1335704127812909,1.5,-2.25,0.125,0.01,-0.02,1.5\n"
+       "1335704127812909,1.6,-2.35,0.13,0.02,-0.03,1.5\n");
+  msg = input_error_of([&] { sb::io::read_nclt_ground_truth(path); });
+  EXPECT_NE(msg.find(path.string() + ":2:1: utime 1335704127812909 is not after the previous"),
+            std::string::npos)
+      << msg;
+}
+
 TEST(IoNclt, GroundTruthRoundTripIsByteExactAfterTheFirstWrite) {
   const auto dir = sb::test::scratch_dir("nclt_gt_rt");
   sb::Trajectory t;

@@ -167,6 +167,83 @@ TEST(IoPcd, PointsBeyondTheFileAreRejectedBeforeAllocating) {
   EXPECT_NE(msg.find(":8: file ends after 2 of 3 points"), std::string::npos) << msg;
 }
 
+TEST(IoPcd, RepeatedHeaderKeyNamesItsLine) {
+  const auto path = sb::test::scratch_dir("pcd_repeat") / "r.pcd";
+  // A second FIELDS once replaced the first and decoded the data with the other list.
+  spit(path,
+       "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nFIELDS y x z\nPOINTS 1\nDATA ascii\n"
+       "1 2 3\n");
+  std::string msg = input_error_of([&] { sb::io::read_pcd(path); });
+  EXPECT_NE(msg.find(path.string() +
+                     ":5:1: FIELDS repeats the FIELDS of line 2; expected each header key once"),
+            std::string::npos)
+      << msg;
+  // COLUMNS is the old name of FIELDS, so it repeats it too.
+  spit(path,
+       "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOLUMNS x y z\nPOINTS 1\n"
+       "DATA ascii\n1 2 3\n");
+  msg = input_error_of([&] { sb::io::read_pcd(path); });
+  EXPECT_NE(msg.find(path.string() + ":5:1: COLUMNS repeats the FIELDS of line 2"),
+            std::string::npos)
+      << msg;
+  spit(path,
+       "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nPOINTS 1\n# note\n  POINTS 1\n"
+       "DATA ascii\n1 2 3\n");
+  msg = input_error_of([&] { sb::io::read_pcd(path); });
+  EXPECT_NE(msg.find(path.string() + ":7:3: POINTS repeats the POINTS of line 5"),
+            std::string::npos)
+      << msg;
+}
+
+TEST(IoPcd, CountFromWidthAndHeightNamesTheirLinesWhenTheDataIsShort) {
+  const auto dir = sb::test::scratch_dir("pcd_width");
+  const std::string head = "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\n";
+  // No POINTS line: the count is WIDTH * HEIGHT, and the message once said "POINTS (line 0)".
+  std::string bytes = head + "WIDTH 2\nHEIGHT 2\nDATA binary\n" + std::string(3 * 12, '\0');
+  spit(dir / "wh.pcd", bytes);
+  std::string msg = input_error_of([&] { sb::io::read_pcd(dir / "wh.pcd"); });
+  EXPECT_NE(msg.find((dir / "wh.pcd").string() + ": byte " + std::to_string(bytes.size()) +
+                     ": data ends here, but WIDTH * HEIGHT (lines 5 and 6) declares 4 points"),
+            std::string::npos)
+      << msg;
+  bytes = head + "WIDTH 2\nDATA binary\n" + std::string(12, '\0');
+  spit(dir / "w.pcd", bytes);
+  msg = input_error_of([&] { sb::io::read_pcd(dir / "w.pcd"); });
+  EXPECT_NE(msg.find(": data ends here, but WIDTH (line 5) declares 2 points"), std::string::npos)
+      << msg;
+  spit(dir / "w_ascii.pcd", head + "WIDTH 3\nDATA ascii\n1.0 2.0 3.0\n4.0 5.0 6.0\n");
+  msg = input_error_of([&] { sb::io::read_pcd(dir / "w_ascii.pcd"); });
+  EXPECT_NE(msg.find((dir / "w_ascii.pcd").string() + ":8: file ends after 2 of 3 points (WIDTH, "
+                                                      "line 5)"),
+            std::string::npos)
+      << msg;
+}
+
+TEST(IoPcd, DataPastTheDeclaredPointsNamesWhereItStarts) {
+  const auto dir = sb::test::scratch_dir("pcd_extra");
+  sb::io::write_pcd(dir / "ok.pcd", sb::test::sample_cloud(3), sb::io::PcdEncoding::binary);
+  const std::string good = slurp(dir / "ok.pcd");
+  spit(dir / "extra.pcd", good + std::string(26, '\0') + "x");
+  std::string msg = input_error_of([&] { sb::io::read_pcd(dir / "extra.pcd"); });
+  EXPECT_NE(msg.find((dir / "extra.pcd").string() + ": byte " + std::to_string(good.size()) +
+                     ": 27 bytes of data after the 3 points of 26 bytes that POINTS (line 10) "
+                     "declares; expected the file to end here"),
+            std::string::npos)
+      << msg;
+
+  // ascii: trailing blank lines carry no data and are fine; a further point is refused.
+  const std::string ascii =
+      "VERSION .5\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nPOINTS 2\nDATA ascii\n1 2 3\n4 5 6\n";
+  spit(dir / "blank.pcd", ascii + "\n  \r\n\n");
+  EXPECT_EQ(sb::io::read_pcd(dir / "blank.pcd").size(), 2u);
+  spit(dir / "more.pcd", ascii + "\n7 8 9\n");
+  msg = input_error_of([&] { sb::io::read_pcd(dir / "more.pcd"); });
+  EXPECT_NE(msg.find((dir / "more.pcd").string() +
+                     ":10:1: a data line after the 2 points that POINTS (line 5) declares"),
+            std::string::npos)
+      << msg;
+}
+
 TEST(IoPcd, BinaryCompressedIsRejectedWithAFix) {
   const auto path = sb::test::scratch_dir("pcd_lzf") / "c.pcd";
   spit(path,

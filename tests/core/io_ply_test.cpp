@@ -112,6 +112,41 @@ TEST(IoPly, HeaderThatLiesAboutTheVertexCountNamesWhereTheDataEnds) {
   EXPECT_NE(msg2.find("data ends here"), std::string::npos) << msg2;
 }
 
+TEST(IoPly, DataPastTheLastDeclaredVerticesNamesWhereItStarts) {
+  const auto dir = sb::test::scratch_dir("ply_extra");
+  sb::io::write_ply(dir / "ok.ply", sb::test::sample_cloud(3));
+  const std::string good = slurp(dir / "ok.ply");
+  // The vertices are the last element: bytes after them were once dropped without a word.
+  spit(dir / "extra.ply", good + "abcd");
+  std::string msg = input_error_of([&] { sb::io::read_ply(dir / "extra.ply"); });
+  EXPECT_NE(msg.find((dir / "extra.ply").string() + ": byte " + std::to_string(good.size()) +
+                     ": 4 bytes of data after the 3 vertices of 26 bytes declared in the header "
+                     "(line 4), and the header declares no element after them"),
+            std::string::npos)
+      << msg;
+  // With an element declared after the vertices, the bytes after them are its data.
+  std::string faces = good;
+  faces.replace(faces.find("end_header\n"), 11,
+                "element face 1\nproperty list uchar int vertex_indices\nend_header\n");
+  faces += '\x03';
+  for (std::int32_t k = 0; k < 3; ++k) append_le(faces, k);
+  spit(dir / "faces.ply", faces);
+  EXPECT_EQ(sb::io::read_ply(dir / "faces.ply").size(), 3u);
+
+  // ascii: trailing blank lines are fine; a further line is refused naming it.
+  const std::string ascii =
+      "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\n"
+      "property float z\nend_header\n1 2 3\n4 5 6\n";
+  spit(dir / "blank.ply", ascii + "\n \t\r\n\n");
+  EXPECT_EQ(sb::io::read_ply(dir / "blank.ply").size(), 2u);
+  spit(dir / "more.ply", ascii + "\n  7 8 9\n");
+  msg = input_error_of([&] { sb::io::read_ply(dir / "more.ply"); });
+  EXPECT_NE(msg.find((dir / "more.ply").string() +
+                     ":11:3: a data line after the 2 vertices declared in the header (line 3)"),
+            std::string::npos)
+      << msg;
+}
+
 TEST(IoPly, HeaderErrorsNameTheLine) {
   const auto path = sb::test::scratch_dir("ply_header") / "h.ply";
   const std::string props = "property float x\nproperty float y\nproperty float z\n";

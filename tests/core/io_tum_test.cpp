@@ -87,6 +87,29 @@ TEST(IoTum, MalformedNumberAndWrongCountNameLineAndColumn) {
       << msg;
 }
 
+TEST(IoTum, TimeNotAfterThePreviousNamesItsLine) {
+  const auto path = sb::test::scratch_dir("tum_order") / "t.txt";
+  // A stamp that goes back would later fail associate_by_stamp as an internal error.
+  spit(path,
+       "# t tx ty tz qx qy qz qw\n"
+       "0.5 0 0 0 0 0 0 1\n"
+       "\n"
+       "1.25 0 0 0 0 0 0 1\n"
+       "1 0 0 0 0 0 0 1\n");
+  std::string msg = input_error_of([&] { sb::io::read_tum(path); });
+  EXPECT_NE(
+      msg.find(path.string() + ":5:1: time 1 s is not after the previous 1.25 s (line 4); expected "
+                               "strictly increasing times"),
+      std::string::npos)
+      << msg;
+  // A repeated stamp is refused as well, as the KITTI times reader refuses it.
+  spit(path, "0.5 0 0 0 0 0 0 1\n  0.5 1 0 0 0 0 0 1\n");
+  msg = input_error_of([&] { sb::io::read_tum(path); });
+  EXPECT_NE(msg.find(path.string() + ":2:3: time 0.5 s is not after the previous 0.5 s (line 1)"),
+            std::string::npos)
+      << msg;
+}
+
 TEST(IoTum, FailedWritesLeaveNoFile) {
   const auto dir = sb::test::scratch_dir("tum_fail");
   spit(dir / "plain", "x");

@@ -3,11 +3,15 @@
 // output left behind.
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <fstream>
+#include <vector>
 
 #include "core/io/atomic_file.hpp"
 #include "core/io/kitti.hpp"
 #include "core/io/nclt.hpp"
+#include "core/io/npy.hpp"
+#include "core/io/ply.hpp"
 #include "tests/support/test_paths.hpp"
 
 namespace sb {
@@ -71,6 +75,62 @@ TEST(CliConvert, NcltPacketWithBadMagicNamesThePacketOffset) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("bad.bin: byte 40: bad packet magic"), std::string::npos) << r.err;
   expect_nothing_written(dir / "out.ply");
+}
+
+TEST(CliConvert, NcltPacketBeforeTheFirstGetsANegativeTime) {
+  const auto dir = test::scratch_dir("convert-nclt-order");
+  // The second packet is stamped 0.5 s before the first: an unsigned difference once made that
+  // about 1.8e13 s.
+  std::vector<io::NcltPacket> packets(3);
+  const std::uint64_t utimes[] = {1326030975726043ull, 1326030975226043ull, 1326030975826043ull};
+  for (std::size_t k = 0; k < packets.size(); ++k) {
+    packets[k].utime = utimes[k];
+    packets[k].cloud.push_back(Eigen::Vector3f(1.0f, 2.0f, -3.0f), 10.0f, 0.0f, 5);
+  }
+  io::write_nclt_hits(dir / "hits.bin", packets);
+  const auto r = convert(dir / "hits.bin", dir / "out.ply", " --from nclt-hits");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const PointCloud cloud = io::read_ply(dir / "out.ply");
+  ASSERT_EQ(cloud.size(), 3u);
+  EXPECT_EQ(cloud.time_s[0], 0.0f);
+  EXPECT_EQ(cloud.time_s[1], -0.5f);
+  EXPECT_EQ(cloud.time_s[2], 0.1f);
+}
+
+TEST(CliConvert, NpyThatIsNotAnNx3COrderArraySaysWhatIsWrong) {
+  const auto dir = test::scratch_dir("convert-npy-shape");
+  const std::vector<float> values(6, 1.0f);
+  // Each once said only "got dtype <f4 with 2 dimensions".
+  io::write_npy(dir / "cols.npy", values.data(), 4, {2, 2});
+  auto r = convert(dir / "cols.npy", dir / "out.ply");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find((dir / "cols.npy").string() +
+                       ": expected at least 3 columns (x, y, z [, intensity]), got 2 (shape "
+                       "(2, 2))"),
+            std::string::npos)
+      << r.err;
+  io::write_npy(dir / "fortran.npy", values, {2, 3}, true);
+  r = convert(dir / "fortran.npy", dir / "out.ply");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find((dir / "fortran.npy").string() +
+                       ": array of shape (2, 3) is stored in Fortran (column-major) order, which "
+                       "is not read"),
+            std::string::npos)
+      << r.err;
+  io::write_npy(dir / "flat.npy", values, {6});
+  r = convert(dir / "flat.npy", dir / "out.ply");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find((dir / "flat.npy").string() +
+                       ": expected a 2-dimensional N x 3 (or wider) array of x, y, z [, "
+                       "intensity], got shape (6,) with 1 dimensions"),
+            std::string::npos)
+      << r.err;
+  expect_nothing_written(dir / "out.ply");
+  // The same values in C order convert.
+  io::write_npy(dir / "good.npy", values, {2, 3});
+  r = convert(dir / "good.npy", dir / "out.ply");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("2 points"), std::string::npos) << r.out;
 }
 
 TEST(CliConvert, PlyHeaderThatLiesAboutItsVertexCount) {

@@ -1,5 +1,6 @@
 #include "tools/cli/convert.hpp"
 
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -30,14 +31,36 @@ std::string format_of(const std::string& given, const std::string& path) {
                    "text, npy)");
 }
 
+// "(2, 3)", as NumPy prints a shape.
+std::string shape_text(const std::vector<std::size_t>& shape) {
+  std::string out = "(";
+  for (std::size_t k = 0; k < shape.size(); ++k) {
+    if (k > 0) out += ", ";
+    out += std::to_string(shape[k]);
+  }
+  return out + (shape.size() == 1 ? ",)" : ")");
+}
+
 PointCloud read_npy_cloud(const std::string& path) {
   const io::NpyArray a = io::read_npy(path);
-  if (a.shape.size() != 2 || a.shape[1] < 3 || a.fortran_order) {
+  // Each check names the one thing wrong, so that the fix (a reshape, more columns, a C-order
+  // copy) is plain from the message.
+  if (a.shape.size() != 2) {
     throw InputError::in_file(path,
-                              "expected a C-order N x 3 (or wider) array of x, y, z [, "
-                              "intensity], got dtype " +
-                                  a.dtype + " with " + std::to_string(a.shape.size()) +
+                              "expected a 2-dimensional N x 3 (or wider) array of x, y, z [, "
+                              "intensity], got shape " +
+                                  shape_text(a.shape) + " with " + std::to_string(a.shape.size()) +
                                   " dimensions");
+  }
+  if (a.shape[1] < 3) {
+    throw InputError::in_file(path, "expected at least 3 columns (x, y, z [, intensity]), got " +
+                                        std::to_string(a.shape[1]) + " (shape " +
+                                        shape_text(a.shape) + ")");
+  }
+  if (a.fortran_order) {
+    throw InputError::in_file(path, "array of shape " + shape_text(a.shape) +
+                                        " is stored in Fortran (column-major) order, which is not "
+                                        "read; expected C order (save np.ascontiguousarray(a))");
   }
   std::vector<double> v;
   if (a.dtype == io::npy_descr<float>()) {
@@ -92,7 +115,12 @@ PointCloud read_cloud(const std::string& format, const std::string& path) {
     PointCloud all;
     const auto packets = io::read_nclt_hits(path);
     for (const auto& p : packets) {
-      const float dt = static_cast<float>(1e-6 * static_cast<double>(p.utime - packets[0].utime));
+      // Signed: a packet stamped before the first one gets a negative time, where the unsigned
+      // difference would wrap to about 1.8e13 s.
+      const std::uint64_t first = packets[0].utime;
+      const double dt_us = p.utime >= first ? static_cast<double>(p.utime - first)
+                                            : -static_cast<double>(first - p.utime);
+      const float dt = static_cast<float>(1e-6 * dt_us);
       for (std::size_t i = 0; i < p.cloud.size(); ++i) {
         all.push_back(p.cloud.xyz[i], p.cloud.intensity[i], dt, p.cloud.ring[i], p.cloud.label[i]);
       }
