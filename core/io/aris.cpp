@@ -135,8 +135,10 @@ class FrameDecoder {
                                     " gives no beam count; expected 1..12 (48, 96, 64 or 128 "
                                     "beams)");
     }
-    if (info.samples_per_beam == 0) {
-      throw fail(ff::kSamplesPerBeam, "0 samples per beam, expected at least 1");
+    // A polar image needs two range bins to have a spacing.
+    if (info.samples_per_beam < 2) {
+      throw fail(ff::kSamplesPerBeam,
+                 std::to_string(info.samples_per_beam) + " samples per beam, expected at least 2");
     }
     if (info.sample_period_us == 0) {
       throw fail(ff::kSamplePeriod, "sample period 0 us, expected at least 1");
@@ -144,6 +146,13 @@ class FrameDecoder {
     if (!(std::isfinite(info.sound_speed_mps) && info.sound_speed_mps > 0.0f)) {
       throw fail(ff::kSoundSpeed, "sound speed " + float_text(info.sound_speed_mps) +
                                       " m/s, expected a finite value > 0");
+    }
+    // Sound in water (fresh or salt, any temperature or depth) travels at 1400..1600 m/s; what
+    // lies outside these generous bounds is no recording's, and would scale the ranges with it.
+    if (!(info.sound_speed_mps >= kArisMinSoundSpeedMps &&
+          info.sound_speed_mps <= kArisMaxSoundSpeedMps)) {
+      throw fail(ff::kSoundSpeed, "sound speed " + float_text(info.sound_speed_mps) +
+                                      " m/s, expected 1000..2000 m/s (sound in water)");
     }
     if (u32(ff::kReorderedSamples) == 0) {
       throw fail(ff::kReorderedSamples,
@@ -160,6 +169,16 @@ class FrameDecoder {
                                     " sample bytes after its 1024-byte header, but only " +
                                     std::to_string(room) + " are left (missing " +
                                     std::to_string(data - room) + " bytes)");
+    }
+    const double far_m = sample_range_m(info.sample_start_delay_us, info.sample_period_us,
+                                        info.samples_per_beam - 1, info.sound_speed_mps);
+    if (far_m > kArisMaxRangeM) {
+      throw fail(ff::kSampleStartDelay,
+                 "the last sample lies at " + detail::to_text(far_m) + " m (SampleStartDelay " +
+                     std::to_string(info.sample_start_delay_us) + " us, SamplePeriod " +
+                     std::to_string(info.sample_period_us) + " us, " +
+                     std::to_string(info.samples_per_beam) + " samples); expected at most " +
+                     "10000 m");
     }
 
     ping.index = info.frame_index;

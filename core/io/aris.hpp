@@ -41,6 +41,10 @@ namespace sb::io {
 constexpr std::uint32_t kArisSignature = 0x05464444;  // "DDF\x05"
 constexpr std::size_t kArisFileHeaderBytes = 1024;
 constexpr std::size_t kArisFrameHeaderBytes = 1024;
+// Bounds of a frame no ARIS records: the sound speed of water, generously, and the far range.
+constexpr float kArisMinSoundSpeedMps = 1000.0f;
+constexpr float kArisMaxSoundSpeedMps = 2000.0f;
+constexpr double kArisMaxRangeM = 10000.0;
 
 // What one frame header says about its frame.
 struct ArisFrameInfo {
@@ -73,9 +77,11 @@ struct ArisFile {
 // own header. Throws InputError::at_byte naming the file and the byte offset of the field at fault
 // (the value found and what was expected) on: a file shorter than the file header; a wrong file or
 // frame signature; a truncated frame header or sample block (the frame's offset, its size and
-// how many bytes are missing); a ping mode that gives no known beam count; zero samples per beam;
-// a sample period of 0; a sound speed that is not finite and positive; ReorderedSamples = 0
-// (samples in the sonar's raw transmit order, which recordings never hold); a file with no frame.
+// how many bytes are missing); a ping mode that gives no known beam count; fewer than 2 samples per
+// beam; a sample period of 0; a sound speed that is not finite and positive, or outside
+// 1000..2000 m/s (kArisMinSoundSpeedMps, kArisMaxSoundSpeedMps); a last sample beyond 10 km
+// (kArisMaxRangeM); ReorderedSamples = 0 (samples in the sonar's raw transmit order, which
+// recordings never hold); a file with no frame.
 ArisFile read_aris(const std::filesystem::path& path);
 
 struct ArisWriteOptions {

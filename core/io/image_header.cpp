@@ -55,10 +55,19 @@ std::optional<DeclaredImage> png_header(std::string_view b) {
 std::optional<DeclaredImage> jpeg_header(std::string_view b) {
   std::size_t pos = 2;
   while (pos + 4 <= b.size()) {
-    if (static_cast<unsigned char>(b[pos]) != 0xff) return std::nullopt;
+    // libjpeg's next_marker() skips whatever is not 0xFF between markers (it only warns of
+    // "extraneous bytes") and then honours the marker: the walk must find the frame it will.
+    if (static_cast<unsigned char>(b[pos]) != 0xff) {
+      ++pos;
+      continue;
+    }
     const auto marker = static_cast<unsigned char>(b[pos + 1]);
     if (marker == 0xff) {  // fill byte
       ++pos;
+      continue;
+    }
+    if (marker == 0x00) {  // 0xFF 0x00 is a stuffed data byte, no marker: skipped as well
+      pos += 2;
       continue;
     }
     if (marker == 0xd8 || (marker >= 0xd0 && marker <= 0xd7) || marker == 0x01) {

@@ -60,6 +60,11 @@ class MessageReader {
                   ", expected 35 (simple ping result); other messages are not ping data");
     }
     out.message_version = u16(8);
+    // Another version has another layout: decoding it as version 0/1 would give garbage values.
+    if (out.message_version > 2) {
+      fail(8, "message version " + std::to_string(out.message_version) +
+                  ", expected 0, 1 (OculusSimplePingResult) or 2 (OculusSimplePingResult2)");
+    }
     out.payload_bytes = load_le<std::uint32_t>(at(10));
     const std::uint64_t length = kOculusHeaderBytes + std::uint64_t{out.payload_bytes};
     if (length > left) {
@@ -150,8 +155,24 @@ class MessageReader {
       fail(L.frequency,
            "frequency " + detail::to_text(out.frequency_hz) + " Hz, expected a finite value >= 0");
     }
-    if (out.range_count == 0) fail(L.range_count, "range count 0, expected at least one bin");
-    if (out.beam_count == 0) fail(L.beam_count, "beam count 0, expected at least one beam");
+    // A polar image needs two of each to have a spacing (and a fan to draw).
+    if (out.range_count < 2) {
+      fail(L.range_count,
+           "range count " + std::to_string(out.range_count) + ", expected at least 2 bins");
+    }
+    if (out.beam_count < 2) {
+      fail(L.beam_count,
+           "beam count " + std::to_string(out.beam_count) + ", expected at least 2 beams");
+    }
+    // The bin centres are kept as float: they must stay finite, positive and increasing.
+    const double reach_m = out.range_resolution_m * out.range_count;
+    if (out.range_resolution_m < kOculusMinRangeResolutionM || reach_m > kOculusMaxRangeM) {
+      fail(L.range_resolution, "range resolution " + detail::to_text(out.range_resolution_m) +
+                                   " m over " + std::to_string(out.range_count) + " bins reaches " +
+                                   detail::to_text(reach_m) +
+                                   " m; expected a resolution of at least 1e-06 m and a range "
+                                   "of at most 10000 m");
+    }
     image_offset_field_ = L.image_offset;
     image_size_field_ = L.image_size;
   }
@@ -172,6 +193,12 @@ class MessageReader {
     b.resize(out.beam_count);
     for (std::size_t j = 0; j < b.size(); ++j) {
       const double deg = 0.01 * load_le<std::int16_t>(at(L.bearings + 2 * j));
+      // The int16 table reaches +-327.68 deg; a beam of an imaging sonar looks forward.
+      if (!(std::abs(deg) < 90.0)) {
+        fail(L.bearings + 2 * j, "bearing of beam " + std::to_string(j) + " is " +
+                                     detail::to_text(deg) +
+                                     " deg; expected strictly between -90 and 90 deg");
+      }
       b[j] = static_cast<float>(geom::deg2rad(deg));
     }
     bool increasing = true, decreasing = true;

@@ -33,6 +33,9 @@ namespace sb::io {
 constexpr std::uint16_t kOculusMagic = 0x4F53;           // "SO" in the file
 constexpr std::uint16_t kOculusSimplePingResultId = 35;  // message id
 constexpr std::size_t kOculusHeaderBytes = 16;           // message header
+// Bounds of a ping no Oculus (or other imaging sonar) exceeds: the bin size and the far range.
+constexpr double kOculusMinRangeResolutionM = 1e-6;
+constexpr double kOculusMaxRangeM = 10000.0;
 constexpr std::uint8_t kOculusFlagRangeInMetres = 0x01;  // fire flags bit 0
 constexpr std::uint8_t kOculusFlagGainPerRow = 0x04;     // bit 2: each image row starts with a
                                                          // float32 gain
@@ -81,9 +84,11 @@ struct OculusPing {
 // Reads every message of an Oculus ping log, in file order. Throws InputError::at_byte naming
 // the file and the byte offset of the field at fault (the value found and what was expected) on:
 // an empty file; a truncated message header, ping header, bearing table or image; a magic other
-// than 0x4F53; a message id other than 35; a message size that disagrees with the payload size;
-// an unsupported data size (24- and 32-bit samples); zero beams or zero range bins; a range
-// resolution or speed of sound that is not finite and positive; an image size other than
+// than 0x4F53; a message id other than 35; a message version other than 0, 1 or 2; a message size
+// that disagrees with the payload size; an unsupported data size (24- and 32-bit samples); fewer
+// than 2 beams or 2 range bins; a range resolution or speed of sound that is not finite and
+// positive; a range resolution under 1 um (kOculusMinRangeResolutionM) or one whose last bin lies
+// beyond 10 km (kOculusMaxRangeM); a bearing at or beyond +-90 deg; an image size other than
 // ranges x (beams x bytes per sample, + 4 with per-row gain); an image offset that overlaps the
 // bearing table or an image that runs past the message; a bearing table that is not strictly
 // monotonic.

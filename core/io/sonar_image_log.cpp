@@ -7,6 +7,7 @@
 #include <cctype>
 #include <climits>
 #include <cmath>
+#include <map>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -39,9 +40,30 @@ bool is_image_name(const std::filesystem::path& p) {
 
 // --- sonar.yaml ------------------------------------------------------------------------------
 
-SonarImageGeometry read_geometry(const std::filesystem::path& path) {
+// Bounds no imaging sonar goes beyond (the header lists them): a fan narrower than 180 deg, so
+// that every beam looks forward, and no wider than a degree less; ranges within 10 km.
+constexpr double kMinFieldOfViewDeg = 1.0;
+constexpr double kMaxFieldOfViewDeg = 180.0;  // exclusive
+constexpr double kMaxRangeM = 10000.0;
+
+// sonar.yaml read, with the line that gave the range window for the checks made once the image
+// size is known (0 when the file gives neither range).
+struct GeometryFile {
   SonarImageGeometry g;
-  if (!std::filesystem::exists(path)) return g;
+  std::size_t range_line = 0;
+};
+
+const char* node_kind(const YAML::Node& n) {
+  if (n.IsSequence()) return "a list";
+  if (n.IsMap()) return "a map";
+  if (n.IsNull()) return "nothing (null)";
+  return "a scalar";
+}
+
+GeometryFile read_geometry(const std::filesystem::path& path) {
+  GeometryFile out;
+  SonarImageGeometry& g = out.g;
+  if (!std::filesystem::exists(path)) return out;
   const std::string file = path.string();
   const std::string text = read_file(path);
   YAML::Node root;
@@ -51,14 +73,30 @@ SonarImageGeometry read_geometry(const std::filesystem::path& path) {
     throw InputError::at_line(file, static_cast<std::size_t>(e.mark.line + 1),
                               static_cast<std::size_t>(e.mark.column + 1), e.msg);
   }
-  if (root.IsNull()) return g;
+  if (root.IsNull()) return out;
   if (!root.IsMap()) {
     throw InputError::at_line(file, static_cast<std::size_t>(root.Mark().line + 1), 0,
                               "expected a map of geometry keys (field_of_view_deg, min_range_m, "
                               "max_range_m, ...)");
   }
+  // yaml-cpp keeps every entry of a map that repeats a key, so the last one would silently win.
+  std::map<std::string, std::size_t> seen;  // key -> its line
+  std::size_t min_line = 0, max_line = 0;
   for (const auto& kv : root) {
-    const std::string key = kv.first.as<std::string>();
+    const YAML::Mark key_mark = kv.first.Mark();
+    const auto key_line = static_cast<std::size_t>(key_mark.line + 1);
+    if (!kv.first.IsScalar()) {
+      throw InputError::at_line(file, key_line, static_cast<std::size_t>(key_mark.column + 1),
+                                std::string("a key is ") + node_kind(kv.first) +
+                                    "; expected a key name (field_of_view_deg, min_range_m, ...)");
+    }
+    const std::string key = kv.first.Scalar();
+    const auto [first, inserted] = seen.emplace(key, key_line);
+    if (!inserted) {
+      throw InputError::at_line(file, key_line, static_cast<std::size_t>(key_mark.column + 1),
+                                key + ": given again (first on line " +
+                                    std::to_string(first->second) + "); expected each key once");
+    }
     const YAML::Mark mark = kv.second.Mark();
     const auto fail = [&](const std::string& message) {
       return InputError::at_line(file, static_cast<std::size_t>(mark.line + 1),
@@ -72,10 +110,11 @@ SonarImageGeometry read_geometry(const std::filesystem::path& path) {
       }
       return v;
     };
+    // A polar image needs two beams and two range bins to have a spacing at all.
     const auto count = [&]() {
       std::uint64_t v = 0;
-      if (!detail::parse_uint64(value, v) || v == 0 || v > 1000000) {
-        throw fail("expected a whole number 1..1000000, got " + detail::quoted(value));
+      if (!detail::parse_uint64(value, v) || v < 2 || v > 1000000) {
+        throw fail("expected a whole number 2..1000000, got " + detail::quoted(value));
       }
       return static_cast<std::size_t>(v);
     };
@@ -87,13 +126,22 @@ SonarImageGeometry read_geometry(const std::filesystem::path& path) {
       }
     } else if (key == "field_of_view_deg") {
       g.field_of_view_deg = number();
-      if (!(g.field_of_view_deg > 0.0 && g.field_of_view_deg <= 360.0)) {
-        throw fail("expected a sector in (0, 360] deg, got " + value);
+      if (!(g.field_of_view_deg >= kMinFieldOfViewDeg &&
+            g.field_of_view_deg < kMaxFieldOfViewDeg)) {
+        throw fail(
+            "expected a sector of at least 1 deg and under 180 deg (an imaging sonar's "
+            "fan), got " +
+            value);
       }
     } else if (key == "min_range_m") {
       g.min_range_m = number();
+      min_line = static_cast<std::size_t>(mark.line + 1);
     } else if (key == "max_range_m") {
       g.max_range_m = number();
+      max_line = static_cast<std::size_t>(mark.line + 1);
+      if (g.max_range_m > kMaxRangeM) {
+        throw fail("expected a range of at most 10000 m (10 km), got " + value);
+      }
     } else if (key == "beams") {
       g.beams = count();
     } else if (key == "range_bins") {
@@ -113,12 +161,14 @@ SonarImageGeometry read_geometry(const std::filesystem::path& path) {
           "beams, range_bins, sound_speed_mps, frequency_hz or frame_period_s");
     }
   }
+  out.range_line = max_line != 0 ? max_line : min_line;
   if (!(g.min_range_m >= 0.0 && g.max_range_m > g.min_range_m)) {
-    throw InputError::in_file(file, "ranges " + detail::to_text(g.min_range_m) + " .. " +
-                                        detail::to_text(g.max_range_m) +
-                                        " m; expected 0 <= min_range_m < max_range_m");
+    throw InputError::at_line(file, out.range_line, 0,
+                              "ranges " + detail::to_text(g.min_range_m) + " .. " +
+                                  detail::to_text(g.max_range_m) +
+                                  " m; expected 0 <= min_range_m < max_range_m");
   }
-  return g;
+  return out;
 }
 
 std::string geometry_yaml(const SonarImageGeometry& g) {
@@ -345,7 +395,8 @@ std::vector<SonarFrame> read_sonar_image_log(const std::filesystem::path& dir) {
   if (!std::filesystem::is_directory(dir, ec)) {
     throw InputError::in_file(dir.string(), "not a folder; expected an image-folder sonar log");
   }
-  const SonarImageGeometry g = read_geometry(dir / kSonarYaml);
+  const GeometryFile geometry = read_geometry(dir / kSonarYaml);
+  const SonarImageGeometry& g = geometry.g;
   const std::vector<Entry> entries = std::filesystem::exists(dir / kFramesCsv)
                                          ? entries_from_csv(dir)
                                          : entries_from_folder(dir, g);
@@ -370,9 +421,26 @@ std::vector<SonarFrame> read_sonar_image_log(const std::filesystem::path& dir) {
                        " x " + std::to_string(w) + " (range bins x beams), expected " +
                        std::to_string(rows) + " x " + std::to_string(cols) + " " + size_origin);
     }
+    if (rows < 2 || cols < 2) {
+      throw InputError(e.where + ": image " + detail::quoted(e.name) + " is " + std::to_string(h) +
+                       " x " + std::to_string(w) +
+                       " (range bins x beams); expected at least 2 range bins and 2 beams");
+    }
     if (bearings.empty()) {
       bearings = grid_bearings(g, cols);
       ranges = grid_ranges(g, rows);
+      // Bin centres are kept as float: a window too narrow for its bins collapses them.
+      for (std::size_t i = 0; i < ranges.size(); ++i) {
+        if (!(ranges[i] > (i == 0 ? 0.0f : ranges[i - 1]))) {
+          const std::string message =
+              "ranges " + detail::to_text(g.min_range_m) + " .. " + detail::to_text(g.max_range_m) +
+              " m over " + std::to_string(rows) +
+              " range bins give bin centres that do not increase as 32-bit floats (bin " +
+              std::to_string(i) + "); expected a wider range window";
+          if (geometry.range_line == 0) throw InputError(e.where + ": " + message);
+          throw InputError::at_line(yaml, geometry.range_line, 0, message);
+        }
+      }
     }
     f.ping.bearings_rad = bearings;
     f.ping.ranges_m = ranges;

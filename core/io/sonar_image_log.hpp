@@ -18,11 +18,13 @@
 //
 // sonar.yaml (every key optional):
 //   layout: polar            the only layout
-//   field_of_view_deg: 120   horizontal sector; beam c is centred at -fov/2 + (c + 0.5) fov / beams
+//   field_of_view_deg: 120   horizontal sector, 1 <= fov < 180 deg (an imaging sonar's fan); beam
+//                            c is centred at -fov/2 + (c + 0.5) fov / beams
 //   min_range_m: 0           near edge of the first range bin
-//   max_range_m: 10          far edge of the last; bin i is centred at min + (i + 0.5) (max - min)
-//                            / bins
-//   beams, range_bins        image size every frame must have (default: that of the first image)
+//   max_range_m: 10          far edge of the last, at most 10 km; bin i is centred at
+//                            min + (i + 0.5) (max - min) / bins
+//   beams, range_bins        image size every frame must have, each 2..1000000 (default: that of
+//                            the first image)
 //   sound_speed_mps: 1500, frequency_hz: 0, frame_period_s: 0.1
 // The defaults stand in for a sonar nobody described (a 120 deg, 10 m sector, like the Gemini
 // 720i class reference unit of DESIGN.md section 4); give sonar.yaml for real logs.
@@ -57,9 +59,12 @@ struct SonarImageGeometry {
 // an `informative` other than 0 or 1; a missing or undecodable image, or one that is not 8-bit;
 // a PNG or JPEG header declaring more pixels than the file can code (checked before decoding, so
 // a few bytes cannot claim a gigapixel image; core/io/image_header.hpp);
-// an image whose size differs from sonar.yaml's beams x range_bins or from the first image; an
-// unknown sonar.yaml key, a layout other than polar, a field of view outside (0, 360] deg, ranges
-// with min < 0 or max <= min, a count or period that is not positive.
+// an image whose size differs from sonar.yaml's beams x range_bins or from the first image, or that
+// has fewer than 2 range bins or 2 beams; a sonar.yaml key that is not a name, or that is given
+// twice (the second's line named); an unknown sonar.yaml key, a layout other than polar, a field of
+// view outside [1, 180) deg, ranges with min < 0 or max <= min (the range key's line named), a
+// max_range_m beyond 10 km, a range window too narrow for its bins (their centres, kept as float,
+// would not increase), a count outside 2..1000000, a period that is not positive.
 std::vector<SonarFrame> read_sonar_image_log(const std::filesystem::path& dir);
 
 struct SonarImageLogWriteOptions {

@@ -80,6 +80,22 @@ const char* type_name(KeyType t) {
   return "";
 }
 
+// A list's item count against the key's length(): "'x' must be a list of 2 numbers, got 1".
+void check_length(const Key& key, const Value& v, const std::string& name,
+                  const std::string& item) {
+  const std::size_t n = v.items().size();
+  if (n >= key.min_items && n <= key.max_items) return;
+  const auto count = [&item](std::size_t k) {
+    return std::to_string(k) + " " + item + (k == 1 ? "" : "s");
+  };
+  const std::string want = key.min_items == key.max_items ? count(key.min_items)
+                           : key.max_items == std::numeric_limits<std::size_t>::max()
+                               ? "at least " + count(key.min_items)
+                               : std::to_string(key.min_items) + " to " + count(key.max_items);
+  throw error_at(v.origin(),
+                 "'" + name + "' must be a list of " + want + ", got " + std::to_string(n));
+}
+
 Value check_value(const Key& key, const Value& v, const std::string& name) {
   const auto wrong_type = [&](const std::string& got) {
     return error_at(v.origin(), "'" + name + "' must be " + type_name(key.type) + ", got " + got);
@@ -149,6 +165,7 @@ Value check_value(const Key& key, const Value& v, const std::string& name) {
     case KeyType::FloatList:
     case KeyType::Vector3: {
       if (!v.is_sequence()) throw wrong_type(describe_value());
+      check_length(key, v, name, "number");
       if (key.type == KeyType::Vector3 && v.items().size() != 3) {
         throw error_at(v.origin(), "'" + name + "' must be a list of 3 numbers, got " +
                                        std::to_string(v.items().size()));
@@ -168,6 +185,7 @@ Value check_value(const Key& key, const Value& v, const std::string& name) {
     }
     case KeyType::StringList: {
       if (!v.is_sequence()) throw wrong_type(describe_value());
+      check_length(key, v, name, "name");
       for (const auto& item : v.items()) {
         if (!item.is_scalar()) {
           throw error_at(item.origin(), "'" + name + "' must hold names");

@@ -48,6 +48,8 @@ struct Key {
   std::optional<Value> default_value;
   double min = -std::numeric_limits<double>::infinity();
   double max = std::numeric_limits<double>::infinity();
+  std::size_t min_items = 0;  // FloatList, StringList: how many items the list may hold
+  std::size_t max_items = std::numeric_limits<std::size_t>::max();
   std::vector<std::string> choices;  // Choice
   std::shared_ptr<Section> section;  // Section; List: the schema of each item
   bool optional_section = false;     // Section: absent unless the file gives it
@@ -55,6 +57,12 @@ struct Key {
   Key& range(double lo, double hi) {
     min = lo;
     max = hi;
+    return *this;
+  }
+  // FloatList, StringList: the list holds lo..hi items.
+  Key& length(std::size_t lo, std::size_t hi = std::numeric_limits<std::size_t>::max()) {
+    min_items = lo;
+    max_items = hi;
     return *this;
   }
 };

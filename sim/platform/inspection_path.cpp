@@ -132,7 +132,8 @@ void add_inspection_schema(Section& s) {
   s.add_float("surface_z_m", 0.0, "m", "world z of the water surface").range(-1e4, 1e4);
 
   Section& orbit = s.add_section("orbit", "kind orbit");
-  orbit.add_float_list("centre_m", {0.0, 0.0}, "m", "world [x, y] of the orbit centre");
+  orbit.add_float_list("centre_m", {0.0, 0.0}, "m", "world [x, y] of the orbit centre")
+      .length(2, 2);
   orbit.add_float("radius_m", 3.0, "m", "orbit radius").range(0.1, 1000.0);
   orbit.add_float("angular_speed_deg_s", 6.0, "deg_s", "signed, positive counter-clockwise")
       .range(-90.0, 90.0);
@@ -140,20 +141,21 @@ void add_inspection_schema(Section& s) {
       .range(-360.0, 360.0);
 
   Section& pass = s.add_section("pass", "kind pass");
-  pass.add_float_list("start_m", {-5.0, -3.0}, "m", "world [x, y] of the start A");
-  pass.add_float_list("end_m", {5.0, -3.0}, "m", "world [x, y] of the end B");
+  pass.add_float_list("start_m", {-5.0, -3.0}, "m", "world [x, y] of the start A").length(2, 2);
+  pass.add_float_list("end_m", {5.0, -3.0}, "m", "world [x, y] of the end B").length(2, 2);
   pass.add_float("speed_mps", 0.25, "mps", "speed along the line").range(0.01, 5.0);
   pass.add_choice("facing", {"along", "target"}, "along",
                   "along: bow along A to B; target: bow towards target_m");
-  pass.add_float_list("target_m", {0.0, 0.0}, "m", "world [x, y] looked at (facing target)");
+  pass.add_float_list("target_m", {0.0, 0.0}, "m", "world [x, y] looked at (facing target)")
+      .length(2, 2);
 
   Section& hover = s.add_section("hover", "kind hover");
-  hover.add_float_list("point_m", {0.0, -3.0}, "m", "world [x, y] held");
+  hover.add_float_list("point_m", {0.0, -3.0}, "m", "world [x, y] held").length(2, 2);
   hover.add_float("heading_deg", 90.0, "deg", "yaw held, counter-clockwise from east")
       .range(-360.0, 360.0);
 }
 
-InspectionPathParams inspection_params(const Value& b) {
+InspectionPathParams inspection_params(const Value& b, const std::string& key_path) {
   InspectionPathParams p;
   const std::string kind = b.at("kind").as_string();
   p.kind = kind == "orbit"  ? InspectionKind::Orbit
@@ -165,35 +167,38 @@ InspectionPathParams inspection_params(const Value& b) {
   p.surface_z_m = b.at("surface_z_m").as_double();
 
   const Value& orbit = b.at("orbit");
-  p.orbit_centre_m = point_of(orbit, "centre_m", "inspection.orbit", b);
+  p.orbit_centre_m = point_of(orbit, "centre_m", key_path + ".orbit", b);
   p.orbit_radius_m = orbit.at("radius_m").as_double();
   p.orbit_angular_speed_rad_s = geom::deg2rad(orbit.at("angular_speed_deg_s").as_double());
   p.orbit_start_angle_rad = geom::deg2rad(orbit.at("start_angle_deg").as_double());
 
   const Value& pass = b.at("pass");
-  p.pass_start_m = point_of(pass, "start_m", "inspection.pass", b);
-  p.pass_end_m = point_of(pass, "end_m", "inspection.pass", b);
+  p.pass_start_m = point_of(pass, "start_m", key_path + ".pass", b);
+  p.pass_end_m = point_of(pass, "end_m", key_path + ".pass", b);
   p.pass_speed_mps = pass.at("speed_mps").as_double();
   p.pass_facing =
       pass.at("facing").as_string() == "target" ? PassFacing::Target : PassFacing::Along;
-  p.pass_target_m = point_of(pass, "target_m", "inspection.pass", b);
+  p.pass_target_m = point_of(pass, "target_m", key_path + ".pass", b);
 
   const Value& hover = b.at("hover");
-  p.hover_point_m = point_of(hover, "point_m", "inspection.hover", b);
+  p.hover_point_m = point_of(hover, "point_m", key_path + ".hover", b);
   p.hover_heading_rad = geom::deg2rad(hover.at("heading_deg").as_double());
 
   if (p.kind == InspectionKind::Pass) {
     if ((p.pass_end_m - p.pass_start_m).norm() < 1e-3) {
       throw error_at(pass.at("end_m"), b,
-                     "'inspection.pass.end_m' coincides with start_m: a pass needs two distinct "
-                     "points; use kind hover to hold one point");
+                     "'" + key_path +
+                         ".pass.end_m' coincides with start_m: a pass needs two distinct "
+                         "points; use kind hover to hold one point");
     }
     if (p.pass_facing == PassFacing::Target &&
         segment_distance(p.pass_start_m, p.pass_end_m, p.pass_target_m) < kMinTargetClearanceM) {
-      throw error_at(pass.at("target_m"), b,
-                     "'inspection.pass.target_m' lies on the pass (closer than 0.1 m to the line "
-                     "from start_m to end_m): the heading towards it is undefined there; move the "
-                     "line past the target");
+      throw error_at(
+          pass.at("target_m"), b,
+          "'" + key_path +
+              ".pass.target_m' lies on the pass (closer than 0.1 m to the line "
+              "from start_m to end_m): the heading towards it is undefined there; move the "
+              "line past the target");
     }
   }
   return p;

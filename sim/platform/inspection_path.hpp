@@ -83,6 +83,8 @@ void add_inspection_schema(scenario::Section& section);
 // The parameters of a validated `inspection` block (degrees converted to radians). Throws
 // InputError naming file:line:column for what the schema cannot check: a point that is not two
 // numbers [x, y], a pass whose start and end coincide, a pass facing a target that lies on it.
-InspectionPathParams inspection_params(const scenario::Value& resolved_inspection_block);
+// `key_path` is the block's dotted path in the scenario ("sonar.path"), for the messages.
+InspectionPathParams inspection_params(const scenario::Value& resolved_inspection_block,
+                                       const std::string& key_path = "inspection");
 
 }  // namespace sb::sim

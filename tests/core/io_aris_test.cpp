@@ -143,6 +143,27 @@ std::string error_after(const std::string& name, const std::function<void(std::s
   return input_error_of([&] { sb::io::read_aris(dir / "f.aris"); });
 }
 
+// What no ARIS records is refused at the field: one sample per beam, a sound speed outside water's
+// (a denormal or a huge float gave zero or infinite ranges), samples beyond 10 km.
+TEST(IoAris, ImplausibleFramesAreRejectedWithTheirByteOffset) {
+  const std::string at = "f.aris: byte ";
+  auto has = [](const std::string& message, const std::string& part) {
+    return message.find(part) != std::string::npos;
+  };
+  std::string e =
+      error_after("one_sample", [](std::string& b) { poke(b, 1024 + 468, std::uint32_t{1}); });
+  EXPECT_TRUE(has(e, at + "1492: frame 0: 1 samples per beam, expected at least 2")) << e;
+  e = error_after("denormal_speed", [](std::string& b) { poke(b, 1024 + 464, 1e-45f); });
+  EXPECT_TRUE(has(e, at + "1488: frame 0: sound speed 1e-45 m/s, expected 1000..2000 m/s")) << e;
+  e = error_after("huge_speed", [](std::string& b) { poke(b, 1024 + 464, 3.4e38f); });
+  EXPECT_TRUE(has(e, at + "1488: frame 0: sound speed 3.4e+38 m/s, expected 1000..2000 m/s")) << e;
+  e = error_after("huge_delay",
+                  [](std::string& b) { poke(b, 1024 + 476, std::uint32_t{0xffffffffu}); });
+  EXPECT_TRUE(has(e, at + "1500: frame 0: the last sample lies at ")) << e;
+  EXPECT_TRUE(has(e, "(SampleStartDelay 4294967295 us")) << e;
+  EXPECT_TRUE(has(e, "expected at most 10000 m")) << e;
+}
+
 TEST(IoAris, CorruptionsAreRejectedWithTheirByteOffset) {
   const std::size_t frame = 1024 + 128 * 40;  // 6144 bytes a frame
   const std::string at = "f.aris: byte ";

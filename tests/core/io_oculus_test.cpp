@@ -197,6 +197,41 @@ TEST(IoOculus, VersionTwoLayoutIsRead) {
 }
 
 // Every corruption names the file, the byte offset of the field at fault and the value.
+// What no imaging sonar produces is refused at the field: an unknown message version, a ping of
+// one beam or one range bin, ranges whose float values overflow or vanish, a beam looking
+// sideways or back (the realism report failed with exit 3 on these).
+TEST(IoOculus, ImplausiblePingsAreRejectedWithTheirByteOffset) {
+  const std::string file = "ping.raw: byte ";
+  auto has = [](const std::string& message, const std::string& part) {
+    return message.find(part) != std::string::npos;
+  };
+  for (std::uint16_t version : {3, 7}) {
+    const std::string e = error_after("version_" + std::to_string(version),
+                                      [&](std::string& b) { poke(b, kVersion, version); });
+    EXPECT_TRUE(has(e, file + "8: message version " + std::to_string(version) +
+                           ", expected 0, 1 (OculusSimplePingResult) or 2"))
+        << e;
+  }
+  std::string e =
+      error_after("one_beam", [](std::string& b) { poke(b, kBeams, std::uint16_t{1}); });
+  EXPECT_TRUE(has(e, file + "108: beam count 1, expected at least 2 beams")) << e;
+  e = error_after("one_range", [](std::string& b) { poke(b, kRanges, std::uint16_t{1}); });
+  EXPECT_TRUE(has(e, file + "106: range count 1, expected at least 2 bins")) << e;
+  e = error_after("huge_res", [](std::string& b) { poke(b, kRes, 1e300); });
+  EXPECT_TRUE(has(e, file + "98: range resolution 1e+300 m over 703 bins reaches")) << e;
+  e = error_after("tiny_res", [](std::string& b) { poke(b, kRes, 1e-300); });
+  EXPECT_TRUE(has(e, file + "98: range resolution 1e-300 m over 703 bins")) << e;
+  EXPECT_TRUE(has(e, "expected a resolution of at least 1e-06 m and a range of at most 10000 m"))
+      << e;
+  e = error_after("port_90", [](std::string& b) { poke(b, kBearings, std::int16_t{-9000}); });
+  EXPECT_TRUE(has(e, file + "122: bearing of beam 0 is -90 deg; expected strictly between -90 and "
+                            "90 deg"))
+      << e;
+  e = error_after("starboard_327",
+                  [](std::string& b) { poke(b, kBearings + 2 * 255, std::int16_t{32767}); });
+  EXPECT_TRUE(has(e, file + "632: bearing of beam 255 is 327.67 deg")) << e;
+}
+
 TEST(IoOculus, CorruptionsAreRejectedWithTheirByteOffset) {
   const std::string file = "ping.raw: byte ";
   auto has = [](const std::string& message, const std::string& part) {
@@ -233,7 +268,7 @@ TEST(IoOculus, CorruptionsAreRejectedWithTheirByteOffset) {
   e = error_after("zero_res", [](std::string& b) { poke(b, kRes, 0.0); });
   EXPECT_TRUE(has(e, file + "98: range resolution 0 m")) << e;
   e = error_after("zero_beams", [](std::string& b) { poke(b, kBeams, std::uint16_t{0}); });
-  EXPECT_TRUE(has(e, file + "108: beam count 0, expected at least one beam")) << e;
+  EXPECT_TRUE(has(e, file + "108: beam count 0, expected at least 2 beams")) << e;
   e = error_after("zero_ranges", [](std::string& b) { poke(b, kRanges, std::uint16_t{0}); });
   EXPECT_TRUE(has(e, file + "106: range count 0")) << e;
   e = error_after("many_beams", [](std::string& b) { poke(b, kBeams, std::uint16_t{65535}); });

@@ -6,6 +6,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "core/geometry/se3.hpp"
+#include "core/io/image_header.hpp"
 #include "core/io/sonar_image_log.hpp"
 #include "core/random/stream.hpp"
 #include "tests/core/io_test_support.hpp"
@@ -202,6 +203,102 @@ TEST(IoSonarImageLog, BadInputIsRejectedWithFileAndLine) {
   EXPECT_TRUE(has(e, "sonar.yaml:1:8: beams: expected a whole number")) << e;
   e = input_error_of([] { sb::io::read_sonar_image_log(sb::test::scratch_dir("image_log_none")); });
   EXPECT_TRUE(has(e, "no frames.csv and no *.png, *.jpg or *.jpeg image")) << e;
+}
+
+// sonar.yaml holds one map of named keys, each given once; a range error names its line.
+TEST(IoSonarImageLog, SonarYamlKeysAreNamesGivenOnce) {
+  auto has = [](const std::string& message, const std::string& part) {
+    return message.find(part) != std::string::npos;
+  };
+  const std::string csv = "file,stamp_s\na.png,0\n";
+  std::string e = csv_error("yaml_seq_key", csv, "? [a, b]\n: 1\n");
+  EXPECT_TRUE(has(e, "sonar.yaml:1:3: a key is a list; expected a key name")) << e;
+  e = csv_error("yaml_map_key", csv, "field_of_view_deg: 30\n? {a: 1}\n: 1\n");
+  EXPECT_TRUE(has(e, "sonar.yaml:2:3: a key is a map; expected a key name")) << e;
+  e = csv_error("yaml_dup_key", csv, "beams: 6\nlayout: polar\nbeams: 8\n");
+  EXPECT_TRUE(
+      has(e, "sonar.yaml:3:1: beams: given again (first on line 1); expected each key once"))
+      << e;
+  e = csv_error("yaml_range_line", csv, "layout: polar\nmin_range_m: 3\nmax_range_m: 2\n");
+  EXPECT_TRUE(has(e, "sonar.yaml:3: ranges 3 .. 2 m; expected 0 <= min_range_m < max_range_m"))
+      << e;
+  e = csv_error("yaml_min_line", csv, "layout: polar\nmin_range_m: 30\n");
+  EXPECT_TRUE(has(e, "sonar.yaml:2: ranges 30 .. 10 m")) << e;
+}
+
+// What no imaging sonar produces is refused by the reader, with the line or the image: the
+// realism report and the fan drawing cannot use it (they failed with exit 3 before).
+TEST(IoSonarImageLog, GeometryNoSonarProducesIsRejected) {
+  auto has = [](const std::string& message, const std::string& part) {
+    return message.find(part) != std::string::npos;
+  };
+  const std::string csv = "file,stamp_s\na.png,0\n";
+  std::string e = csv_error("fov_200", csv, "field_of_view_deg: 200\n");
+  EXPECT_TRUE(has(e,
+                  "sonar.yaml:1:20: field_of_view_deg: expected a sector of at least 1 deg and "
+                  "under 180 deg"))
+      << e;
+  e = csv_error("fov_360", csv, "field_of_view_deg: 360\n");
+  EXPECT_TRUE(has(e, "sonar.yaml:1:20: field_of_view_deg: expected a sector")) << e;
+  e = csv_error("fov_180", csv, "field_of_view_deg: 180\n");
+  EXPECT_TRUE(has(e, "sonar.yaml:1:20: field_of_view_deg: expected a sector")) << e;
+  e = csv_error("fov_tiny", csv, "field_of_view_deg: 1e-300\n");
+  EXPECT_TRUE(has(e, "sonar.yaml:1:20: field_of_view_deg: expected a sector")) << e;
+  e = csv_error("max_huge", csv, "max_range_m: 1e300\n");
+  EXPECT_TRUE(has(e, "sonar.yaml:1:14: max_range_m: expected a range of at most 10000 m")) << e;
+  e = csv_error("max_tiny", csv, "min_range_m: 0\nmax_range_m: 1e-300\n");
+  EXPECT_TRUE(has(e,
+                  "sonar.yaml:2: ranges 0 .. 1e-300 m over 4 range bins give bin centres that "
+                  "do not increase as 32-bit floats (bin 0)"))
+      << e;
+  e = csv_error("one_beam_count", csv, "beams: 1\n");
+  EXPECT_TRUE(has(e, "sonar.yaml:1:8: beams: expected a whole number 2..1000000, got '1'")) << e;
+  // Images of one beam or one range bin.
+  for (const auto& [rows, cols] : {std::pair{1, 1}, std::pair{10, 1}, std::pair{1, 10}}) {
+    const auto dir = sb::test::scratch_dir("image_log_thin_" + std::to_string(rows) + "x" +
+                                           std::to_string(cols));
+    write_gray(dir / "a.png", rows, cols, 9);
+    e = input_error_of([&] { sb::io::read_sonar_image_log(dir); });
+    EXPECT_TRUE(has(e, (dir / "a.png").string() + ": image 'a.png' is " + std::to_string(rows) +
+                           " x " + std::to_string(cols) +
+                           " (range bins x beams); expected at least 2 range bins and 2 beams"))
+        << e;
+  }
+  // The bounds themselves are accepted.
+  const auto dir = sb::test::scratch_dir("image_log_bounds");
+  write_gray(dir / "a.png", 2, 2, 9);
+  spit(dir / "sonar.yaml", "field_of_view_deg: 179.9\nmax_range_m: 10000\n");
+  EXPECT_EQ(sb::io::read_sonar_image_log(dir).size(), 1u);
+  spit(dir / "sonar.yaml", "field_of_view_deg: 1\nmax_range_m: 0.01\n");
+  EXPECT_EQ(sb::io::read_sonar_image_log(dir).size(), 1u);
+}
+
+// A JPEG whose SOF follows bytes that are no marker: libjpeg skips them ("extraneous bytes") and
+// honours the SOF, so the size guard must find it too. 20000 x 20000 pixels from 545 bytes.
+TEST(IoSonarImageLog, JpegSizeGuardSkipsExtraneousBytesAsLibjpegDoes) {
+  std::string jpeg("\xff\xd8", 2);
+  // APP0 (JFIF), 16 bytes long.
+  jpeg += std::string("\xff\xe0\x00\x10JFIF\x00\x01\x01\x00\x00\x01\x00\x01\x00\x00", 18);
+  jpeg += std::string("\x12\x34", 2);      // two bytes that start no marker
+  jpeg += std::string("\xff\xff\xff", 3);  // fill bytes
+  // SOF0: 8-bit, 20000 x 20000 (0x4e20), one component.
+  jpeg += std::string("\xff\xc0\x00\x0b\x08\x4e\x20\x4e\x20\x01\x01\x11\x00", 13);
+  jpeg += std::string(545 - 2 - jpeg.size(), '\0');
+  jpeg += std::string("\xff\xd9", 2);
+  ASSERT_EQ(jpeg.size(), 545u);
+  const auto d = sb::io::detail::declared_image(jpeg);
+  ASSERT_TRUE(d.has_value());
+  EXPECT_EQ(d->width, 20000u);
+  EXPECT_EQ(d->height, 20000u);
+  EXPECT_EQ(d->header_offset, 2u + 18u + 2u + 3u + 5u);
+  const auto dir = sb::test::scratch_dir("image_log_jpeg_bomb");
+  spit(dir / "a.jpg", jpeg);
+  const std::string e = input_error_of([&] { sb::io::read_sonar_image_log(dir); });
+  EXPECT_NE(e.find((dir / "a.jpg").string() +
+                   ": image 'a.jpg': byte 30: the JPEG header declares 20000 x 20000 pixels, but "
+                   "545 bytes can code at most"),
+            std::string::npos)
+      << e;
 }
 
 TEST(IoSonarImageLog, WriterRejectsMixedFramesAndOffGridPings) {

@@ -452,13 +452,19 @@ TEST(ReaderBadInput, SonarImageLog) {
   png[1] = 'Q';
   spit(d / "frame_000000.png", png);
   rejected_log(d, (d / "frames.csv").string() + ":2: image 'frame_000000.png' cannot be decoded");
-  // A count far larger than the images.
+  // A count far larger than the images (the line of sonar.yaml that gives it replaced: a key may
+  // be given once).
+  const auto with_line = [](std::string yaml, const std::string& key, const std::string& line) {
+    const std::size_t at = yaml.find(key + ": ");
+    return yaml.replace(at, yaml.find('\n', at) - at, line);
+  };
   d = copy("count-log");
-  spit(d / "sonar.yaml", slurp(d / "sonar.yaml") + "beams: 5000\n");
+  spit(d / "sonar.yaml", with_line(slurp(d / "sonar.yaml"), "beams", "beams: 5000"));
   rejected_log(d, (d / "frames.csv").string() + ":2: image 'frame_000000.png'");
   d = copy("count2-log");
-  spit(d / "sonar.yaml", slurp(d / "sonar.yaml") + "range_bins: 4000000000\n");
-  rejected_log(d, (d / "sonar.yaml").string() + ":9:13: range_bins: expected a whole number");
+  spit(d / "sonar.yaml",
+       with_line(slurp(d / "sonar.yaml"), "range_bins", "range_bins: 4000000000"));
+  rejected_log(d, (d / "sonar.yaml").string() + ":6:13: range_bins: expected a whole number");
   // NaN and inf values.
   d = copy("nan-log");
   spit(d / "frames.csv", "file,stamp_s\nframe_000000.png,nan\nframe_000001.png,1\n");

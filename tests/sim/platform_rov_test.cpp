@@ -368,8 +368,7 @@ TEST(SimPlatformInspection, SchemaRejectsBadValuesWithTheirLocation) {
   EXPECT_THAT(msg, HasSubstr("did you mean 'orbit'"));
   msg = error_of("inspection:\n  hover:\n    point_m: [1, 2, 3]\n");
   EXPECT_THAT(msg, HasSubstr("test.yaml:3:14"));
-  EXPECT_THAT(msg,
-              HasSubstr("'inspection.hover.point_m' must be two numbers [x, y] (metres), got 3"));
+  EXPECT_THAT(msg, HasSubstr("'inspection.hover.point_m' must be a list of 2 numbers, got 3"));
   msg = error_of("inspection:\n  kind: pass\n  pass:\n    start_m: [1, 1]\n    end_m: [1, 1]\n");
   EXPECT_THAT(msg, HasSubstr("test.yaml:5:12"));
   EXPECT_THAT(msg, HasSubstr("coincides with start_m"));

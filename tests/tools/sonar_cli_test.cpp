@@ -4,12 +4,15 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "core/io/aris.hpp"
 #include "core/io/sonar_image_log.hpp"
 #include "estimators/sonar/frame_scorer.hpp"
 #include "tests/support/test_paths.hpp"
@@ -23,7 +26,8 @@ namespace fs = std::filesystem;
 std::string exe() { return "'" + test::statebench_exe().string() + "'"; }
 std::string q(const fs::path& p) { return "'" + p.string() + "'"; }
 
-// A short orbit of the X and two short scorer passes: a dataset in a few seconds.
+// A short orbit of the X, two short scorer passes and two validation passes (the first sees only
+// informative frames; a scorer is validated on both kinds): a dataset in a few seconds.
 constexpr const char* kTinyScenario = R"(name: sonar-cli-tiny
 runner: sonar
 seed: 5
@@ -35,7 +39,7 @@ sonar:
     rays_in_elevation: 48
   scorer:
     passes: 2
-    validation_passes: 1
+    validation_passes: 2
     pass_duration_s: 8
   underwater:
     kind: pool
@@ -172,6 +176,22 @@ TEST(ToolsSonarCli, BadSonarScenariosStopAtValidation) {
       {"  ping_rate_hz: 5\n", "  ping_rate_hz: 40\n", "ping"},
       {"  ping_rate_hz: 5\n", "  ping_rate_hz: 5\n  max_range_m: 500\n", "max_range_m 500"},
       {"    kind: pool\n", "    kind: lake\n", "lake"},
+      // ASFM's target and feature filter are checked against the scene before anything runs,
+      // each with its own message and the value's line and column.
+      {"  scorer:\n", "  asfm:\n    features: zzz\n  scorer:\n",
+       "scenario.yaml:11:15: sonar.asfm.features 'zzz' matches none of the features of target 0 "
+       "(x0): x0/"},
+      {"  scorer:\n", "  asfm:\n    target: 5\n  scorer:\n",
+       "scenario.yaml:11:13: sonar.asfm.target 5: the pool scene has 1 target(s) (x0); expected an "
+       "index 0..0"},
+      {"  scorer:\n", "  asfm:\n    elevation_starts_deg: []\n  scorer:\n",
+       "scenario.yaml:11:27: 'sonar.asfm.elevation_starts_deg' must be a list of at least 1 "
+       "number, got 0"},
+      // The path's points name their key where the scenario holds it (sonar.path).
+      {"      radius_m: 4.5\n", "      radius_m: 4.5\n      centre_m: [1]\n",
+       "scenario.yaml:21:17: 'sonar.path.orbit.centre_m' must be a list of 2 numbers, got 1"},
+      {"    kind: orbit\n", "    kind: pass\n    pass: {start_m: [1, 1], end_m: [1, 1]}\n",
+       "'sonar.path.pass.end_m' coincides with start_m"},
   };
   for (const auto& c : cases) {
     std::string text = kTinyScenario;
@@ -182,6 +202,164 @@ TEST(ToolsSonarCli, BadSonarScenariosStopAtValidation) {
     EXPECT_NE(r.err.find(c.message), std::string::npos) << r.err;
     EXPECT_NE(r.err.find("scenario.yaml:"), std::string::npos) << r.err;
   }
+}
+
+// The asfm checks of validation also stop `run` before anything is simulated: no scenario folder.
+TEST(ToolsSonarCli, AsfmFilterMatchingNothingStopsTheRunUpFront) {
+  const fs::path dir = test::scratch_dir("sonar_asfm_filter");
+  const fs::path sc = test::source_dir() / "scenarios" / "ci" / "sonar_pool.yaml";
+  const auto v = test::run_command(exe() + " validate " + q(sc) + " --set sonar.asfm.features=zzz");
+  EXPECT_EQ(v.exit_code, 2) << v.err;
+  EXPECT_NE(v.err.find("sonar.asfm.features 'zzz' matches none of the features of target 0"),
+            std::string::npos)
+      << v.err;
+  const auto r = test::run_command(exe() + " -q run " + q(sc) + " --out " + q(dir / "runs") +
+                                   " --set sonar.asfm.target=5");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("sonar.asfm.target 5: the pool scene has 1 target(s)"), std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(dir / "runs")) << "nothing is written before the checks";
+}
+
+// Labelled 8 x 8 frames (the labels given), written as an image log.
+void write_labelled_log(const fs::path& dir, const std::vector<bool>& labels) {
+  std::vector<SonarFrame> frames(labels.size());
+  for (std::size_t k = 0; k < labels.size(); ++k) {
+    SonarPing& p = frames[k].ping;
+    p.stamp_s = 0.1 * static_cast<double>(k);
+    for (int c = 0; c < 8; ++c) p.bearings_rad.push_back(-0.35f + 0.1f * static_cast<float>(c));
+    for (int i = 0; i < 8; ++i) p.ranges_m.push_back(1.0f + 0.5f * static_cast<float>(i));
+    p.intensity = SonarPing::Image::Constant(8, 8, static_cast<float>(10 * k));
+    frames[k].labelled = true;
+    frames[k].informative = labels[k];
+  }
+  io::write_sonar_image_log(dir, frames);
+}
+
+TEST(ToolsSonarCli, TrainSonarScorerChecksItsInputsBeforeTraining) {
+  const fs::path dir = test::scratch_dir("sonar_train_checks");
+  write_labelled_log(dir / "both", {true, false, true, false});
+  write_labelled_log(dir / "negatives", {false, false});
+  const std::string logs =
+      " --train " + q(dir / "both") + " --validation " + q(dir / "negatives") + " --kind dct-svm";
+  // --out a folder: refused before any log is read (the logs named do not exist).
+  fs::create_directories(dir / "out_dir");
+  auto r =
+      test::run_command(exe() + " train sonar-scorer --train " + q(dir / "missing") +
+                        " --validation " + q(dir / "missing") + " --out " + q(dir / "out_dir"));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("--out " + (dir / "out_dir").string() + " is a folder"), std::string::npos)
+      << r.err;
+  EXPECT_EQ(r.err.find("missing"), std::string::npos) << r.err;
+  // A validation set of one class: no average precision to measure, refused with its logs.
+  r = test::run_command(exe() + " train sonar-scorer" + logs + " --out " + q(dir / "w.pt"));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("the validation frames are 0 informative of 2 (logs " +
+                       (dir / "negatives").string() + "); a scorer needs both kinds"),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(dir / "w.pt"));
+  // An image folder without frames.csv has no labels: said before its images are decoded (the
+  // broken one would fail first otherwise).
+  fs::create_directories(dir / "plain");
+  test::run_command("cp " + q(dir / "both" / "frame_000000.png") + " " + q(dir / "plain/a.png"));
+  std::ofstream(dir / "plain" / "b.png") << "not a png";
+  r = test::run_command(exe() + " train sonar-scorer --train " + q(dir / "plain") +
+                        " --validation " + q(dir / "both") + " --out " + q(dir / "w.pt"));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(
+      r.err.find((dir / "plain").string() + ": has no frames.csv, so no `informative` labels"),
+      std::string::npos)
+      << r.err;
+  // frames.csv without the label column: its header line named.
+  fs::create_directories(dir / "nolabel");
+  test::run_command("cp " + q(dir / "both" / "frame_000000.png") + " " + q(dir / "nolabel/a.png"));
+  std::ofstream(dir / "nolabel" / "frames.csv") << "file,stamp_s\na.png,0\n";
+  r = test::run_command(exe() + " train sonar-scorer --train " + q(dir / "nolabel") +
+                        " --validation " + q(dir / "both") + " --out " + q(dir / "w.pt"));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(
+      r.err.find((dir / "nolabel" / "frames.csv").string() + ":1: no column named 'informative'"),
+      std::string::npos)
+      << r.err;
+}
+
+// The realism report on a real log given by --set: a short run.
+test::CommandResult realism(const fs::path& runs, const fs::path& real) {
+  const fs::path sc = test::source_dir() / "scenarios" / "sonar" / "realism_oculus.yaml";
+  return test::run_command(exe() + " -q run " + q(sc) + " --out " + q(runs) +
+                           " --set sonar.duration_s=0.3 --set sonar.render.rays_in_elevation=8"
+                           " --set sonar.range_bins=100 --set 'sonar.scorer.weights=\"\"'"
+                           " --set sonar.realism.real=" +
+                           q(real));
+}
+
+// The scenario folders a run left: none for a scenario that failed.
+std::vector<fs::path> scenario_folders(const fs::path& runs) {
+  std::vector<fs::path> out;
+  if (!fs::exists(runs)) return out;
+  for (const auto& run : fs::directory_iterator(runs))
+    for (const auto& e : fs::directory_iterator(run.path()))
+      if (e.is_directory()) out.push_back(e.path());
+  return out;
+}
+
+TEST(ToolsSonarCli, RealismReadsArisInAnyCaseAndRefusesWhatItCannotCompare) {
+  const fs::path dir = test::scratch_dir("sonar_realism");
+  // An ARIS 3000 recording named .ARIS: read as ARIS, not as Oculus messages.
+  std::vector<SonarPing> pings(2);
+  for (std::size_t k = 0; k < pings.size(); ++k) {
+    SonarPing& p = pings[k];
+    p.index = k;
+    p.stamp_s = 1.0 + 0.1 * static_cast<double>(k);
+    p.sound_speed_mps = 1500.0;
+    for (int c = 0; c < 128; ++c) {
+      p.bearings_rad.push_back(static_cast<float>((-15.0 + (c + 0.5) * 30.0 / 128) * M_PI / 180));
+    }
+    for (int i = 0; i < 40; ++i) p.ranges_m.push_back(static_cast<float>(0.75 + 0.0075 * i));
+    p.intensity = SonarPing::Image::Constant(40, 128, 20.0f);
+    p.intensity(3, 5) = 200.0f;
+  }
+  io::write_aris(dir / "upper.ARIS", pings);
+  auto r = realism(dir / "runs_aris", dir / "upper.ARIS");
+  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+  ASSERT_EQ(scenario_folders(dir / "runs_aris").size(), 1u);
+  const nlohmann::json m = read_json(scenario_folders(dir / "runs_aris").front() / "metrics.json");
+  EXPECT_EQ(m["realism"]["real_pings"], 2);
+
+  // A log the readers accept but the report cannot fit (every intensity 0): exit 2, naming the
+  // log, and no half-written scenario folder.
+  write_labelled_log(dir / "black", {false});  // frame 0 of write_labelled_log is all 0
+  r = realism(dir / "runs_black", dir / "black");
+  EXPECT_EQ(r.exit_code, 2) << r.out << r.err;
+  EXPECT_NE(r.out.find((dir / "black").string() +
+                       ": cannot be compared with simulated pings: all amplitudes are 0"),
+            std::string::npos)
+      << r.out << r.err;
+  EXPECT_TRUE(scenario_folders(dir / "runs_black").empty());
+
+  // An Oculus ping whose outer beam edge reaches past 90 deg: the reader accepts each bearing,
+  // the fan cannot be drawn.
+  std::string real;
+  {
+    std::ifstream in(test::real_data_dir() / "oculus_m1200d" / "one_ping_8bit.raw",
+                     std::ios::binary);
+    real.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  ASSERT_GT(real.size(), 122u + 512u);
+  const auto poke16 = [&](std::size_t at, std::int16_t v) { std::memcpy(&real[at], &v, 2); };
+  // Beams from -89.9 deg in steps of 0.7 deg: every bearing within +-90 deg, the outer edge of
+  // beam 0 (half a step further) beyond.
+  for (int j = 0; j < 256; ++j) poke16(122 + 2 * j, static_cast<std::int16_t>(-8990 + j * 70));
+  std::ofstream(dir / "wide.raw", std::ios::binary) << real;
+  r = realism(dir / "runs_wide", dir / "wide.raw");
+  EXPECT_EQ(r.exit_code, 2) << r.out << r.err;
+  EXPECT_NE(r.out.find((dir / "wide.raw").string() +
+                       ": cannot be compared with simulated pings: ping 0's outer beam edges "
+                       "reach"),
+            std::string::npos)
+      << r.out << r.err;
+  EXPECT_TRUE(scenario_folders(dir / "runs_wide").empty());
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include "core/error.hpp"
+#include "core/io/csv.hpp"
 #include "core/io/sonar_image_log.hpp"
 #include "estimators/sonar/frame_scorer.hpp"
 #include "tools/cli/train_common.hpp"
@@ -22,6 +23,7 @@ struct LogSet {
   std::vector<SonarPing> pings;
   std::vector<int> labels;
   std::vector<fs::path> files;  // for the data hash
+  std::vector<fs::path> logs;   // the log folders, for messages
   std::vector<const SonarPing*> pointers() const {
     std::vector<const SonarPing*> p;
     for (const auto& ping : pings) p.push_back(&ping);
@@ -43,6 +45,21 @@ std::vector<fs::path> subfolders(const fs::path& dir) {
 }
 
 void read_log(const fs::path& dir, LogSet& set) {
+  // The labels come from frames.csv alone: a log without them is refused before any image is
+  // decoded.
+  const fs::path csv = dir / "frames.csv";
+  if (fs::is_directory(dir) && !fs::exists(csv)) {
+    throw InputError::in_file(dir.string(),
+                              "has no frames.csv, so no `informative` labels; a scorer trains on "
+                              "labelled logs (the layout `statebench generate` writes)");
+  }
+  if (fs::is_regular_file(csv)) {
+    const io::CsvTable t = io::read_csv(csv);
+    if (std::find(t.header.begin(), t.header.end(), "informative") == t.header.end()) {
+      throw InputError::at_line(t.source, t.header_line, 0,
+                                "no column named 'informative'; a scorer trains on labels");
+    }
+  }
   const std::vector<SonarFrame> frames = io::read_sonar_image_log(dir);
   for (std::size_t k = 0; k < frames.size(); ++k) {
     if (!frames[k].labelled) {
@@ -55,20 +72,26 @@ void read_log(const fs::path& dir, LogSet& set) {
   }
   for (const auto& e : fs::recursive_directory_iterator(dir))
     if (e.is_regular_file()) set.files.push_back(e.path());
+  set.logs.push_back(dir);
 }
 
 void check_both_labels(const LogSet& set, const std::string& what) {
   const auto pos = std::count(set.labels.begin(), set.labels.end(), 1);
   if (pos == 0 || pos == static_cast<long>(set.labels.size())) {
+    std::string logs;
+    for (const auto& l : set.logs) logs += (logs.empty() ? "" : ", ") + l.string();
     throw InputError("the " + what + " frames are " + std::to_string(pos) + " informative of " +
-                     std::to_string(set.labels.size()) + "; a scorer needs both kinds");
+                     std::to_string(set.labels.size()) + " (logs " + logs +
+                     "); a scorer needs both kinds");
   }
 }
 
 }  // namespace
 
 int train_sonar_scorer_command(const TrainSonarScorerArgs& a) {
-  refuse_overwrite(a.out, "--out " + a.out, a.force);
+  // Checked before the logs are read and the scorer trained: a path that cannot take the weights
+  // (a folder, say) would otherwise fail only at the end.
+  check_output_file(a.out, "--out " + a.out, a.force);
   const est::ScorerKind kind = est::parse_scorer_kind(a.kind, "--kind");
   LogSet train, validation;
   for (const auto& d : a.data) {
@@ -81,6 +104,8 @@ int train_sonar_scorer_command(const TrainSonarScorerArgs& a) {
     throw UsageError("give training and validation logs: --data DIR, or --train and --validation");
   }
   check_both_labels(train, "training");
+  // Average precision needs positives and negatives: a one-class validation set gives NaN.
+  check_both_labels(validation, "validation");
   std::vector<fs::path> files = train.files;
   files.insert(files.end(), validation.files.begin(), validation.files.end());
   const fs::path root = a.data.size() == 1 ? fs::path(a.data.front()) : fs::current_path();

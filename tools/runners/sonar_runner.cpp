@@ -8,8 +8,8 @@ namespace sb::tools {
 
 void SonarRunner::add_schema(scenario::Section& top) const {
   scenario::Section& s = top.add_section("sonar", "imaging-sonar mapping experiments");
-  s.add_choice("experiment", {"pipeline", "transfer", "frames", "proposal", "realism"},
-               "pipeline", "pipeline: one stream end to end; transfer: Experiment 1; frames: "
+  s.add_choice("experiment", {"pipeline", "transfer", "frames", "proposal", "realism"}, "pipeline",
+               "pipeline: one stream end to end; transfer: Experiment 1; frames: "
                "Experiment 2; proposal: Experiment 3; realism: simulated beside real frames");
   add_sonar_lab_schema(s);
   add_scorer_schema(s);
@@ -17,8 +17,10 @@ void SonarRunner::add_schema(scenario::Section& top) const {
 }
 
 void SonarRunner::check(const scenario::Value& resolved) const {
-  // Loads the spec and every block: a bad sensor, rate or scene stops validation.
-  make_sonar_lab(resolved.at("sonar"), RandomStream(0));
+  // Loads the spec and every block: a bad sensor, rate or scene stops validation, as does an
+  // ASFM target or feature filter that the scene lacks.
+  const SonarLab lab = make_sonar_lab(resolved.at("sonar"), RandomStream(0));
+  check_sonar_experiment(lab, resolved.at("sonar"));
 }
 
 void SonarRunner::run(RunContext& ctx) const {

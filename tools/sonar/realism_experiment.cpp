@@ -4,16 +4,21 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <stdexcept>
 
 #include "core/error.hpp"
+#include "core/geometry/se3.hpp"
 #include "core/geometry/sonar_fan.hpp"
+#include "core/geometry/sonar_polar.hpp"
 #include "core/io/aris.hpp"
 #include "core/io/oculus.hpp"
 #include "core/io/sonar_image_log.hpp"
 #include "core/metrics/sonar_realism.hpp"
 #include "core/report/canvas.hpp"
 #include "core/report/figure.hpp"
+#include "core/report/format.hpp"
 #include "tools/sonar/sonar_experiments.hpp"
 #include "tools/sonar/sonar_scoring.hpp"
 
@@ -21,12 +26,20 @@ namespace sb::tools {
 
 namespace {
 
+// ARIS recordings are named .aris, in any case (Windows tools write .ARIS as well).
+bool is_aris_name(const std::filesystem::path& path) {
+  std::string ext = path.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext == ".aris";
+}
+
 // Every ping of a real log: an Oculus message file, an ARIS file or an image-folder log.
 std::vector<SonarPing> read_real(const std::filesystem::path& path) {
   std::vector<SonarPing> pings;
   if (std::filesystem::is_directory(path)) {
     for (auto& f : io::read_sonar_image_log(path)) pings.push_back(std::move(f.ping));
-  } else if (path.extension() == ".aris") {
+  } else if (is_aris_name(path)) {
     pings = io::read_aris(path).frames;
   } else {
     for (auto& p : io::read_oculus_file(path)) pings.push_back(std::move(p.ping));
@@ -34,9 +47,66 @@ std::vector<SonarPing> read_real(const std::filesystem::path& path) {
   return pings;
 }
 
-report::PngBytes side_by_side(const SonarPing& real, const SonarPing& simulated) {
-  const int w = 600;
-  const geom::FanImage a = geom::fan_image(real, w), b = geom::fan_image(simulated, w);
+constexpr int kFanWidthPx = 600;
+// The tallest fan drawn: a sector reaching about 0.9 deg from the centre line at most (a fan of
+// width w is w / (2 sin(half sector)) pixels tall), so that no narrow log asks for gigabytes.
+constexpr int kMaxFanHeightPx = 20000;
+
+// What the report needs of the real log, found before anything is simulated or written: its
+// statistics and the fan of its first ping. A log the readers accept can still defeat them (every
+// intensity 0, a sector whose outer beam edges reach 90 deg): that is bad input, named by its log.
+struct RealSide {
+  metrics::RealismStats stats;
+  geom::FanImage fan;
+};
+
+RealSide compare_real(const std::vector<SonarPing>& real, const std::string& real_path,
+                      const metrics::RealismOptions& ro) {
+  const auto num = [](double x) {
+    return report::format_number(x, report::NumberFormat::kGeneral, 4);
+  };
+  const auto refuse = [&](const std::string& why) {
+    return InputError::in_file(real_path, "cannot be compared with simulated pings: " + why);
+  };
+  for (std::size_t k = 0; k < real.size(); ++k) {
+    if (real[k].beams() < 2 || real[k].range_bins() < 2) {
+      throw refuse("ping " + std::to_string(k) + " is " + std::to_string(real[k].range_bins()) +
+                   " x " + std::to_string(real[k].beams()) +
+                   " (range bins x beams); expected at least 2 of each");
+    }
+  }
+  RealSide out;
+  try {
+    out.stats = metrics::realism_stats(real, ro);
+  } catch (const std::invalid_argument& e) {
+    throw refuse(e.what());
+  }
+  const SonarPing& p = real.front();
+  const double left = geom::bearing_of_beam(p, -0.5);
+  const double right = geom::bearing_of_beam(p, static_cast<double>(p.beams()) - 0.5);
+  const double half = std::max(std::abs(left), std::abs(right));
+  const double r_max = geom::range_of_bin(p, static_cast<double>(p.range_bins()) - 0.5);
+  if (!(half < 0.5 * geom::kPi) || !(r_max > 0.0) || !std::isfinite(r_max)) {
+    throw refuse("ping 0's outer beam edges reach " + num(geom::rad2deg(half)) +
+                 " deg and its last range bin " + num(r_max) +
+                 " m; a fan needs a sector narrower than 180 deg and finite positive ranges");
+  }
+  if (!(static_cast<double>(kFanWidthPx - 1) / (2.0 * std::sin(half)) <= kMaxFanHeightPx)) {
+    throw refuse("ping 0's sector reaches only " + num(geom::rad2deg(half)) +
+                 " deg from the centre line; its " + std::to_string(kFanWidthPx) +
+                 "-pixel fan would be taller than " + std::to_string(kMaxFanHeightPx) + " pixels");
+  }
+  try {
+    out.fan = geom::fan_image(p, kFanWidthPx);
+  } catch (const std::invalid_argument& e) {
+    throw refuse(e.what());
+  }
+  return out;
+}
+
+report::PngBytes side_by_side(const geom::FanImage& a, const SonarPing& simulated) {
+  const int w = kFanWidthPx;
+  const geom::FanImage b = geom::fan_image(simulated, w);
   const int h = std::max(a.height, b.height);
   report::Canvas canvas(2 * w + 30, h + 50, report::Rgb{255, 255, 255});
   for (int k = 0; k < 2; ++k) {
@@ -63,15 +133,16 @@ void run_realism_experiment(const SonarLab& lab, const scenario::Value& s, RunCo
   }
   const std::vector<SonarPing> real = read_real(real_path);
   if (real.empty()) throw InputError::in_file(real_path, "holds no ping");
+  metrics::RealismOptions ro;
+  ro.range_bands = static_cast<std::size_t>(r.at("range_bands").as_int());
+  const RealSide real_side = compare_real(real, real_path, ro);
   const double duration = s.at("duration_s").as_double();
   const SonarPass pass =
       simulate_pass(lab, lab.scene, lab.path, duration, lab.stream("realism", 0));
   std::vector<SonarPing> simulated;
   for (const auto& f : pass.frames) simulated.push_back(f.ping);
 
-  metrics::RealismOptions ro;
-  ro.range_bands = static_cast<std::size_t>(r.at("range_bands").as_int());
-  const metrics::RealismStats a = metrics::realism_stats(real, ro);
+  const metrics::RealismStats& a = real_side.stats;
   const metrics::RealismStats b = metrics::realism_stats(simulated, ro);
   const double distance = metrics::histogram_distance(a.histogram, b.histogram);
 
@@ -127,7 +198,7 @@ void run_realism_experiment(const SonarLab& lab, const scenario::Value& s, RunCo
   ctx.figures.push_back(
       {"realism_range.png", "Mean intensity against range.", report::line_plot({pa, pb}, po)});
   ctx.figures.push_back({"realism_frames.png", "A real frame beside a simulated one (fan images).",
-                         side_by_side(real.front(), simulated[simulated.size() / 2])});
+                         side_by_side(real_side.fan, simulated[simulated.size() / 2])});
 
   // The scorer runs on the real frames as on simulated ones.
   if (!s.at("scorer").at("weights").as_string().empty()) {

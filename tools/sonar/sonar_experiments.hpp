@@ -19,6 +19,11 @@ namespace sb::tools {
 // sonar.duration_s, proposer, asfm, transfer, frames, proposal.
 void add_sonar_experiment_schema(scenario::Section& sonar);
 
+// The checks of check() that need the scene (pipeline, frames, proposal): sonar.asfm.target is
+// one of the scene's targets and sonar.asfm.features matches one of its features. Throws
+// InputError naming the scenario value's file:line:column.
+void check_sonar_experiment(const SonarLab& lab, const scenario::Value& sonar);
+
 void run_sonar_pipeline(const SonarLab& lab, const scenario::Value& sonar, RunContext& ctx);
 void run_transfer_experiment(const SonarLab& lab, const scenario::Value& sonar, RunContext& ctx);
 void run_frames_experiment(const SonarLab& lab, const scenario::Value& sonar, RunContext& ctx);

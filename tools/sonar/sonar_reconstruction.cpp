@@ -48,7 +48,8 @@ void add_sonar_experiment_schema(scenario::Section& s) {
       .range(0.0, 100.0);
   a.add_float_list("elevation_starts_deg", {-5.0, 0.0, 5.0}, "deg",
                    "elevations the landmarks start at, one solve each, the lowest cost kept (the "
-                   "seed: [0])");
+                   "seed: [0])")
+      .length(1);
   a.add_bool("aperture_bound", true,
              "bound each landmark's elevation by the vertical aperture in the frames that see it");
   a.add_int("target", 0, "which target of the scene is reconstructed (index)").range(0, 1000);
@@ -110,19 +111,42 @@ class Operator {
 };
 
 // The landmarks ASFM reconstructs: the target's features whose name holds `filter` (all when it is
-// empty).
+// empty). Throws InputError at the scenario value at fault: a target the scene does not have, or a
+// filter that matches none of the target's features (the features there are listed).
 std::set<int> target_landmarks(const sim::UnderwaterScene& scene, const scenario::Value& asfm) {
-  const int target = static_cast<int>(asfm.at("target").as_int());
-  const std::string filter = asfm.at("features").as_string();
+  const scenario::Value& target_value = asfm.at("target");
+  const scenario::Value& filter_value = asfm.at("features");
+  const auto error_at = [](const scenario::Value& v, const std::string& message) {
+    return InputError::at_line(v.origin().file, v.origin().line, v.origin().column, message);
+  };
+  const std::int64_t target = target_value.as_int();
+  const std::size_t targets = scene.target_names.size();
+  if (target < 0 || static_cast<std::size_t>(target) >= targets) {
+    std::string names;
+    for (const auto& n : scene.target_names) names += (names.empty() ? "" : ", ") + n;
+    throw error_at(target_value, "sonar.asfm.target " + std::to_string(target) + ": the " +
+                                     scene.kind + " scene has " + std::to_string(targets) +
+                                     " target(s) (" + names + "); expected an index 0.." +
+                                     std::to_string(targets == 0 ? 0 : targets - 1));
+  }
+  const std::string filter = filter_value.as_string();
   std::set<int> ids;
+  std::string features;
   for (std::size_t i = 0; i < scene.features.size(); ++i) {
     if (scene.feature_target[i] != target) continue;
+    features += (features.empty() ? "" : ", ") + scene.feature_names[i];
     if (filter.empty() || scene.feature_names[i].find(filter) != std::string::npos)
       ids.insert(static_cast<int>(i));
   }
   if (ids.empty()) {
-    throw InputError("sonar.asfm.target " + std::to_string(target) + ": the " + scene.kind +
-                     " scene has " + std::to_string(scene.target_names.size()) + " target(s)");
+    const std::string& name = scene.target_names[static_cast<std::size_t>(target)];
+    if (features.empty()) {
+      throw error_at(target_value, "sonar.asfm.target " + std::to_string(target) + " (" + name +
+                                       ") has no features to reconstruct");
+    }
+    throw error_at(filter_value, "sonar.asfm.features '" + filter +
+                                     "' matches none of the features of target " +
+                                     std::to_string(target) + " (" + name + "): " + features);
   }
   return ids;
 }
@@ -292,6 +316,15 @@ nlohmann::json reconstruction_json(const Reconstruction& r) {
 }
 
 }  // namespace
+
+void check_sonar_experiment(const SonarLab& lab, const scenario::Value& s) {
+  const std::string experiment = s.at("experiment").as_string();
+  if (experiment != "pipeline" && experiment != "frames" && experiment != "proposal") return;
+  // The scene the stream is rendered in, built alone: its targets and features are known before
+  // a single ping is rendered.
+  sim::World world;
+  target_landmarks(sim::build_underwater(lab.scene, world), s.at("asfm"));
+}
 
 void run_sonar_pipeline(const SonarLab& lab, const scenario::Value& s, RunContext& ctx) {
   const est::FrameScorer scorer = obtain_scorer(lab, s.at("scorer"), ctx);

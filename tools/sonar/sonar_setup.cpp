@@ -102,7 +102,7 @@ SonarLab make_sonar_lab(const scenario::Value& s, const RandomStream& root) {
   lab.annotator.click_sigma_px = a.at("click_sigma_px").as_double();
   lab.annotator.misclick_search_px = a.at("misclick_search_px").as_double();
   lab.scene = sim::underwater_params(s.at("underwater"));
-  lab.path = sim::inspection_params(s.at("path"));
+  lab.path = sim::inspection_params(s.at("path"), "sonar.path");
   return lab;
 }
 
