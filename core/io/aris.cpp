@@ -264,9 +264,11 @@ class FrameEncoder {
                  std::to_string(first.beams()) + "; all frames of a file have one shape");
     }
     t.sound_speed_mps = static_cast<float>(ping.sound_speed_mps);
-    if (!(std::isfinite(t.sound_speed_mps) && t.sound_speed_mps > 0.0f)) {
+    // The reader's range (sound in water): the writer never makes a file it would refuse.
+    if (!(std::isfinite(t.sound_speed_mps) && t.sound_speed_mps >= kArisMinSoundSpeedMps &&
+          t.sound_speed_mps <= kArisMaxSoundSpeedMps)) {
       throw fail("sound speed " + detail::to_text(ping.sound_speed_mps) +
-                 " m/s, expected a finite value > 0");
+                 " m/s, expected 1000..2000 m/s (sound in water)");
     }
     const double c = t.sound_speed_mps;
     const double r0 = ping.ranges_m.front();

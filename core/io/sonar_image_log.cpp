@@ -1,5 +1,6 @@
 #include "core/io/sonar_image_log.hpp"
 
+#include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -616,12 +617,22 @@ void write_sonar_image_log(const std::filesystem::path& dir, const std::vector<S
     if (label) row.push_back(f.informative ? "1" : "0");
     rows.push_back(std::move(row));
   }
-  PartialFolder partial{dir.string() + ".partial"};
-  std::filesystem::remove_all(partial.path, ec);
-  std::filesystem::create_directories(partial.path, ec);
-  if (ec) {
-    throw InputError::in_file(where,
-                              "cannot create " + partial.path.string() + ": " + ec.message());
+  // A folder of its own beside the log, "<dir>.<pid>-<n>.partial": one that is already there
+  // (somebody's, or another writer's) is never entered or removed.
+  if (dir.has_parent_path()) std::filesystem::create_directories(dir.parent_path(), ec);
+  PartialFolder partial;
+  for (unsigned n = 0;; ++n) {
+    const std::filesystem::path candidate =
+        dir.string() + "." + std::to_string(::getpid()) + "-" + std::to_string(n) + ".partial";
+    if (std::filesystem::create_directory(candidate, ec)) {
+      partial.path = candidate;
+      break;
+    }
+    if (ec || n == 1000) {
+      throw InputError::in_file(where,
+                                "cannot create " + candidate.string() + ": " +
+                                    (ec ? ec.message() : std::string("every name is taken")));
+    }
   }
   for (std::size_t k = 0; k < frames.size(); ++k) {
     write_file_atomic(partial.path / frame_name(k), encode_png(frames[k].ping, k, where));

@@ -76,13 +76,14 @@ struct SonarImageLogWriteOptions {
 // is labelled; stamps and positions in their shortest exact text, angles in degrees with 12
 // significant digits so that write -> read -> write gives the same bytes) and sonar.yaml with the
 // geometry of the first frame (field of view = beam spacing x beams, range edges half a bin
-// beyond the first and last centres). The folder is assembled as "<dir>.partial" and renamed
-// into place, so it appears whole or not at all. Throws InputError naming the folder and the frame
-// (nothing written) when: the folder exists and is not empty and overwrite is false; there are no
-// frames; a frame's ping is inconsistent or has another shape than the first, fewer than 2 beams or
-// bins, bearings or ranges more than half a step away from the even grid of the first frame; an
-// intensity rounds outside 0..255 or is NaN; stamps do not increase; navigation or labels are
-// present on some frames only; the near range edge would be negative.
+// beyond the first and last centres). The folder is assembled as "<dir>.<pid>-<n>.partial" (a name
+// no folder has yet) and renamed into place, so it appears whole or not at all. Throws InputError
+// naming the folder and the frame (nothing written) when: the folder exists and is not empty and
+// overwrite is false; there are no frames; a frame's ping is inconsistent or has another shape than
+// the first, fewer than 2 beams or bins, bearings or ranges more than half a step away from the
+// even grid of the first frame; an intensity rounds outside 0..255 or is NaN; stamps do not
+// increase; navigation or labels are present on some frames only; the near range edge would be
+// negative.
 void write_sonar_image_log(const std::filesystem::path& dir, const std::vector<SonarFrame>& frames,
                            const SonarImageLogWriteOptions& options = {});
 

@@ -246,6 +246,9 @@ TEST(IoAris, WriterRejectsWhatTheFormatCannotHold) {
   p[0].sound_speed_mps = std::numeric_limits<double>::infinity();
   expect(p, "ping 0: sound speed inf m/s");
   p = aris_pings(1);
+  p[0].sound_speed_mps = 340.0;  // air: a file the reader would refuse
+  expect(p, "ping 0: sound speed 340 m/s, expected 1000..2000 m/s");
+  p = aris_pings(1);
   p[0].stamp_s = -1.0;
   expect(p, "ping 0: stamp -1 s cannot be stored");
 }

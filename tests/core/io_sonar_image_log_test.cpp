@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 #include <limits>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -51,7 +52,10 @@ TEST(IoSonarImageLog, WriteReadRoundTripIsExact) {
   const auto dir = sb::test::scratch_dir("image_log_round_trip") / "log";
   const auto frames = sample_frames(3);
   sb::io::write_sonar_image_log(dir, frames);
-  EXPECT_FALSE(std::filesystem::exists(dir.string() + ".partial"));
+  // Only the log itself beside it: no partial folder of any name is left.
+  std::size_t beside = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir.parent_path())) beside += e.exists();
+  EXPECT_EQ(beside, 1u);
   EXPECT_EQ(slurp(dir / "frames.csv").substr(0, 84),
             "file,stamp_s,x_m,y_m,z_m,roll_deg,pitch_deg,yaw_deg,informative\n"
             "frame_000000.png,100");
@@ -110,6 +114,21 @@ TEST(IoSonarImageLog, ExistingFoldersAreNotReplacedSilently) {
 
 void write_gray(const std::filesystem::path& p, int rows, int cols, int value) {
   cv::imwrite(p.string(), cv::Mat(rows, cols, CV_8UC1, cv::Scalar(value)));
+}
+
+TEST(IoSonarImageLog, AFolderThatHasThePartialNameAlreadyIsNeverEnteredOrRemoved) {
+  // "<dir>.partial" was once the fixed name of the folder the log is assembled in, and a folder
+  // of that name was removed first, with all that it held.
+  const auto dir = sb::test::scratch_dir("image_log_taken") / "log";
+  const std::filesystem::path taken = dir.string() + ".partial";
+  std::filesystem::create_directories(taken);
+  std::ofstream(taken / "notes.txt") << "mine\n";
+  sb::io::write_sonar_image_log(dir, sample_frames(2));
+  EXPECT_EQ(sb::io::read_sonar_image_log(dir).size(), 2u);
+  EXPECT_EQ(slurp(taken / "notes.txt"), "mine\n");
+  std::size_t inside = 0;
+  for (const auto& e : std::filesystem::directory_iterator(taken)) inside += e.exists();
+  EXPECT_EQ(inside, 1u);
 }
 
 TEST(IoSonarImageLog, FolderWithoutCsvUsesFilenameOrderColourAndDefaults) {
