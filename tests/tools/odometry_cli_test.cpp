@@ -303,7 +303,8 @@ TEST(ToolsOdometry, AnNcltSourceNamesWhatIsWrongWithItsFiles) {
   const auto scenario = [&](const std::string& name, const std::string& nclt) {
     write(dir / name, "name: nclt-bad\nrunner: odometry\nodometry:\n  source:\n    kind: nclt\n" +
                           nclt + "  protocol: sequential\n  methods: [plane-icp]\n");
-    return test::run_command(exe() + " -q run " + q(dir / name) + " --out " + q(dir / "runs"));
+    return test::run_command(exe() + " -q run " + q(dir / name) + " --out " +
+                             q(dir / ("runs-" + name)));
   };
   // A ground truth with no pose crashed the run (front() of an empty trajectory).
   auto r = scenario("empty.yaml", "    nclt: {velodyne_sync_dir: vs, ground_truth: empty.csv}\n");
@@ -327,6 +328,15 @@ TEST(ToolsOdometry, AnNcltSourceNamesWhatIsWrongWithItsFiles) {
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_NE(r.err.find("unset.yaml:6:11: 'velodyne_sync_dir' is not set"), std::string::npos)
       << r.err;
+  // Found before the run, as a missing file is: no run folder is made.
+  EXPECT_FALSE(fs::exists(dir / "runs-unset.yaml"));
+  r = scenario("missing.yaml", "    nclt: {velodyne_sync_dir: vs, ground_truth: nowhere.csv}\n");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("missing.yaml:6:49: ground_truth '" + (dir / "nowhere.csv").string() +
+                       "' is not a file"),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(dir / "runs-missing.yaml"));
 }
 
 }  // namespace

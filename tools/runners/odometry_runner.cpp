@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <map>
 
 #include "core/error.hpp"
@@ -119,6 +120,34 @@ void OdometryRunner::check(const scenario::Value& resolved) const {
   const scenario::Value& o = resolved.at("odometry");
   const scenario::Value& source = o.at("source");
   if (source.at("kind").as_string() == "sim") check_lidar_sections(resolved);
+  // The files a real-log source and the DAE read, before the run folder is made.
+  const auto require = [](const scenario::Value& section, const std::string& key, bool folder,
+                          bool needed) {
+    const scenario::Value& v = section.at(key);
+    const std::filesystem::path p = v.as_string();
+    const auto at = [&](const std::string& msg) {
+      return InputError::at_line(v.origin().file, v.origin().line, v.origin().column, msg);
+    };
+    if (p.empty()) {
+      if (needed) throw at("'" + key + "' is not set");
+      return;
+    }
+    std::error_code ec;
+    if (folder ? !std::filesystem::is_directory(p, ec) : !std::filesystem::is_regular_file(p, ec)) {
+      throw at(key + " '" + p.string() + "' is not " + (folder ? "a folder" : "a file"));
+    }
+  };
+  if (source.at("kind").as_string() == "kitti") {
+    const scenario::Value& k = source.at("kitti");
+    require(k, "velodyne_dir", true, true);
+    require(k, "poses", false, true);
+    require(k, "times", false, false);
+    require(k, "calib", false, true);
+  } else if (source.at("kind").as_string() == "nclt") {
+    const scenario::Value& n = source.at("nclt");
+    require(n, "velodyne_sync_dir", true, true);
+    require(n, "ground_truth", false, true);
+  }
   if (source.at("kind").as_string() == "sessions" && o.at("protocol").as_string() == "sequential") {
     throw InputError::at_line(source.origin().file, source.origin().line, source.origin().column,
                               "the sequential protocol runs on one sequence; a 'sessions' source "
@@ -129,6 +158,7 @@ void OdometryRunner::check(const scenario::Value& resolved) const {
       throw InputError::at_line(m.origin().file, m.origin().line, m.origin().column,
                                 "method '" + m.text() + "' needs odometry.dae.weights");
     }
+    if (m.text().rfind("dae", 0) == 0) require(o.at("dae"), "weights", false, true);
   }
 }
 
