@@ -407,6 +407,12 @@ TEST(CliBasics, WholeNumbersAreDecimalAndNeverWrapped) {
                         " --epochs 0");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("--epochs: 0 is below the smallest allowed, 1"), std::string::npos) << r.err;
+  // CLI11's ranges let nan through (every comparison with it is false).
+  r = test::run_command(exe() + " train dae --data " + q(dir) + " --out " + q(dir / "w.pt") +
+                        " --first-fraction nan");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--first-fraction: 'nan' is not a number in [1e-06, 1]"), std::string::npos)
+      << r.err;
   EXPECT_FALSE(std::filesystem::exists(dir / "other"));
 }
 

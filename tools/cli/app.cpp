@@ -57,6 +57,21 @@ std::filesystem::path folder_argument(const std::string& text) {
   return p;
 }
 
+// A number in [lo, hi] (CLI::Range lets nan through: every comparison with it is false).
+CLI::Validator number_in(double lo, double hi) {
+  return CLI::Validator(
+      [lo, hi](std::string& s) -> std::string {
+        char* end = nullptr;
+        const double v = std::strtod(s.c_str(), &end);
+        if (s.empty() || *end != '\0' || !(v >= lo && v <= hi)) {
+          return "'" + s + "' is not a number in [" + CLI::detail::to_string(lo) + ", " +
+                 CLI::detail::to_string(hi) + "]";
+        }
+        return "";
+      },
+      "NUMBER in [" + CLI::detail::to_string(lo) + ", " + CLI::detail::to_string(hi) + "]");
+}
+
 // A finite number > 0 (CLI::PositiveNumber lets nan and inf through).
 const CLI::Validator kFinitePositive(
     [](std::string& s) -> std::string {
@@ -307,7 +322,7 @@ int run_cli(int argc, char** argv) {
       ->add_option("--first-fraction", td.first_fraction,
                    "use only the first this fraction of each folder's scans (the seed protocol: "
                    "0.8, the rest left to the odometry pairs)")
-      ->check(CLI::Range(1e-6, 1.0))
+      ->check(number_in(1e-6, 1.0))
       ->capture_default_str();
   train_dae
       ->add_option("--device", td.device,
@@ -380,9 +395,9 @@ int run_cli(int argc, char** argv) {
                    "a sample is a tuple only when its lift pressure held within "
                    "--steady-band-psi over this long before it (0: every sample; default 0, "
                    "with --posed 0.1)")
-      ->check(CLI::Range(0.0, 10.0));
+      ->check(number_in(0.0, 10.0));
   train_load->add_option("--steady-band-psi", tl.steady_band_psi, "the band of --steady-window-s")
-      ->check(CLI::Range(0.0, 12.0))
+      ->check(number_in(0.0, 12.0))
       ->capture_default_str();
   train_load->add_flag("--posed", tl.posed,
                        "networks that also read the other segments' curvatures, written as "
