@@ -1,11 +1,13 @@
 #include "core/scenario/value.hpp"
 
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <sstream>
 #include <vector>
 
 #include "core/error.hpp"
@@ -242,21 +244,67 @@ std::string Value::where() const {
   return origin_.file + ":" + std::to_string(origin_.line) + ":" + std::to_string(origin_.column);
 }
 
+namespace {
+
+// Whether a document holds anything but null, and where its first node is.
+class ContentProbe : public YAML::EventHandler {
+ public:
+  bool content = false;
+  YAML::Mark mark;
+
+  void OnDocumentStart(const YAML::Mark&) override {}
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark& m, YAML::anchor_t) override { seen(m); }
+  void OnScalar(const YAML::Mark& m, const std::string&, YAML::anchor_t,
+                const std::string&) override {
+    seen(m);
+  }
+  void OnSequenceStart(const YAML::Mark& m, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {
+    seen(m);
+  }
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark& m, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {
+    seen(m);
+  }
+  void OnMapEnd() override {}
+
+ private:
+  void seen(const YAML::Mark& m) {
+    if (!content) mark = m;
+    content = true;
+  }
+};
+
+// Empty documents scanned after the first before the rest is left alone.
+constexpr int kMaxDocumentsScanned = 64;
+
+}  // namespace
+
 Value parse_yaml(const std::string& text, const std::string& file) {
   YAML::Node root;
   try {
-    // One document a file: a second one ("---") would otherwise be dropped unread.
-    const std::vector<YAML::Node> documents = YAML::LoadAll(text);
-    for (std::size_t i = 1; i < documents.size(); ++i) {
-      if (documents[i].IsNull()) continue;  // a '---' with nothing after it
-      const YAML::Mark m = documents[i].Mark();
-      throw InputError::at_line(
-          file, m.line >= 0 ? static_cast<std::size_t>(m.line) + 1 : 0,
-          m.column >= 0 ? static_cast<std::size_t>(m.column) + 1 : 0,
-          "a second YAML document: these files hold one, and a second would go unread (remove "
-          "the '---' before it)");
+    root = YAML::Load(text);
+    // One document a file: a second one ("---") would otherwise be dropped unread. The documents
+    // after the first are only scanned, as parser events: yaml-cpp's LoadAll can loop without end
+    // on some malformed input.
+    std::istringstream in(text);
+    YAML::Parser parser(in);
+    ContentProbe first;
+    if (parser.HandleNextDocument(first)) {
+      for (int n = 0; n < kMaxDocumentsScanned; ++n) {
+        ContentProbe next;
+        if (!parser.HandleNextDocument(next)) break;
+        if (!next.content) continue;  // a '---' with nothing after it
+        throw InputError::at_line(
+            file, next.mark.line >= 0 ? static_cast<std::size_t>(next.mark.line) + 1 : 0,
+            next.mark.column >= 0 ? static_cast<std::size_t>(next.mark.column) + 1 : 0,
+            "a second YAML document: these files hold one, and a second would go unread "
+            "(remove the '---' before it)");
+      }
     }
-    if (!documents.empty()) root = documents.front();
   } catch (const YAML::Exception& e) {
     throw InputError::at_line(file, static_cast<std::size_t>(e.mark.line) + 1,
                               static_cast<std::size_t>(e.mark.column) + 1, e.msg);
