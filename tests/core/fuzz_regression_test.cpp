@@ -9,6 +9,7 @@
 #include "core/io/sonar_annotations.hpp"
 #include "core/io/sonar_image_log.hpp"
 #include "core/scenario/loader.hpp"
+#include "core/scenario/schema.hpp"
 #include "tests/core/io_test_support.hpp"
 #include "tests/support/test_paths.hpp"
 
@@ -79,6 +80,17 @@ const std::vector<Regression>& regressions() {
       {"fuzz_scenario", "crash-b84c0aa0389a24b8df48d6be28b7e522a8b87a37",
        ":4:10: included file '../' is a folder; expected a YAML file",
        [](const fs::path& p) { (void)sb::scenario::read_document(p); }},
+      // 701 bytes of a scenario mutated into many YAML documents: yaml-cpp's LoadAll, which the
+      // loader had just begun to use to refuse a second document, never returned (a libFuzzer
+      // timeout in CI). Documents after the first are now only scanned as parser events. Read as
+      // fuzz/fuzz_scenario.cpp does: its schema requires a name, and the first document is empty.
+      {"fuzz_scenario", "timeout-483585f60f9975e8595a2987a0eb4062dedda9ba",
+       ":1:1: missing required key 'name'",
+       [](const fs::path& p) {
+         sb::scenario::Section schema("fuzzed scenario");
+         schema.add_required_string("name", "name");
+         (void)sb::scenario::validate(sb::scenario::read_document(p).root, schema);
+       }},
       // An alias inside the node its anchor names: a cycle that the value conversion followed
       // until the stack overflowed (found by fuzz_scenario in a 180 s run).
       {"fuzz_scenario", "crash-989748629de058c25dd81aaaadb97b859389cefa",

@@ -267,26 +267,11 @@ TEST(ScenarioSchema, StringListChecksEveryName) {
   EXPECT_THROW(validate(parse_yaml("methods: plane-icp\n", "l.yaml"), s), InputError);
 }
 
-TEST(ScenarioYaml, ASecondDocumentIsRefusedAndEndlessEmptyOnesAreNotFollowed) {
+TEST(ScenarioYaml, ASecondDocumentIsRefusedAndAnEmptyOneIsNot) {
   EXPECT_EQ(error_of("name: a\n---\nseed: 99\n").substr(0, 36),
             "s.yaml:3:1: a second YAML document: ");
   // A '---' with nothing after it is no second document.
   EXPECT_EQ(parse_yaml("name: a\n---\n", "trailing.yaml").at("name").text(), "a");
-  // 701 bytes from fuzz_scenario on which yaml-cpp's LoadAll never returned (a timeout in CI):
-  // only the first document is loaded, the others are scanned as parser events.
-  const auto file = test::source_dir() / "tests" / "data" / "fuzz" / "fuzz_scenario" /
-                    "timeout-483585f60f9975e8595a2987a0eb4062dedda9ba";
-  std::string text;
-  {
-    std::ifstream in(file, std::ios::binary);
-    text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  }
-  ASSERT_EQ(text.size(), 701u);
-  try {
-    (void)parse_yaml(text, file.string());
-  } catch (const InputError&) {
-    // bad input is fine; returning is the point
-  }
 }
 
 }  // namespace
