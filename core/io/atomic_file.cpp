@@ -1,6 +1,7 @@
 #include "core/io/atomic_file.hpp"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -13,6 +14,30 @@
 
 namespace sb::io {
 
+std::filesystem::path create_partial(const std::filesystem::path& target, bool folder) {
+  // O_EXCL (and mkdir) fail on a name that is taken, so nothing already there is opened,
+  // truncated, entered or replaced; the mode is the umask's, as the target's would be. The
+  // process id keeps concurrent writers apart, the counter a process's own writers.
+  static std::atomic<unsigned> counter{0};
+  for (int attempt = 0;; ++attempt) {
+    char tag[32];
+    std::snprintf(tag, sizeof tag, ".%x-%x.partial", static_cast<unsigned>(::getpid()),
+                  counter.fetch_add(1));
+    const std::string name = target.string() + tag;
+    const int made = folder ? ::mkdir(name.c_str(), 0777)
+                            : ::open(name.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (made >= 0) {
+      if (!folder) ::close(made);
+      return name;
+    }
+    if (errno != EEXIST || attempt == 1000) {
+      throw InputError::in_file(target.string(), std::string("cannot create its partial ") +
+                                                     (folder ? "folder: " : "file: ") +
+                                                     std::strerror(errno));
+    }
+  }
+}
+
 AtomicFile::AtomicFile(std::filesystem::path target, bool binary) : target_(std::move(target)) {
   if (target_.has_parent_path()) {
     std::error_code ec;
@@ -22,24 +47,7 @@ AtomicFile::AtomicFile(std::filesystem::path target, bool binary) : target_(std:
                                                       " (check that every parent is a folder)");
     }
   }
-  // A name of its own, created with O_EXCL so that no file already there is opened, truncated or
-  // replaced; mode 0666 under the umask, as the target would get.
-  static std::atomic<unsigned> counter{0};
-  int fd = -1;
-  std::string name;
-  for (int attempt = 0; fd < 0; ++attempt) {
-    char tag[32];
-    std::snprintf(tag, sizeof tag, ".%x-%x.partial", static_cast<unsigned>(::getpid()),
-                  counter.fetch_add(1));
-    name = target_.string() + tag;
-    fd = ::open(name.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-    if (fd < 0 && (errno != EEXIST || attempt == 1000)) {
-      throw InputError::in_file(target_.string(),
-                                std::string("cannot open for writing: ") + std::strerror(errno));
-    }
-  }
-  ::close(fd);
-  partial_ = name;
+  partial_ = create_partial(target_, false);
   out_.open(partial_, binary ? std::ios::binary | std::ios::trunc : std::ios::trunc);
   if (!out_) {
     const int err = errno;

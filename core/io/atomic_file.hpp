@@ -14,6 +14,12 @@
 
 namespace sb::io {
 
+// Creates, exclusively, a file (folder = false) or an empty folder beside `target`, named
+// "<target>.<pid>-<n>.partial": a name nothing had, so nothing already there is ever touched.
+// Returns its path. Throws InputError naming `target` when none can be made (a folder that is
+// not writable).
+std::filesystem::path create_partial(const std::filesystem::path& target, bool folder);
+
 class AtomicFile {
  public:
   // Creates the target's folder if needed. Every failure (a parent that is a regular file, no

@@ -1,6 +1,5 @@
 #include "core/io/sonar_image_log.hpp"
 
-#include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -617,23 +616,10 @@ void write_sonar_image_log(const std::filesystem::path& dir, const std::vector<S
     if (label) row.push_back(f.informative ? "1" : "0");
     rows.push_back(std::move(row));
   }
-  // A folder of its own beside the log, "<dir>.<pid>-<n>.partial": one that is already there
-  // (somebody's, or another writer's) is never entered or removed.
+  // A folder of its own beside the log: one that is already there (somebody's, or another
+  // writer's) is never entered or removed.
   if (dir.has_parent_path()) std::filesystem::create_directories(dir.parent_path(), ec);
-  PartialFolder partial;
-  for (unsigned n = 0;; ++n) {
-    const std::filesystem::path candidate =
-        dir.string() + "." + std::to_string(::getpid()) + "-" + std::to_string(n) + ".partial";
-    if (std::filesystem::create_directory(candidate, ec)) {
-      partial.path = candidate;
-      break;
-    }
-    if (ec || n == 1000) {
-      throw InputError::in_file(where,
-                                "cannot create " + candidate.string() + ": " +
-                                    (ec ? ec.message() : std::string("every name is taken")));
-    }
-  }
+  PartialFolder partial{create_partial(dir, true)};
   for (std::size_t k = 0; k < frames.size(); ++k) {
     write_file_atomic(partial.path / frame_name(k), encode_png(frames[k].ping, k, where));
   }
