@@ -80,10 +80,6 @@ Value convert(const YAML::Node& node, const std::string& file, std::size_t& budg
   return {};
 }
 
-InputError error_at(const Value& v, const std::string& message) {
-  return InputError::at_line(v.origin().file, v.origin().line, v.origin().column, message);
-}
-
 void emit(YAML::Emitter& out, const Value& v) {
   switch (v.kind()) {
     case Value::Kind::Null:
@@ -113,6 +109,10 @@ void emit(YAML::Emitter& out, const Value& v) {
 }
 
 }  // namespace
+
+InputError error_at(const Value& v, const std::string& message) {
+  return InputError::at_line(v.origin().file, v.origin().line, v.origin().column, message);
+}
 
 Value Value::scalar(std::string text, Origin origin) {
   Value v;

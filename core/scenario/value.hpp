@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "core/error.hpp"
+
 namespace sb::scenario {
 
 struct Origin {
@@ -80,6 +82,9 @@ class Value {
 // 250,000 values (the line and column of the value past the limit).
 Value parse_yaml(const std::string& text, const std::string& file);
 Value load_yaml_file(const std::filesystem::path& path);
+
+// The InputError for `message` at the value's file, line and column.
+InputError error_at(const Value& v, const std::string& message);
 
 // Deep merge: maps merge key by key, anything else in `over` replaces `base`.
 Value merge(const Value& base, const Value& over);

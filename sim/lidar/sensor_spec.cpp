@@ -71,10 +71,6 @@ const Section& spec_schema() {
   return schema;
 }
 
-InputError error_at(const Value& v, const std::string& message) {
-  return InputError::at_line(v.origin().file, v.origin().line, v.origin().column, message);
-}
-
 std::vector<double> degrees_to_radians(const std::vector<double>& deg) {
   std::vector<double> rad(deg.size());
   for (std::size_t i = 0; i < deg.size(); ++i) rad[i] = geom::deg2rad(deg[i]);

@@ -139,10 +139,6 @@ const Section& mocap_schema() {
   return schema;
 }
 
-InputError error_at(const Value& v, const std::string& message) {
-  return InputError::at_line(v.origin().file, v.origin().line, v.origin().column, message);
-}
-
 // A number the file must give (optional keys in the schema, required here so that a missing
 // physical value is an error rather than a silent default).
 double need(const Value& section, const std::string& key) {

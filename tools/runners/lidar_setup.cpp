@@ -11,9 +11,7 @@ namespace sb::tools {
 
 namespace {
 
-InputError error_at(const scenario::Value& v, const std::string& msg) {
-  return InputError::at_line(v.origin().file, v.origin().line, v.origin().column, msg);
-}
+using scenario::error_at;
 
 std::filesystem::path spec_path(const scenario::Value& lidar) {
   const std::string file = lidar.at("sensor_file").as_string();

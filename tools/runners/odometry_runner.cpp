@@ -125,9 +125,7 @@ void OdometryRunner::check(const scenario::Value& resolved) const {
                           bool needed) {
     const scenario::Value& v = section.at(key);
     const std::filesystem::path p = v.as_string();
-    const auto at = [&](const std::string& msg) {
-      return InputError::at_line(v.origin().file, v.origin().line, v.origin().column, msg);
-    };
+    const auto at = [&](const std::string& msg) { return scenario::error_at(v, msg); };
     if (p.empty()) {
       if (needed) throw at("'" + key + "' is not set");
       return;

@@ -14,9 +14,7 @@ namespace sb::tools {
 
 namespace {
 
-InputError error_at(const scenario::Value& v, const std::string& msg) {
-  return InputError::at_line(v.origin().file, v.origin().line, v.origin().column, msg);
-}
+using scenario::error_at;
 
 std::vector<std::filesystem::path> bin_files(const scenario::Value& dir_value,
                                              const std::string& key) {

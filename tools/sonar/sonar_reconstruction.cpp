@@ -116,9 +116,7 @@ class Operator {
 std::set<int> target_landmarks(const sim::UnderwaterScene& scene, const scenario::Value& asfm) {
   const scenario::Value& target_value = asfm.at("target");
   const scenario::Value& filter_value = asfm.at("features");
-  const auto error_at = [](const scenario::Value& v, const std::string& message) {
-    return InputError::at_line(v.origin().file, v.origin().line, v.origin().column, message);
-  };
+  using scenario::error_at;
   const std::int64_t target = target_value.as_int();
   const std::size_t targets = scene.target_names.size();
   if (target < 0 || static_cast<std::size_t>(target) >= targets) {
