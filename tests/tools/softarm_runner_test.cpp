@@ -260,5 +260,127 @@ TEST(SoftarmRunner, TrainingSweepsWithoutSamplesOfASegmentAreAnError) {
   EXPECT_EQ(r.err.find("internal error"), std::string::npos) << r.err;
 }
 
+// A list that names something twice is refused at the repeat, with the first place named, by
+// validate, run and generate alike: a repeated method made a table row of twice the columns (an
+// internal error), a repeated configuration a classifier of two equal classes (another) and a
+// dataset whose second copy overwrote the first.
+TEST(SoftarmRunner, ListsThatNameSomethingTwiceAreRejectedAtTheRepeat) {
+  const auto dir = test::scratch_dir("softarm-twice");
+  const auto scenario = [&](const std::string& name, const std::string& body) {
+    std::ofstream(dir / (name + ".yaml")) << "name: " << name << "\nrunner: softarm\nsoftarm:\n"
+                                          << body;
+    return q(dir / (name + ".yaml"));
+  };
+  const std::string methods =
+      scenario("methods", "  end_effector:\n    methods: [quasistatic,\n      quasistatic]\n");
+  auto r = test::run_command(exe() + " validate " + methods);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("methods.yaml:6:7: softarm.end_effector.methods lists 'quasistatic' twice "
+                       "(first at "),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("methods.yaml:5:15); name each once"), std::string::npos) << r.err;
+  r = test::run_command(exe() + " run " + methods + " --out " + q(dir / "runs"));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_EQ(r.err.find("internal error"), std::string::npos) << r.err;
+
+  const std::string configurations =
+      scenario("configurations",
+               "  experiment: classification\n  configurations: [80-65-50, 80-65-50]\n"
+               "  classification: {recorded_sweeps: 1, train_sweeps: 1, validation_sweeps: 1}\n"
+               "  load_model: {training_sweeps: 1}\n");
+  for (const std::string& command :
+       {" validate " + configurations, " run " + configurations + " --out " + q(dir / "runs"),
+        " generate " + configurations + " --out " + q(dir / "data")}) {
+    r = test::run_command(exe() + command);
+    EXPECT_EQ(r.exit_code, 2) << command << ": " << r.err;
+    EXPECT_NE(r.err.find("configurations.yaml:5:30: softarm.configurations lists '80-65-50' twice"),
+              std::string::npos)
+        << command << ": " << r.err;
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir / "data"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "data.partial"));
+
+  for (const std::string& key :
+       {std::string("classification.classifiers=[lstm,fc,lstm]"),
+        std::string("load_model.methods=[quasistatic,surface-fit,quasistatic]")}) {
+    r = test::run_command(exe() + " validate " + methods + " --set softarm." + key +
+                          " --set softarm.end_effector.methods=[quasistatic]");
+    EXPECT_EQ(r.exit_code, 2) << key << ": " << r.err;
+    EXPECT_NE(r.err.find("--set softarm." + key.substr(0, key.find('=')) + ":1:"),
+              std::string::npos)
+        << r.err;
+    EXPECT_NE(r.err.find("twice"), std::string::npos) << r.err;
+  }
+}
+
+// An experiment with nothing to train or drive is refused by validate: a classification
+// experiment without classifiers or weights crashed after simulating its sweeps, and an empty
+// method list ran and reported nothing.
+TEST(SoftarmRunner, AnExperimentWithNothingToTrainOrDriveIsRejected) {
+  const auto dir = test::scratch_dir("softarm-nothing");
+  std::ofstream(dir / "none.yaml") << "name: none\nrunner: softarm\nsoftarm:\n"
+                                      "  experiment: classification\n"
+                                      "  configurations: [80-65-50, 80-50-35]\n"
+                                      "  simulation: {links_per_segment: 4}\n"
+                                      "  classification:\n"
+                                      "    recorded_sweeps: 1\n"
+                                      "    train_sweeps: 1\n"
+                                      "    validation_sweeps: 1\n"
+                                      "    classifiers: []\n";
+  auto r = test::run_command(exe() + " run " + q(dir / "none.yaml") + " --out " + q(dir / "runs"));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("none.yaml:11:18: the classification experiment needs a classifier to "
+                       "train in classification.classifiers, or classification.weights"),
+            std::string::npos)
+      << r.err;
+  for (const std::string& experiment : {std::string("load-model"), std::string("end-effector")}) {
+    const std::string section = experiment == "load-model" ? "load_model" : "end_effector";
+    r = test::run_command(exe() + " validate " + q(dir / "none.yaml") +
+                          " --set softarm.experiment=" + experiment + " --set softarm." + section +
+                          ".methods=[] --set 'softarm.classification.classifiers=[lstm]'");
+    EXPECT_EQ(r.exit_code, 2) << experiment << ": " << r.err;
+    EXPECT_NE(r.err.find("--set softarm." + section + ".methods:1:1: the " + experiment +
+                         " experiment needs at least one method in " + section + ".methods"),
+              std::string::npos)
+        << r.err;
+  }
+}
+
+// Clocks no run can keep: motion-capture frames faster than the physics steps (each frame needs
+// a step of its own; the sweep stopped with two samples of one time), and a drive shorter than
+// one valve decision (it drove nothing and reported the arm's start). Validate names the key the
+// scenario gives.
+TEST(SoftarmRunner, ClocksNoRunCanKeepAreRejectedAtTheirKey) {
+  const auto dir = test::scratch_dir("softarm-clocks");
+  std::ofstream(dir / "clocks.yaml") << "name: clocks\nrunner: softarm\nsoftarm:\n"
+                                        "  experiment: classification\n"
+                                        "  simulation:\n"
+                                        "    physics_dt_s: 0.01\n";
+  auto r = test::run_command(exe() + " validate " + q(dir / "clocks.yaml"));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("clocks.yaml:6:5: softarm.simulation.mocap_rate_hz (120 hz) is faster "
+                       "than the physics steps of softarm.simulation.physics_dt_s (0.01 s, 100 "
+                       "hz)"),
+            std::string::npos)
+      << r.err;
+  r = test::run_command(exe() + " validate " + q(dir / "clocks.yaml") +
+                        " --set softarm.simulation.mocap_rate_hz=1000");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("--set softarm.simulation.mocap_rate_hz:1:1: "), std::string::npos) << r.err;
+  // As fast as the steps is the fastest allowed.
+  r = test::run_command(exe() + " validate " + q(dir / "clocks.yaml") +
+                        " --set softarm.simulation.mocap_rate_hz=100");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  r = test::run_command(exe() + " validate " + q(dir / "clocks.yaml") +
+                        " --set softarm.simulation.physics_dt_s=0.001"
+                        " --set softarm.control.rate_hz=10 --set softarm.control.duration_s=0.05");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("--set softarm.control.duration_s:1:1: softarm.control.duration_s (0.05 "
+                       "s) is shorter than one valve decision of softarm.control.rate_hz (10 hz)"),
+            std::string::npos)
+      << r.err;
+}
+
 }  // namespace
 }  // namespace sb

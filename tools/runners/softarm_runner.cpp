@@ -1,6 +1,7 @@
 #include "tools/runners/softarm_runner.hpp"
 
 #include "core/error.hpp"
+#include "core/io/parse_util.hpp"
 #include "tools/softarm/arm_experiments.hpp"
 
 namespace sb::tools {
@@ -16,11 +17,83 @@ void SoftarmRunner::add_schema(scenario::Section& top) const {
   add_arm_experiment_schema(a);
 }
 
+namespace {
+
+// A list that names something twice (a configuration, a classifier, a method) is refused at the
+// repeat, with the first place named: each would be simulated, trained or driven again, and its
+// results written over the first's.
+void check_distinct(const scenario::Value& list, const std::string& key) {
+  const auto& items = list.items();
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    for (std::size_t j = 0; j < i; ++j) {
+      if (items[j].text() == items[i].text()) {
+        throw scenario::error_at(items[i], "softarm." + key + " lists '" + items[i].text() +
+                                               "' twice (first at " + items[j].where() +
+                                               "); name each once");
+      }
+    }
+  }
+}
+
+// The place to name for a check of two keys: the one the scenario gives (a default has no line).
+const scenario::Value& given(const scenario::Value& first, const scenario::Value& second) {
+  return first.origin().line > 0 || second.origin().line == 0 ? first : second;
+}
+
+// Rates and times that no run can use, refused before the arms are built.
+void check_clocks(const scenario::Value& a) {
+  const scenario::Value& s = a.at("simulation");
+  const scenario::Value& dt = s.at("physics_dt_s");
+  const scenario::Value& mocap = s.at("mocap_rate_hz");
+  // Each motion-capture frame is taken on the physics step nearest its time, and each row of a
+  // log is a frame of its own, so frames cannot come faster than the steps.
+  if (mocap.as_double() * dt.as_double() > 1.0 + 1e-9) {
+    throw scenario::error_at(
+        given(mocap, dt),
+        "softarm.simulation.mocap_rate_hz (" + mocap.text() +
+            " hz) is faster than the physics steps of softarm.simulation.physics_dt_s (" +
+            dt.text() + " s, " + io::detail::to_text(1.0 / dt.as_double()) +
+            " hz); each motion-capture frame needs a step of its own");
+  }
+  const scenario::Value& c = a.at("control");
+  const scenario::Value& rate = c.at("rate_hz");
+  const scenario::Value& duration = c.at("duration_s");
+  if (duration.as_double() * rate.as_double() < 1.0) {
+    throw scenario::error_at(
+        given(duration, rate),
+        "softarm.control.duration_s (" + duration.text() +
+            " s) is shorter than one valve decision of softarm.control.rate_hz (" + rate.text() +
+            " hz); a drive needs at least one");
+  }
+}
+
+}  // namespace
+
 void SoftarmRunner::check(const scenario::Value& resolved) const {
   const scenario::Value& a = resolved.at("softarm");
+  check_distinct(a.at("configurations"), "configurations");
+  check_distinct(a.at("classification").at("classifiers"), "classification.classifiers");
+  check_distinct(a.at("load_model").at("methods"), "load_model.methods");
+  check_distinct(a.at("end_effector").at("methods"), "end_effector.methods");
+  check_clocks(a);
   // Loads every configuration's spec: a bad configuration or spec file stops validation.
   make_arm_lab(a, RandomStream(0));
   const std::string experiment = a.at("experiment").as_string();
+  if (experiment == "classification" && a.at("classification").at("weights").as_string().empty() &&
+      a.at("classification").at("classifiers").items().empty()) {
+    throw scenario::error_at(a.at("classification").at("classifiers"),
+                             "the classification experiment needs a classifier to train in "
+                             "classification.classifiers, or classification.weights");
+  }
+  for (const char* section : {"load_model", "end_effector"}) {
+    const std::string name = section == std::string("load_model") ? "load-model" : "end-effector";
+    const scenario::Value& methods = a.at(section).at("methods");
+    if (experiment == name && methods.items().empty()) {
+      throw scenario::error_at(
+          methods,
+          "the " + name + " experiment needs at least one method in " + section + ".methods");
+    }
+  }
   if (experiment == "replay" && a.at("replay").at("logs").as_string().empty()) {
     const auto& o = a.at("experiment").origin();
     throw InputError::at_line(o.file, o.line, o.column,
