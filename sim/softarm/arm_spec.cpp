@@ -250,6 +250,14 @@ MocapSpec read_mocap(const std::filesystem::path& path) {
   const Value& d = v.at("dropouts");
   m.dropout_start_probability = need(d, "start_probability");
   m.dropout_recover_probability = need(d, "recover_probability");
+  // A marker lost for good: within seconds no marker is seen and no curvature can be fitted.
+  if (m.dropout_start_probability > 0.0 && !(m.dropout_recover_probability > 0.0)) {
+    throw error_at(d.at("recover_probability"),
+                   "'recover_probability' is 0 while 'start_probability' is " +
+                       io::detail::to_text(m.dropout_start_probability) +
+                       ": every lost marker would stay lost; give it a chance above 0, or set "
+                       "both to 0 for no dropouts");
+  }
   return m;
 }
 

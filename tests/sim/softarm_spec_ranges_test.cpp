@@ -149,6 +149,8 @@ TEST(SoftarmSpecRanges, EveryValueAtEitherEndOfItsRangeBuildsAnArmOrIsRejectedBy
       "segment_80mm.yaml:length_m=2",
       "segment_50mm.yaml:length_m=0.01",
       "segment_50mm.yaml:length_m=2",
+      // Markers that are lost and never come back.
+      "mocap.yaml:recover_probability=0",
   };
   EXPECT_EQ(rejected, expected);
   EXPECT_GE(built, 70);

@@ -159,6 +159,27 @@ TEST(SoftarmSpec, AReliefAboveTheActuatorsLimitNamesBothValues) {
   EXPECT_EQ(location(e, "actuator.yaml"), "actuator.yaml:42") << e;
 }
 
+// A marker that is lost and never recovers leaves the motion capture blind within seconds; with
+// no dropouts at all (both chances 0) the recovery does not matter.
+TEST(SoftarmSpec, MarkersThatNeverRecoverAreRejectedAtTheirLine) {
+  const std::string e =
+      load_error(models_with("mocap.yaml", "recover_probability: 0.25", "recover_probability: 0"));
+  EXPECT_EQ(location(e, "mocap.yaml"), "mocap.yaml:16") << e;
+  EXPECT_NE(e.find("'recover_probability' is 0 while 'start_probability' is 0.004"),
+            std::string::npos)
+      << e;
+  const auto none = models_with("mocap.yaml", "start_probability: 0.004", "start_probability: 0");
+  {
+    const auto path = none / "arms" / "mocap.yaml";
+    std::stringstream text;
+    text << std::ifstream(path).rdbuf();
+    std::string s = text.str();
+    s.replace(s.find("recover_probability: 0.25"), 25, "recover_probability: 0");
+    std::ofstream(path, std::ios::trunc) << s;
+  }
+  EXPECT_EQ(load_error(none), "no error");
+}
+
 TEST(SoftarmSpec, ASegmentOfAnotherLengthThanItsActuatorsNamesBothLines) {
   const std::string e =
       load_error(models_with("segment_65mm.yaml", "length_m: 0.240", "length_m: 0.300"));
