@@ -289,6 +289,26 @@ TEST(SoftarmReplay, MissingLogsUnlistedConfigurationsAndBadLogsAreRejectedByName
   EXPECT_NE(r.err.find("a log of configuration 80-65-50 in the folder of configuration 80-65-35"),
             std::string::npos)
       << r.err;
+  // validate reads the logs as the run does, and so does it for classification.logs.
+  r = test::run_command(exe() + " validate " + q(dir / "replay.yaml"));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("a log of configuration 80-65-50 in the folder of configuration 80-65-35"),
+            std::string::npos)
+      << r.err;
+  r = test::run_command(exe() + " validate " + q(dir / "replay.yaml") +
+                        " --set softarm.replay.logs=" + q(dir / "missing"));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("missing: no such folder; expected <configuration>/*.csv arm logs"),
+            std::string::npos)
+      << r.err;
+  r = test::run_command(
+      exe() + " validate " + q(dir / "replay.yaml") +
+      " --set softarm.experiment=classification --set softarm.classification.logs=" +
+      q(dir / "logs"));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("a log of configuration 80-65-50 in the folder of configuration 80-65-35"),
+            std::string::npos)
+      << r.err;
   fs::remove_all(dir / "logs");
   fs::create_directories(dir / "logs" / "80-65-50");
   // Times that do not increase, on line 4.
@@ -311,6 +331,10 @@ TEST(SoftarmReplay, MissingLogsUnlistedConfigurationsAndBadLogsAreRejectedByName
                        "12 psi"),
             std::string::npos)
       << r.err;
+  r = test::run_command(exe() + " validate " + q(dir / "replay.yaml") +
+                        " --set softarm.replay.drive=commands");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("sweep_0000.csv:7: command_psi_0 = 13 psi"), std::string::npos) << r.err;
   // With a blank line above it (the reader skips it), the command is on line 8.
   lines.insert(lines.begin() + 3, "");
   write_lines(log, lines);

@@ -77,7 +77,7 @@ void SoftarmRunner::check(const scenario::Value& resolved) const {
   check_distinct(a.at("end_effector").at("methods"), "end_effector.methods");
   check_clocks(a);
   // Loads every configuration's spec: a bad configuration or spec file stops validation.
-  make_arm_lab(a, RandomStream(0));
+  const ArmLab lab = make_arm_lab(a, RandomStream(0));
   const std::string experiment = a.at("experiment").as_string();
   if (experiment == "classification" && a.at("classification").at("weights").as_string().empty() &&
       a.at("classification").at("classifiers").items().empty()) {
@@ -106,6 +106,16 @@ void SoftarmRunner::check(const scenario::Value& resolved) const {
     throw InputError::at_line(o.file, o.line, o.column,
                               "the end-effector experiment needs classification.weights or a "
                               "classifier to train");
+  }
+  // Recorded logs are read, with the run's checks, so that validate finds what the run would.
+  if (experiment == "replay") read_replay_logs(lab, a.at("replay"));
+  const std::string logs = a.at("classification").at("logs").as_string();
+  if (experiment == "classification" && !logs.empty()) {
+    std::vector<std::string> names;
+    for (const auto& cfg : lab.configurations) names.push_back(cfg.name);
+    listed_configurations(
+        read_arm_log_folders(logs, "<configuration>/*.csv calibration sweeps (docs/arm-log.md)"),
+        logs, names);
   }
   const scenario::Value& e = a.at("end_effector");
   if (e.at("goal_poses").as_string() == "held-pressures" &&

@@ -14,6 +14,7 @@
 #include "core/scenario/schema.hpp"
 #include "estimators/softarm/config_classifier.hpp"
 #include "tools/runners/runner.hpp"
+#include "tools/softarm/arm_log_folders.hpp"
 #include "tools/softarm/arm_models.hpp"
 #include "tools/softarm/arm_setup.hpp"
 
@@ -60,5 +61,9 @@ void run_end_effector_experiment(const ArmLab& lab, const ArmModels& models,
 // Throws InputError naming the folder or file for logs that do not read or are of a
 // configuration the scenario does not list.
 void run_replay_experiment(const ArmLab& lab, const scenario::Value& replay, RunContext& ctx);
+// The logs of replay.logs as the replay experiment reads them, with the same checks (their
+// configurations listed in softarm.configurations; with replay.drive: commands, commands the
+// pressure loop can take); `statebench validate` reads them too.
+ArmLogFolders read_replay_logs(const ArmLab& lab, const scenario::Value& replay);
 
 }  // namespace sb::tools

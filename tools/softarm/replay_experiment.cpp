@@ -268,13 +268,25 @@ void check_commands(const ArmLog& log, const fs::path& file,
 
 }  // namespace
 
-void run_replay_experiment(const ArmLab& lab, const scenario::Value& r, RunContext& ctx) {
+ArmLogFolders read_replay_logs(const ArmLab& lab, const scenario::Value& r) {
   const fs::path dir = r.at("logs").as_string();
-  const ArmLogFolders folders =
+  ArmLogFolders folders =
       read_arm_log_folders(dir, "<configuration>/*.csv arm logs (docs/arm-log.md)");
   std::vector<std::string> names;
   for (const auto& c : lab.configurations) names.push_back(c.name);
   listed_configurations(folders, dir, names);
+  if (r.at("drive").as_string() == "commands") {
+    for (std::size_t k = 0; k < folders.configurations.size(); ++k) {
+      for (std::size_t i = 0; i < folders.logs[k].size(); ++i)
+        check_commands(folders.logs[k][i], folders.files[k][i], lab.drive.pressure);
+    }
+  }
+  return folders;
+}
+
+void run_replay_experiment(const ArmLab& lab, const scenario::Value& r, RunContext& ctx) {
+  const fs::path dir = r.at("logs").as_string();
+  const ArmLogFolders folders = read_replay_logs(lab, r);
 
   struct Job {
     std::size_t configuration, index;
@@ -284,12 +296,6 @@ void run_replay_experiment(const ArmLab& lab, const scenario::Value& r, RunConte
     for (std::size_t i = 0; i < folders.logs[k].size(); ++i) jobs.push_back({k, i});
   }
   const bool commands = r.at("drive").as_string() == "commands";
-  if (commands) {
-    for (const Job& job : jobs) {
-      check_commands(folders.logs[job.configuration][job.index],
-                     folders.files[job.configuration][job.index], lab.drive.pressure);
-    }
-  }
   spdlog::info("replaying {} arm logs from {} on the lab's arms, driven by their {}", jobs.size(),
                dir.string(), commands ? "commands" : "readings");
   const double lead = r.at("lead_s").as_double();
