@@ -495,6 +495,16 @@ TEST_F(CliRun, JunitStaysWellFormedAndEvalGatesSeesOnlyTheRunsMetrics) {
   EXPECT_NE(r.err.find("gate metric 'ate.rmse_m' is a string in the run's metrics, not a number"),
             std::string::npos)
       << r.err;
+  // A group of metrics takes its article, and the message names one of its members.
+  j["ate"]["rmse_m"] = nlohmann::json::object({{"x", 0.1}});
+  io::write_file_atomic(dir / "grouped.json", j.dump());
+  r = test::run_command(exe() + " eval gates " + q(scenario("kitti07_identity.yaml")) +
+                        " --metrics " + q(dir / "grouped.json"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("gate metric 'ate.rmse_m' is an object in the run's metrics, not a number; "
+                       "name one of its members, such as 'ate.rmse_m.x'"),
+            std::string::npos)
+      << r.err;
 }
 
 }  // namespace

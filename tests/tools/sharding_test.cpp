@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <fstream>
 #include <map>
@@ -233,6 +234,41 @@ TEST(ToolsSharding, AFlippedByteIsFoundAndMadeAgain) {
       << repaired.err;
   EXPECT_NE(repaired.out.find("(1 made, 4 kept)"), std::string::npos) << repaired.out;
   EXPECT_EQ(difference(dir / "a", dir / "b"), "");
+
+  // A manifest that lost the entries of a sweep's files is not verified as whole: the repair
+  // lists them again, and remakes nothing.
+  nlohmann::json m = manifest(dir / "b");
+  auto& files = m["files"];
+  const auto before = files.size();
+  files.erase(std::remove_if(files.begin(), files.end(),
+                             [](const nlohmann::json& f) {
+                               return f["path"].get<std::string>().find("000002") !=
+                                      std::string::npos;
+                             }),
+              files.end());
+  ASSERT_LT(files.size(), before);
+  io::write_file_atomic(dir / "b" / "manifest.json", m.dump(2) + "\n");
+  const auto relisted =
+      test::run_command(exe() + " generate " + q(sc) + " --out " + q(dir / "b") + " --resume");
+  ASSERT_EQ(relisted.exit_code, 0) << relisted.err;
+  EXPECT_NE(relisted.err.find("velodyne/000002.bin: made by generate but not listed in "
+                              "manifest.json"),
+            std::string::npos)
+      << relisted.err;
+  EXPECT_NE(relisted.out.find("(0 made, 5 kept)"), std::string::npos) << relisted.out;
+  EXPECT_EQ(difference(dir / "a", dir / "b"), "");
+
+  // A folder with no manifest is no dataset to resume, and is left as it was.
+  fs::create_directories(dir / "other");
+  std::ofstream(dir / "other" / "notes.txt") << "mine\n";
+  const auto other =
+      test::run_command(exe() + " generate " + q(sc) + " --out " + q(dir / "other") + " --resume");
+  EXPECT_EQ(other.exit_code, 2);
+  EXPECT_NE(other.err.find("other is not a dataset that generate made (it has no manifest.json)"),
+            std::string::npos)
+      << other.err;
+  EXPECT_EQ(io::read_file(dir / "other" / "notes.txt"), "mine\n");
+  EXPECT_FALSE(fs::exists(dir / "other.partial"));
 
   // A shard whose file no longer matches its manifest is refused by merge.
   for (int i = 0; i < 2; ++i) {

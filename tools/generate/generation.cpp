@@ -187,7 +187,8 @@ struct Assembly {
 void check_identity(const nlohmann::json& want, const nlohmann::json& have, const fs::path& where) {
   const std::string d = first_difference(want, have);
   if (!d.empty()) {
-    throw UsageError(where.string() + " was made by another scenario, seed, build, output options or sharding (" +
+    throw UsageError(where.string() +
+                     " was made by another scenario, seed, build, output options or sharding (" +
                      d + " differs); --resume continues only the same generation");
   }
 }
@@ -231,8 +232,19 @@ std::optional<std::vector<UnitRecord>> finished_dataset_records(const DatasetPla
   for (std::size_t u = first; u < last; ++u) {
     auto r = verified_record(plan, out, u, &checked);
     if (!r) return std::nullopt;
+    // A file of generate's own that the manifest does not list lost its entry: a repair lists it
+    // again. (A file no record names is not the dataset's, and is left alone.)
+    std::vector<std::string> own{fs::path(record_name(u, plan.units)).generic_string()};
+    for (const FileEntry& f : r->files) own.push_back(f.path);
+    for (const std::string& f : own) {
+      if (!checked.count(f)) {
+        spdlog::warn("{}: made by generate but not listed in manifest.json", (out / f).string());
+        intact = false;
+      }
+    }
     records.push_back(std::move(*r));
   }
+  if (!intact) return std::nullopt;
   return records;
 }
 
@@ -299,6 +311,11 @@ GenerationResult generate_sharded(const DatasetPlan& plan, const fs::path& out,
       throw UsageError(out.string() + " and " + partial.string() +
                        " both exist; remove the one you do not want and run again");
     }
+    if (!fs::is_directory(out) || !fs::exists(out / "manifest.json")) {
+      throw UsageError("--out " + out.string() +
+                       " is not a dataset that generate made (it has no " +
+                       "manifest.json), so --resume has nothing to verify; choose a new folder");
+    }
     const nlohmann::json manifest = read_json(out / "manifest.json");
     check_identity(want, manifest_identity(manifest, plan), out);
     if (const auto records =
@@ -322,6 +339,20 @@ GenerationResult generate_sharded(const DatasetPlan& plan, const fs::path& out,
       if (e.is_directory()) continue;
       const std::string rel = fs::relative(e.path(), out).generic_string();
       if (!listed.count(rel)) strays.push_back(rel);
+    }
+    if (!strays.empty()) {
+      // A file that a unit's valid record names is generate's own; only its manifest entry was
+      // lost, and the repair lists it again.
+      std::set<std::string> recorded;
+      for (std::size_t u = result.first; u < result.last; ++u) {
+        if (const auto r = verified_record(plan, out, u)) {
+          recorded.insert(fs::path(record_name(u, plan.units)).generic_string());
+          for (const FileEntry& f : r->files) recorded.insert(f.path);
+        }
+      }
+      strays.erase(std::remove_if(strays.begin(), strays.end(),
+                                  [&](const std::string& f) { return recorded.count(f) > 0; }),
+                   strays.end());
     }
     if (!strays.empty()) {
       std::sort(strays.begin(), strays.end());

@@ -106,8 +106,14 @@ std::vector<GateResult> evaluate_gates(const scenario::Value& gates,
     if (!value || !(value->is_number() || value->is_null())) {
       std::string msg;
       if (value) {
-        msg = "gate metric '" + r.metric + "' is a " + value->type_name() +
+        const std::string type = value->type_name();
+        const bool vowel = type.find_first_of("aeiou") == 0;
+        msg = "gate metric '" + r.metric + "' is " + (vowel ? "an " : "a ") + type +
               " in the run's metrics, not a number";
+        if (value->is_object() && !value->empty()) {
+          msg +=
+              "; name one of its members, such as '" + r.metric + "." + value->begin().key() + "'";
+        }
       } else {
         msg = "gate metric '" + r.metric + "' is not a metric of this run";
         const std::string near = scenario::nearest(r.metric, metric_names(metrics));
