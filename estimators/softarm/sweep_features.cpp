@@ -1,6 +1,7 @@
 #include "estimators/softarm/sweep_features.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 #include "core/error.hpp"
@@ -25,8 +26,16 @@ SweepSequence sweep_features(const ArmLog& sweep, const SweepFeatureOptions& o,
                              const std::string& where) {
   check_sweep_feature_options(o);
   const std::size_t n = sweep.samples.size();
+  // A sample read from a file is named by its line too.
   const auto fail = [&](std::size_t i, const std::string& why) {
-    return InputError(where + ": sample " + std::to_string(i) + ": " + why);
+    const std::string line =
+        i < sweep.sample_lines.size() ? ":" + std::to_string(sweep.sample_lines[i]) : "";
+    return InputError(where + line + ": sample " + std::to_string(i) + ": " + why);
+  };
+  const auto text = [](double x) {
+    char buf[32];
+    std::snprintf(buf, sizeof(buf), "%g", x);
+    return std::string(buf);
   };
   if (n < 2) {
     throw InputError(where + ": a sweep needs at least 2 samples, it has " + std::to_string(n));
@@ -51,6 +60,14 @@ SweepSequence sweep_features(const ArmLog& sweep, const SweepFeatureOptions& o,
     k[i] = s.curvature_per_m[segment];
     if (!std::isfinite(t[i]) || !std::isfinite(u[i]) || !std::isfinite(k[i])) {
       throw fail(i, "time, pressure or curvature is not finite");
+    }
+    // The network reads floats: a value beyond one once scaled is named here, where it is, not
+    // in the resampling below, between two samples.
+    if (!std::isfinite(static_cast<float>(u[i] / o.pressure_scale_psi))) {
+      throw fail(i, "pressure " + text(u[i]) + " psi is too large for the network's inputs");
+    }
+    if (!std::isfinite(static_cast<float>(k[i] / o.curvature_scale_per_m))) {
+      throw fail(i, "curvature " + text(k[i]) + " 1/m is too large for the network's inputs");
     }
     if (i > 0 && !(t[i] > t[i - 1])) {
       throw fail(i, "time " + std::to_string(t[i]) + " s does not follow " +

@@ -384,6 +384,50 @@ TEST_F(ArmCli, UnwritableOutputsAreRefusedBeforeTraining) {
   EXPECT_EQ(entries, 2u);
 }
 
+TEST_F(ArmCli, BadTrainingOptionsAreRefusedBeforeTrainingAndNoLogIsReplaced) {
+  ASSERT_EQ(generated_->exit_code, 0) << generated_->err;
+  const std::string clf = exe() + " train arm-classifier --data " + q(data()) + " --epochs 1 ";
+  const std::string load = exe() + " train arm-load --data " + q(data()) + " --epochs 1 ";
+  const auto expect_refused = [&](const std::string& cmd, const std::string& message) {
+    const auto r = test::run_command(cmd);
+    EXPECT_EQ(r.exit_code, 2) << cmd << "\n" << r.err;
+    EXPECT_NE(r.err.find(message), std::string::npos) << cmd << "\n" << r.err;
+    EXPECT_EQ(r.err.find("internal error"), std::string::npos) << r.err;
+    EXPECT_EQ(r.err.find("epoch 1"), std::string::npos) << r.err;
+  };
+  // --out onto a log the classifier reads: refused with --force too, the log kept.
+  const fs::path log = data() / "calibration" / "80-65-50" / "sweep_0000.csv";
+  const std::string bytes = io::read_file(log);
+  const fs::path roundabout =
+      data() / "validation" / ".." / "calibration" / "80-65-50" / "sweep_0000.csv";
+  expect_refused(clf + "--out " + q(roundabout) + " --force",
+                 "--out " + roundabout.string() + " would replace " + log.string() +
+                     ", which this command reads (an arm log of --data)");
+  EXPECT_EQ(io::read_file(log), bytes);
+  // Numbers beyond what the options take: named, not clamped, not run out of memory or threads.
+  const fs::path out = dir() / "never_trained.pt";
+  expect_refused(clf + "--out " + q(out) + " --seed 18446744073709551616",
+                 "--seed: 18446744073709551616 is above the largest allowed, 18446744073709551615");
+  expect_refused(clf + "--out " + q(out) + " --train-sweeps 2000000000",
+                 "--train-sweeps: 2000000000 is above the largest allowed, 100000");
+  expect_refused(clf + "--out " + q(out) + " --threads 100000",
+                 "--threads: 100000 is above the largest allowed, 1024");
+  expect_refused(load + "--out-dir " + q(dir() / "never_load") + " --threads 100000",
+                 "--threads: 100000 is above the largest allowed, 1024");
+  expect_refused(load + "--out-dir " + q(dir() / "never_load") + " --steady-window-s 0x1",
+                 "--steady-window-s: '0x1' is not a number in [0, 10]");
+  EXPECT_FALSE(fs::exists(out));
+  // No width has a sample steady over 10 s: every width is named, and the rule that left them
+  // out.
+  expect_refused(load + "--out-dir " + q(dir() / "never_load") + " --steady-window-s 10",
+                 "the 80 mm segments have 0 (u, kappa) tuples, the 65 mm segments 0, the 50 mm "
+                 "segments 0, the 35 mm segments 0; expected at least 2 a width");
+  expect_refused(load + "--out-dir " + q(dir() / "never_load") + " --steady-window-s 10 --posed",
+                 "over the 10 s before it (--steady-window-s, --steady-band-psi) and every other "
+                 "segment's curvature known (--posed)");
+  EXPECT_FALSE(fs::exists(dir() / "never_load"));
+}
+
 TEST_F(ArmCli, AFailedLoadRunLeavesTheOutDirAsItWas) {
   ASSERT_EQ(generated_->exit_code, 0) << generated_->err;
   // Files of an earlier run, and a folder where the third width's (50 mm) network would be

@@ -11,6 +11,7 @@
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -198,6 +199,126 @@ TEST_F(ArmPredict, BadLogsAndWeightsStopTheClassifierNamingTheFile) {
       test::run_command(exe() + " predict arm-configuration" + clf + " " + q(dir() / "empty"));
   EXPECT_EQ(r5.exit_code, 2);
   EXPECT_NE(r5.err.find("holds no .csv arm logs"), std::string::npos) << r5.err;
+}
+
+// An --out that names a file the command reads is refused, --force or not, and the file is kept;
+// a value too large for the classifier's float inputs is named by its line.
+TEST_F(ArmPredict, AnOutputOntoAnInputIsRefusedAndAHugeValueNamesItsLine) {
+  ASSERT_EQ(generated_->exit_code, 0) << generated_->err;
+  const fs::path inputs = dir() / "inputs";
+  fs::create_directories(inputs);
+  const fs::path log = inputs / "sweep.csv", weights = inputs / "classifier.pt";
+  const fs::path table_copy = inputs / "characterisation.csv", goals = inputs / "goals.csv";
+  fs::copy_file(data() / "validation" / "80-65-50" / "sweep_0000.csv", log);
+  fs::copy_file(weights_dir() / "arm_classifier_lstm.pt", weights);
+  fs::copy_file(table(), table_copy);
+  io::write_file_atomic(goals, "curvature_per_m_0,curvature_per_m_1,curvature_per_m_2\n1,2,3\n");
+  const fs::path networks = inputs / "networks";
+  fs::create_directories(networks);
+  for (const char* w : {"80", "65", "50"}) {
+    const std::string f = std::string("arm_posed_load_") + w + "mm.pt";
+    fs::copy_file(weights_dir() / f, networks / f);
+  }
+  std::map<fs::path, std::string> before;
+  for (const auto& e : fs::recursive_directory_iterator(inputs)) {
+    if (e.is_regular_file()) before[e.path()] = io::read_file(e.path());
+  }
+  const auto expect_refused = [&](const std::string& cmd, const fs::path& target,
+                                  const std::string& what) {
+    const auto r = test::run_command(cmd + " --out " + q(target) + " --force");
+    EXPECT_EQ(r.exit_code, 2) << cmd << "\n" << r.err;
+    EXPECT_NE(r.err.find("--out " + target.string() + " would replace " + target.string() +
+                         ", which this command reads (" + what + ")"),
+              std::string::npos)
+        << cmd << "\n"
+        << r.err;
+  };
+  const std::string classify = exe() + " -q predict arm-configuration --weights " + q(weights);
+  expect_refused(classify + " " + q(log), log, "an arm log");
+  expect_refused(classify + " " + q(inputs), log, "an arm log");  // found in a folder
+  expect_refused(classify + " " + q(log), weights, "the --weights file");
+  const std::string drive = exe() + " -q predict arm-pressures --configuration 80-65-50 ";
+  const std::string posed = " --load-dir " + q(networks);
+  expect_refused(drive + "--actuators " + q(table_copy) + " --curvatures 1,2,3" + posed, table_copy,
+                 "the --actuators table");
+  expect_refused(drive + "--actuators " + q(table_copy) + " --goals " + q(goals) + posed, goals,
+                 "the --goals file");
+  expect_refused(drive + "--actuators " + q(table_copy) + " --curvatures 1,2,3" + posed,
+                 networks / "arm_posed_load_65mm.pt", "a load network of --load-dir");
+  for (const auto& [path, bytes] : before) EXPECT_EQ(io::read_file(path), bytes) << path;
+
+  // A pressure beyond a float once scaled: the line and the value, not a neighbour's.
+  std::vector<std::string> lines;
+  {
+    std::ifstream in(log);
+    for (std::string l; std::getline(in, l);) lines.push_back(l);
+  }
+  const std::size_t col = 8;  // pressure_psi_0
+  std::vector<std::string> fields;
+  {
+    std::stringstream ss(lines[6]);
+    for (std::string f; std::getline(ss, f, ',');) fields.push_back(f);
+  }
+  ASSERT_GT(fields.size(), col);
+  fields[col] = "1e300";
+  lines[6].clear();
+  for (std::size_t i = 0; i < fields.size(); ++i) lines[6] += (i ? "," : "") + fields[i];
+  std::string text;
+  for (const auto& l : lines) text += l + "\n";
+  const fs::path huge = dir() / "huge_pressure.csv";
+  io::write_file_atomic(huge, text);
+  const auto r = test::run_command(classify + " " + q(huge));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find(huge.string() + ":7: sample 5: pressure 1e+300 psi is too large for the "
+                                       "network's inputs"),
+            std::string::npos)
+      << r.err;
+}
+
+// --curvatures items, --max-psi, a goals file of another arm, a --load-dir that is no folder.
+TEST_F(ArmPredict, MalformedGoalOptionsAreRefusedNamingTheItem) {
+  ASSERT_EQ(generated_->exit_code, 0) << generated_->err;
+  const fs::path never = dir() / "never_goal_commands.csv";
+  const auto expect_error = [&](const std::string& args, const std::string& message) {
+    const auto e = test::run_command(pressures(args + " --out " + q(never)));
+    EXPECT_EQ(e.exit_code, 2) << args << "\n" << e.err;
+    EXPECT_NE(e.err.find(message), std::string::npos) << args << "\n" << e.err;
+    EXPECT_EQ(e.err.find("internal error"), std::string::npos) << e.err;
+    EXPECT_FALSE(fs::exists(never)) << args;
+  };
+  const std::string qs = "--configuration 80-65-50 --method quasistatic ";
+  expect_error(qs + "--curvatures 1,,2,3", "--curvatures '1,,2,3': item 2 is empty");
+  expect_error(qs + "--curvatures 1,2,3,", "--curvatures '1,2,3,': item 4 is empty");
+  expect_error(qs + "--curvatures 0x10,2,3", "item 1 '0x10' is not a decimal number");
+  expect_error(qs + "--curvatures '1;2;3'", "item 1 '1;2;3' is not a decimal number");
+  expect_error(qs + "--curvatures 1e400,2,3", "item 1 '1e400' is not a decimal number");
+  expect_error(qs + "--curvatures 1,2,3 --max-psi 0x5", "--max-psi: '0x5' is not a decimal number");
+  expect_error(qs + "--curvatures 1,2,3 --max-psi 0",
+               "--max-psi 0: expected a pressure in (0, 12]");
+  expect_error(qs + "--curvatures 1,2,3 --max-psi 12.5", "--max-psi 12.5: expected a pressure");
+  expect_error(qs + "--curvatures 1,2,3 --max-psi nan", "--max-psi nan: expected a pressure");
+  const fs::path wider = dir() / "four_segment_goals.csv";
+  io::write_file_atomic(wider,
+                        "curvature_per_m_0,curvature_per_m_1,curvature_per_m_2,curvature_per_m_3\n"
+                        "1,2,3,4\n");
+  expect_error(qs + "--goals " + q(wider), wider.string() +
+                                               ":1:4: column 'curvature_per_m_3' is no segment of "
+                                               "--configuration 80-65-50");
+  expect_error("--configuration 80-65-50 --curvatures 1,2,3 --load-dir " + q(dir() / "no_networks"),
+               (dir() / "no_networks").string() + ": no such folder; expected --load-dir");
+  expect_error("--configuration 80-65-50 --curvatures 1,2,3 --load-dir " + q(table()),
+               table().string() + ": is not a folder; expected --load-dir");
+  // The network's own error names its file once.
+  const auto unknown_state = test::run_command(
+      pressures("--configuration 80-65-50-35 --curvatures 1,2,3,4 --load-dir " + q(weights_dir())));
+  EXPECT_EQ(unknown_state.exit_code, 2) << unknown_state.err;
+  const std::string net = (weights_dir() / "arm_posed_load_80mm.pt").string();
+  EXPECT_NE(unknown_state.err.find("error: " + net + ": unknown load state '65-50-35'"),
+            std::string::npos)
+      << unknown_state.err;
+  // Spaces around the items are fine.
+  const auto spaced = test::run_command(pressures(qs + "--curvatures ' 1, 2 ,3'"));
+  EXPECT_EQ(spaced.exit_code, 0) << spaced.err;
 }
 
 // softarm.classification.logs: Experiment 1 scores the classifier on recorded sweeps, the

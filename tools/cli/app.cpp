@@ -6,13 +6,16 @@
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <limits>
 #include <optional>
 
 #include "core/error.hpp"
 #include "core/io/atomic_file.hpp"
+#include "core/io/parse_util.hpp"
 #include "core/runtime/allocator.hpp"
 #include "core/scenario/schema.hpp"
 #include "tools/cli/convert.hpp"
@@ -31,22 +34,27 @@ namespace sb::tools {
 namespace {
 
 // Whole numbers on the command line are decimal digits: CLI11 reads 010 as octal and 0x3 as hex,
-// and an unsigned option takes -1 as its largest value. Leading zeros are dropped (010 is 10, as
-// `seed: 010` in a scenario), and the number must be at least `min`.
-CLI::Validator whole_number(unsigned long long min) {
+// an unsigned option takes -1 as its largest value, and one beyond 2^64 - 1 becomes 2^64 - 1.
+// Leading zeros are dropped (010 is 10, as `seed: 010` in a scenario), and the number must be at
+// least `min` and at most `max`.
+CLI::Validator whole_number(unsigned long long min,
+                            unsigned long long max = std::numeric_limits<std::uint64_t>::max()) {
   return CLI::Validator(
-      [min](std::string& s) -> std::string {
+      [min, max](std::string& s) -> std::string {
         if (s.empty() || s.find_first_not_of("0123456789") != std::string::npos) {
           return "'" + s + "' is not a whole number (decimal digits only)";
         }
         const std::size_t nz = s.find_first_not_of('0');
         s = nz == std::string::npos ? "0" : s.substr(nz);
-        if (s.size() < 20 && std::stoull(s) < min) {
-          return s + " is below the smallest allowed, " + std::to_string(min);
+        std::uint64_t v = 0;
+        if (!io::detail::parse_uint64(s, v) || v > max) {
+          return s + " is above the largest allowed, " + std::to_string(max);
         }
+        if (v < min) return s + " is below the smallest allowed, " + std::to_string(min);
         return "";
       },
-      min == 0 ? "WHOLE NUMBER" : "WHOLE NUMBER >= " + std::to_string(min));
+      (min == 0 ? std::string("WHOLE NUMBER") : "WHOLE NUMBER >= " + std::to_string(min)) +
+          (max == std::numeric_limits<std::uint64_t>::max() ? "" : " <= " + std::to_string(max)));
 }
 
 // A folder named on the command line, without a trailing separator: "out/" names "out", whose
@@ -57,13 +65,23 @@ std::filesystem::path folder_argument(const std::string& text) {
   return p;
 }
 
-// A number in [lo, hi] (CLI::Range lets nan through: every comparison with it is false).
+// A decimal number (CLI11 and strtod also read 0x1p3 as hex); nan and inf pass, for the command
+// that reads the option to refuse with its own reason.
+const CLI::Validator kDecimalNumber(
+    [](std::string& s) -> std::string {
+      double v = 0.0;
+      if (!io::detail::parse_double(s, v)) return "'" + s + "' is not a decimal number";
+      return "";
+    },
+    "NUMBER");
+
+// A number in [lo, hi] (CLI::Range lets nan through: every comparison with it is false), written
+// in decimal.
 CLI::Validator number_in(double lo, double hi) {
   return CLI::Validator(
       [lo, hi](std::string& s) -> std::string {
-        char* end = nullptr;
-        const double v = std::strtod(s.c_str(), &end);
-        if (s.empty() || *end != '\0' || !(v >= lo && v <= hi)) {
+        double v = 0.0;
+        if (!io::detail::parse_double(s, v) || !(v >= lo && v <= hi)) {
           return "'" + s + "' is not a number in [" + CLI::detail::to_string(lo) + ", " +
                  CLI::detail::to_string(hi) + "]";
         }
@@ -71,6 +89,14 @@ CLI::Validator number_in(double lo, double hi) {
       },
       "NUMBER in [" + CLI::detail::to_string(lo) + ", " + CLI::detail::to_string(hi) + "]");
 }
+
+// The most CPU threads a trainer takes: far more than any machine's cores, few enough that
+// starting them does not stall the command.
+constexpr unsigned long long kMaxTrainThreads = 1024;
+
+// The most stitched training sweeps per configuration train arm-classifier makes (the seed's 600
+// times 166; each holds 100 steps of 2 features), so that they fit in memory.
+constexpr unsigned long long kMaxTrainSweeps = 100000;
 
 // A finite number > 0 (CLI::PositiveNumber lets nan and inf through).
 const CLI::Validator kFinitePositive(
@@ -352,7 +378,7 @@ int run_cli(int argc, char** argv) {
   train_clf
       ->add_option("--train-sweeps", tc.train_sweeps,
                    "training sweeps per configuration, stitched from the recorded ones")
-      ->transform(whole_number(1))
+      ->transform(whole_number(1, kMaxTrainSweeps))
       ->capture_default_str();
   train_clf->add_option("--epochs", tc.epochs, "most epochs")
       ->transform(whole_number(1))
@@ -364,7 +390,7 @@ int run_cli(int argc, char** argv) {
       ->transform(whole_number(0))
       ->capture_default_str();
   train_clf->add_option("--threads", tc.threads, "CPU threads")
-      ->transform(whole_number(1))
+      ->transform(whole_number(1, kMaxTrainThreads))
       ->capture_default_str();
   train_clf->add_flag("--force", tc.force, "replace an existing --out file");
 
@@ -388,7 +414,7 @@ int run_cli(int argc, char** argv) {
       ->transform(whole_number(0))
       ->capture_default_str();
   train_load->add_option("--threads", tl.threads, "CPU threads")
-      ->transform(whole_number(1))
+      ->transform(whole_number(1, kMaxTrainThreads))
       ->capture_default_str();
   train_load
       ->add_option("--steady-window-s", tl.steady_window_s,
@@ -469,10 +495,8 @@ int run_cli(int argc, char** argv) {
       ->required();
   predict_psi->add_option("--configuration", pp.configuration, "the arm, e.g. 80-65-50")
       ->required();
-  predict_psi
-      ->add_option("--curvatures", pp.curvatures,
-                   "one goal: a curvature (1/m) per segment, base first, comma-separated")
-      ->delimiter(',');
+  predict_psi->add_option("--curvatures", pp.curvatures,
+                          "one goal: a curvature (1/m) per segment, base first, comma-separated");
   predict_psi->add_option("--goals", pp.goals_file,
                           "CSV file, a goal a row, columns curvature_per_m_0, curvature_per_m_1, "
                           "... (others ignored)");
@@ -483,6 +507,7 @@ int run_cli(int argc, char** argv) {
   predict_psi->add_option("--load-dir", pp.load_dir,
                           "folder of arm_load_<w>mm.pt or arm_posed_load_<w>mm.pt");
   predict_psi->add_option("--max-psi", pp.max_psi, "the actuators' safe range is [0, this]")
+      ->check(kDecimalNumber)
       ->capture_default_str();
   predict_psi->add_option("--out", pp.out, "also write the commands to this CSV file");
   predict_psi->add_flag("--force", pp.force, "replace an existing --out file");

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <map>
@@ -100,11 +101,7 @@ est::LoadModel read_load_network(const fs::path& dir, est::LoadModelInputs input
         file.string(), "its network reads " + est::load_model_inputs_name(m.architecture().inputs) +
                            ", not " + est::load_model_inputs_name(inputs));
   }
-  try {
-    m.load_state_index(load_state);
-  } catch (const InputError& e) {
-    throw InputError::in_file(file.string(), e.what());
-  }
+  m.load_state_index(load_state);  // its error names the file
   return m;
 }
 
@@ -114,8 +111,53 @@ struct Goal {
   std::string where;
 };
 
-std::vector<Goal> read_goals(const fs::path& file, int segments) {
+// --curvatures K0,K1,...: every item a decimal number (nan and inf are read, to be refused with
+// the segment named), none empty.
+std::vector<double> parse_curvatures(const std::string& text) {
+  std::vector<double> out;
+  std::size_t start = 0;
+  for (int item = 1;; ++item) {
+    const std::size_t comma = text.find(',', start);
+    const std::string field =
+        text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    const std::size_t b = field.find_first_not_of(" \t");
+    const std::string trimmed =
+        b == std::string::npos ? "" : field.substr(b, field.find_last_not_of(" \t") - b + 1);
+    double v = 0.0;
+    if (!io::detail::parse_double(trimmed, v)) {
+      throw UsageError(
+          "--curvatures " + io::detail::quoted(text) + ": item " + std::to_string(item) + " " +
+          (trimmed.empty() ? "is empty"
+                           : io::detail::quoted(trimmed) + " is not a decimal number") +
+          "; expected one curvature (1/m) a segment, base first, comma-separated");
+    }
+    out.push_back(v);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return out;
+}
+
+// A goals file of `config`: a curvature_per_m_<s> column for each of its segments and none beyond
+// them (a goals file of an arm with more segments is another arm's).
+std::vector<Goal> read_goals(const fs::path& file, const ArmConfiguration& config) {
+  const int segments = config.segment_count();
   const io::CsvTable t = io::read_csv(file);
+  const std::string prefix = "curvature_per_m_";
+  for (std::size_t c = 0; c < t.header.size(); ++c) {
+    const std::string& h = t.header[c];
+    if (h.compare(0, prefix.size(), prefix) != 0) continue;
+    const std::string index = h.substr(prefix.size());
+    std::uint64_t s = 0;
+    if (index.empty() || index.find_first_not_of("0123456789") != std::string::npos ||
+        !io::detail::parse_uint64(index, s) || s >= static_cast<std::uint64_t>(segments)) {
+      throw InputError::at_line(
+          file.string(), t.header_line, c + 1,
+          "column " + io::detail::quoted(h) + " is no segment of --configuration " + config.name +
+              " (curvature_per_m_0 .. curvature_per_m_" + std::to_string(segments - 1) +
+              "); are these the goals of another arm?");
+    }
+  }
   std::vector<std::size_t> cols;
   for (int s = 0; s < segments; ++s)
     cols.push_back(t.column("curvature_per_m_" + std::to_string(s)));  // refuses a name twice
@@ -202,6 +244,10 @@ int predict_arm_configuration_command(const PredictArmConfigurationArgs& a) {
   if (!a.out.empty()) check_output_file(a.out, "--out " + a.out, a.force);
   const est::ConfigClassifier clf = est::ConfigClassifier::load(a.weights);
   const std::vector<fs::path> files = log_files(a.logs);
+  if (!a.out.empty()) {
+    refuse_input_as_output(a.out, "--out " + a.out, {a.weights}, "the --weights file");
+    refuse_input_as_output(a.out, "--out " + a.out, files, "an arm log");
+  }
   const std::vector<std::string>& classes = clf.class_names();
 
   std::vector<est::SweepSequence> sweeps;
@@ -297,14 +343,15 @@ int predict_arm_pressures_command(const PredictArmPressuresArgs& a) {
 
   std::vector<Goal> goals;
   if (!a.curvatures.empty()) {
-    if (static_cast<int>(a.curvatures.size()) != segments) {
-      throw UsageError("--curvatures: " + std::to_string(a.curvatures.size()) + " values for the " +
+    const std::vector<double> curvatures = parse_curvatures(a.curvatures);
+    if (static_cast<int>(curvatures.size()) != segments) {
+      throw UsageError("--curvatures: " + std::to_string(curvatures.size()) + " values for the " +
                        std::to_string(segments) + " segments of " + config.name +
                        "; expected one curvature (1/m) a segment, base first");
     }
-    goals.push_back({a.curvatures, "--curvatures"});
+    goals.push_back({curvatures, "--curvatures"});
   } else {
-    goals = read_goals(a.goals_file, segments);
+    goals = read_goals(a.goals_file, config);
   }
   for (const Goal& g : goals) {
     for (int s = 0; s < segments; ++s) {
@@ -321,14 +368,29 @@ int predict_arm_pressures_command(const PredictArmPressuresArgs& a) {
   const est::LoadModelInputs inputs = method == ArmMethod::kQuasistaticPosedLoad
                                           ? est::LoadModelInputs::kLoadStateAndPose
                                           : est::LoadModelInputs::kLoadState;
+  std::vector<fs::path> networks;
   if (loaded) {
+    if (!fs::is_directory(a.load_dir)) {
+      throw InputError::in_file(
+          a.load_dir, std::string(fs::exists(a.load_dir) ? "is not a folder" : "no such folder") +
+                          "; expected --load-dir to name the folder of the load networks "
+                          "(statebench train arm-load writes them)");
+    }
     auto& into =
         inputs == est::LoadModelInputs::kLoadStateAndPose ? models.posed_load : models.load;
     for (int s = 0; s < segments; ++s) {
       const int w = config.segment_width_mm[static_cast<std::size_t>(s)];
       if (into.count(w) > 0) continue;
       into.emplace(w, read_load_network(a.load_dir, inputs, w, arm_load_state(config, s)));
+      networks.push_back(fs::path(a.load_dir) / load_network_file(inputs, w));
     }
+  }
+  if (!a.out.empty()) {
+    const std::string out = "--out " + a.out;
+    refuse_input_as_output(a.out, out, {a.actuators}, "the --actuators table");
+    if (!a.goals_file.empty())
+      refuse_input_as_output(a.out, out, {a.goals_file}, "the --goals file");
+    refuse_input_as_output(a.out, out, networks, "a load network of --load-dir");
   }
 
   est::softarm::PressureControlOptions range;

@@ -24,16 +24,17 @@ struct PredictArmConfigurationArgs {
 // classes are classified as that configuration, and precision and recall per configuration over
 // those logs. A log that does not look like a calibration sweep is warned about. With --out, writes
 // the same as CSV (columns log, logged, predicted, p_<class>...) atomically. Throws UsageError when
-// --out exists without
-// --force or no log is found; InputError naming the file (and line) for a weights file or log
-// that does not read, or a sweep the classifier cannot take. Returns 0.
+// --out exists without --force, --out is one of the files read, or no log is found; InputError
+// naming the file (and line) for a weights file or log that does not read, or a sweep the
+// classifier cannot take. Returns 0.
 int predict_arm_configuration_command(const PredictArmConfigurationArgs& args);
 
 struct PredictArmPressuresArgs {
   std::string actuators;      // the actuator table (core/io/actuator_table.hpp)
   std::string configuration;  // "80-65-50"
-  // One goal: a curvature per segment (1/m), base first. Or goals_file, not both.
-  std::vector<double> curvatures;
+  // One goal: a curvature per segment (1/m), base first, comma-separated ("1.5,2,-0.5"). Or
+  // goals_file, not both.
+  std::string curvatures;
   // CSV with a column curvature_per_m_<s> per segment (other columns are ignored), one goal a row.
   std::string goals_file;
   // quasistatic | quasistatic+load | quasistatic+posed-load (tools/softarm/arm_models.hpp).
@@ -48,11 +49,13 @@ struct PredictArmPressuresArgs {
 // gets how much (u = P_qs + P_load on the lift actuator for u >= 0, |u| on the opposite one
 // otherwise, clamped into [0, max_psi], the other actuator 0); the per-actuator commands are the
 // goals a rig's pressure loop drives to. A goal the model needs more than max_psi for is clamped
-// and reported on stderr. Throws UsageError for a count of curvatures other than the segments, both
-// or neither of --curvatures and --goals, an unknown method, a load method without --load-dir, or
-// an --out that exists without --force; InputError naming the file (and line) for an unreadable
-// table, goals file or network, a network of another width or without this configuration's load
-// state, and a goal that is not a finite number. Returns 0.
+// and reported on stderr. Throws UsageError for a count of curvatures other than the segments or
+// an item of --curvatures that is not a decimal number, both or neither of --curvatures and
+// --goals, an unknown method, a load method without --load-dir, an --out that exists without
+// --force, or an --out that is one of the files read; InputError naming the file (and line) for
+// an unreadable table, goals file or network, a --load-dir that is no folder, a goals file with a
+// curvature column beyond the configuration's segments, a network of another width or without
+// this configuration's load state, and a goal that is not a finite number. Returns 0.
 int predict_arm_pressures_command(const PredictArmPressuresArgs& args);
 
 }  // namespace sb::tools

@@ -16,6 +16,7 @@
 #include "core/io/actuator_table.hpp"
 #include "core/io/arm_log.hpp"
 #include "core/io/atomic_file.hpp"
+#include "core/io/parse_util.hpp"
 #include "core/metrics/classification.hpp"
 #include "core/random/stream.hpp"
 #include "core/types/arm_configuration.hpp"
@@ -98,6 +99,9 @@ int train_arm_classifier_command(const TrainArmClassifierArgs& a) {
   const fs::path data = a.data;
   const ArmLogFolders recorded = read_dataset_logs(data, kArmCalibrationDir);
   const ArmLogFolders checking = read_dataset_logs(data, kArmValidationDir);
+  for (const ArmLogFolders* logs : {&recorded, &checking}) {
+    refuse_input_as_output(a.out, "--out " + a.out, all_files(*logs), "an arm log of --data");
+  }
   const std::vector<std::string>& names = recorded.configurations;
   if (names.size() < 2) {
     throw InputError::in_file(
@@ -217,16 +221,33 @@ int train_arm_load_command(const TrainArmLoadArgs& a) {
     }
   }
   std::sort(widths.begin(), widths.end(), std::greater<int>());
+  // Every width without a tuple to train on or one to validate on, and what made a sample a tuple.
+  std::string short_widths;
+  for (int w : widths) {
+    if (!train[w].empty() && !validation[w].empty()) continue;
+    const std::string count = std::to_string(train[w].size() + validation[w].size());
+    short_widths += short_widths.empty() ? "the " + std::to_string(w) + " mm segments have " +
+                                               count + " (u, kappa) tuples"
+                                         : ", the " + std::to_string(w) + " mm segments " + count;
+  }
+  if (!short_widths.empty()) {
+    std::string rule = "the lift actuator above 0.2 psi";
+    if (select.steady_window_s > 0.0) {
+      char held[160];
+      std::snprintf(held, sizeof(held), ", its reading held within %s psi over the %s s before it",
+                    io::detail::to_text(select.steady_band_psi).c_str(),
+                    io::detail::to_text(select.steady_window_s).c_str());
+      rule += std::string(held) + " (--steady-window-s, --steady-band-psi)";
+    }
+    if (a.posed) rule += " and every other segment's curvature known (--posed)";
+    throw InputError::in_file((data / kArmTrainingDir).string(),
+                              short_widths +
+                                  "; expected at least 2 a width (one to train on, "
+                                  "one to validate), a tuple being a sample with " +
+                                  rule);
+  }
   std::map<int, fs::path> outputs;
   for (int w : widths) {
-    if (train[w].empty() || validation[w].empty()) {
-      throw InputError::in_file(
-          (data / kArmTrainingDir).string(),
-          "the " + std::to_string(w) + " mm segments have " +
-              std::to_string(train[w].size() + validation[w].size()) +
-              " (u, kappa) tuples with the lift actuator above 0.2 psi; expected at least 2 (one "
-              "to train on, one to validate)");
-    }
     outputs[w] = fs::path(a.out_dir) / load_network_file(inputs, w);
     check_output_file(outputs[w], "--out-dir " + a.out_dir + ": " + outputs[w].string(), a.force);
     // Each network is staged as "<file>.partial" until all of them are put in place (below). A

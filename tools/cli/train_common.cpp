@@ -77,6 +77,19 @@ void check_output_file(const fs::path& file, const std::string& what, bool force
   check_output_folder(file.parent_path(), what);
 }
 
+void refuse_input_as_output(const fs::path& file, const std::string& what,
+                            const std::vector<fs::path>& inputs, const std::string& inputs_what) {
+  std::error_code ec;
+  if (!fs::exists(file, ec)) return;
+  for (const fs::path& in : inputs) {
+    std::error_code same_ec;
+    if (fs::equivalent(file, in, same_ec)) {
+      throw UsageError(what + " would replace " + in.string() + ", which this command reads (" +
+                       inputs_what + "); name another file for the output");
+    }
+  }
+}
+
 learn::FitProgressCallback epoch_progress(const std::string& what, std::unique_ptr<Progress>& bar) {
   const bool tty = ::isatty(STDERR_FILENO) == 1;
   return [what, tty, &bar, epoch = 0](const learn::FitProgress& p) mutable {

@@ -34,6 +34,13 @@ void check_output_folder(const std::filesystem::path& dir, const std::string& wh
 // not a folder, and check_output_folder of its folder. Makes nothing.
 void check_output_file(const std::filesystem::path& file, const std::string& what, bool force);
 
+// Throws UsageError when `file` is one of `inputs` (the same file, under any path): `what` names
+// the output ("--out FILE"), `inputs_what` the inputs ("an arm log"). An output that names a file
+// the command reads would replace it, with --force, by what was computed from it.
+void refuse_input_as_output(const std::filesystem::path& file, const std::string& what,
+                            const std::vector<std::filesystem::path>& inputs,
+                            const std::string& inputs_what);
+
 // On a terminal a bar per epoch on stderr; a log line with the losses for every epoch that
 // improved, every 10th and the last. `bar` holds the bar between calls.
 learn::FitProgressCallback epoch_progress(const std::string& what, std::unique_ptr<Progress>& bar);
