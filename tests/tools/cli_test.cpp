@@ -413,6 +413,11 @@ TEST(CliBasics, WholeNumbersAreDecimalAndNeverWrapped) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("--first-fraction: 'nan' is not a number in [1e-06, 1]"), std::string::npos)
       << r.err;
+  // strtod alone read 0x1p-3 as hex (0.125).
+  r = test::run_command(exe() + " train dae --data " + q(dir) + " --out " + q(dir / "w.pt") +
+                        " --lr 0x1p-3");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--lr: '0x1p-3' is not a finite number > 0"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(dir / "other"));
 }
 

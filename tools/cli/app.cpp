@@ -98,12 +98,11 @@ constexpr unsigned long long kMaxTrainThreads = 1024;
 // times 166; each holds 100 steps of 2 features), so that they fit in memory.
 constexpr unsigned long long kMaxTrainSweeps = 100000;
 
-// A finite number > 0 (CLI::PositiveNumber lets nan and inf through).
+// A finite number > 0, written in decimal (CLI::PositiveNumber lets nan and inf through).
 const CLI::Validator kFinitePositive(
     [](std::string& s) -> std::string {
-      char* end = nullptr;
-      const double v = std::strtod(s.c_str(), &end);
-      if (s.empty() || *end != '\0' || !std::isfinite(v) || !(v > 0.0)) {
+      double v = 0.0;
+      if (!io::detail::parse_double(s, v) || !std::isfinite(v) || !(v > 0.0)) {
         return "'" + s + "' is not a finite number > 0";
       }
       return "";
