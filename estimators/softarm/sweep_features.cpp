@@ -1,10 +1,10 @@
 #include "estimators/softarm/sweep_features.hpp"
 
 #include <cmath>
-#include <cstdio>
 #include <stdexcept>
 
 #include "core/error.hpp"
+#include "core/io/parse_util.hpp"
 
 namespace sb::est {
 
@@ -31,11 +31,6 @@ SweepSequence sweep_features(const ArmLog& sweep, const SweepFeatureOptions& o,
     const std::string line =
         i < sweep.sample_lines.size() ? ":" + std::to_string(sweep.sample_lines[i]) : "";
     return InputError(where + line + ": sample " + std::to_string(i) + ": " + why);
-  };
-  const auto text = [](double x) {
-    char buf[32];
-    std::snprintf(buf, sizeof(buf), "%g", x);
-    return std::string(buf);
   };
   if (n < 2) {
     throw InputError(where + ": a sweep needs at least 2 samples, it has " + std::to_string(n));
@@ -64,10 +59,12 @@ SweepSequence sweep_features(const ArmLog& sweep, const SweepFeatureOptions& o,
     // The network reads floats: a value beyond one once scaled is named here, where it is, not
     // in the resampling below, between two samples.
     if (!std::isfinite(static_cast<float>(u[i] / o.pressure_scale_psi))) {
-      throw fail(i, "pressure " + text(u[i]) + " psi is too large for the network's inputs");
+      throw fail(i, "pressure " + io::detail::to_text(u[i]) +
+                        " psi is too large for the network's inputs");
     }
     if (!std::isfinite(static_cast<float>(k[i] / o.curvature_scale_per_m))) {
-      throw fail(i, "curvature " + text(k[i]) + " 1/m is too large for the network's inputs");
+      throw fail(i, "curvature " + io::detail::to_text(k[i]) +
+                        " 1/m is too large for the network's inputs");
     }
     if (i > 0 && !(t[i] > t[i - 1])) {
       throw fail(i, "time " + std::to_string(t[i]) + " s does not follow " +

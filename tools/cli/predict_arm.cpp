@@ -114,26 +114,19 @@ struct Goal {
 // --curvatures K0,K1,...: every item a decimal number (nan and inf are read, to be refused with
 // the segment named), none empty.
 std::vector<double> parse_curvatures(const std::string& text) {
+  std::vector<io::detail::Token> items;
+  io::detail::split_delimited(text, ',', items);
   std::vector<double> out;
-  std::size_t start = 0;
-  for (int item = 1;; ++item) {
-    const std::size_t comma = text.find(',', start);
-    const std::string field =
-        text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
-    const std::size_t b = field.find_first_not_of(" \t");
-    const std::string trimmed =
-        b == std::string::npos ? "" : field.substr(b, field.find_last_not_of(" \t") - b + 1);
+  for (std::size_t i = 0; i < items.size(); ++i) {
     double v = 0.0;
-    if (!io::detail::parse_double(trimmed, v)) {
+    if (!io::detail::parse_double(items[i].text, v)) {
       throw UsageError(
-          "--curvatures " + io::detail::quoted(text) + ": item " + std::to_string(item) + " " +
-          (trimmed.empty() ? "is empty"
-                           : io::detail::quoted(trimmed) + " is not a decimal number") +
+          "--curvatures " + io::detail::quoted(text) + ": item " + std::to_string(i + 1) + " " +
+          (items[i].text.empty() ? "is empty"
+                                 : io::detail::quoted(items[i].text) + " is not a decimal number") +
           "; expected one curvature (1/m) a segment, base first, comma-separated");
     }
     out.push_back(v);
-    if (comma == std::string::npos) break;
-    start = comma + 1;
   }
   return out;
 }

@@ -233,11 +233,9 @@ int train_arm_load_command(const TrainArmLoadArgs& a) {
   if (!short_widths.empty()) {
     std::string rule = "the lift actuator above 0.2 psi";
     if (select.steady_window_s > 0.0) {
-      char held[160];
-      std::snprintf(held, sizeof(held), ", its reading held within %s psi over the %s s before it",
-                    io::detail::to_text(select.steady_band_psi).c_str(),
-                    io::detail::to_text(select.steady_window_s).c_str());
-      rule += std::string(held) + " (--steady-window-s, --steady-band-psi)";
+      rule += ", its reading held within " + io::detail::to_text(select.steady_band_psi) +
+              " psi over the " + io::detail::to_text(select.steady_window_s) +
+              " s before it (--steady-window-s, --steady-band-psi)";
     }
     if (a.posed) rule += " and every other segment's curvature known (--posed)";
     throw InputError::in_file((data / kArmTrainingDir).string(),

@@ -1,5 +1,8 @@
 #include "tools/runners/softarm_runner.hpp"
 
+#include <string>
+#include <utility>
+
 #include "core/error.hpp"
 #include "core/io/parse_util.hpp"
 #include "tools/softarm/arm_experiments.hpp"
@@ -85,8 +88,9 @@ void SoftarmRunner::check(const scenario::Value& resolved) const {
                              "the classification experiment needs a classifier to train in "
                              "classification.classifiers, or classification.weights");
   }
-  for (const char* section : {"load_model", "end_effector"}) {
-    const std::string name = section == std::string("load_model") ? "load-model" : "end-effector";
+  for (const auto& [section, name] :
+       {std::pair<std::string, std::string>{"load_model", "load-model"},
+        {"end_effector", "end-effector"}}) {
     const scenario::Value& methods = a.at(section).at("methods");
     if (experiment == name && methods.items().empty()) {
       throw scenario::error_at(
