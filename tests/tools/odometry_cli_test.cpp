@@ -7,6 +7,7 @@
 
 #include "core/io/atomic_file.hpp"
 #include "core/io/csv.hpp"
+#include "core/io/kitti.hpp"
 #include "core/io/nclt.hpp"
 #include "core/report/canvas.hpp"
 #include "estimators/learn/runtime.hpp"
@@ -299,6 +300,7 @@ TEST(ToolsOdometry, AnNcltSourceNamesWhatIsWrongWithItsFiles) {
   PointCloud cloud;
   for (int i = 0; i < 50; ++i) cloud.push_back(Eigen::Vector3f(1.0f + 0.1f * i, 2.0f, 0.5f));
   io::write_nclt_sync_scan(dir / "vs" / "1300000001000000.bin", cloud);
+  io::write_nclt_sync_scan(dir / "vs" / "1300000001500000.bin", cloud);
   write(dir / "empty.csv", "");
   const auto scenario = [&](const std::string& name, const std::string& nclt) {
     write(dir / name, "name: nclt-bad\nrunner: odometry\nodometry:\n  source:\n    kind: nclt\n" +
@@ -337,6 +339,69 @@ TEST(ToolsOdometry, AnNcltSourceNamesWhatIsWrongWithItsFiles) {
             std::string::npos)
       << r.err;
   EXPECT_FALSE(fs::exists(dir / "runs-missing.yaml"));
+  // A first scan beyond the folder's was found only once the run had started.
+  r = scenario("beyond.yaml",
+               "    first: 5\n    nclt: {velodyne_sync_dir: vs, ground_truth: gt.csv}\n");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("beyond.yaml:6:12: first 5 and count 0 leave 0 of the 3 scans in "
+                       "velodyne_sync_dir"),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(dir / "runs-beyond.yaml"));
+}
+
+// A KITTI source's scan range, poses, times and calibration are read by `validate` and before the
+// run folder is made, and named there.
+TEST(ToolsOdometry, AKittiSourceIsCheckedBeforeTheRun) {
+  const fs::path dir = test::scratch_dir("odometry-kitti-bad");
+  fs::create_directories(dir / "velodyne");
+  PointCloud cloud;
+  for (int i = 0; i < 50; ++i) cloud.push_back(Eigen::Vector3f(1.0f + 0.1f * i, 2.0f, 0.5f));
+  std::vector<geom::Pose> poses;
+  for (int i = 0; i < 3; ++i) {
+    io::write_kitti_scan(dir / "velodyne" / ("00000" + std::to_string(i) + ".bin"), cloud);
+    poses.push_back(geom::Pose::Identity());
+  }
+  io::write_kitti_poses(dir / "poses.txt", poses);
+  io::write_kitti_times(dir / "times.txt", {0.0, 0.1, 0.2});
+  io::write_kitti_times(dir / "short_times.txt", {0.0, 0.1});
+  io::write_kitti_poses(dir / "two_poses.txt", {poses[0], poses[1]});
+  write(dir / "calib.txt", "Tr: 1 0 0 0 0 1 0 0 0 0 1 0\n");
+  write(dir / "bad_calib.txt", "P0: 1 2 3\n");
+  const auto check = [&](const std::string& name, const std::string& source_keys,
+                         const std::string& kitti_keys, const std::string& expected) {
+    write(dir / name, "name: kitti-bad\nrunner: odometry\nodometry:\n  source:\n    kind: kitti\n" +
+                          source_keys + "    kitti:\n      velodyne_dir: velodyne\n" + kitti_keys +
+                          "  protocol: sequential\n  methods: [plane-icp]\n");
+    const auto v = test::run_command(exe() + " -q validate " + q(dir / name));
+    EXPECT_EQ(v.exit_code, 2) << name << ": " << v.err;
+    EXPECT_NE(v.err.find(expected), std::string::npos) << name << ": " << v.err;
+    const auto r = test::run_command(exe() + " -q run " + q(dir / name) + " --out " +
+                                     q(dir / ("runs-" + name)));
+    EXPECT_EQ(r.exit_code, 2) << name << ": " << r.err;
+    EXPECT_NE(r.err.find(expected), std::string::npos) << name << ": " << r.err;
+    EXPECT_FALSE(fs::exists(dir / ("runs-" + name))) << name;
+  };
+  const std::string good =
+      "      poses: poses.txt\n      times: times.txt\n      calib: calib.txt\n";
+  check("first.yaml", "    first: 2\n", good,
+        "first.yaml:6:12: first 2 and count 0 leave 1 of the 3 scans in velodyne_dir");
+  check("count.yaml", "    count: 1\n", good,
+        "count.yaml:6:12: first 0 and count 1 leave 1 of the 3 scans in velodyne_dir");
+  check("times.yaml", "",
+        "      poses: poses.txt\n      times: short_times.txt\n      calib: calib.txt\n",
+        (dir / "short_times.txt").string() + ": holds 2 times, expected one per pose");
+  check("poses.yaml", "", "      poses: two_poses.txt\n      calib: calib.txt\n",
+        "poses.yaml:8:14: holds 2 poses for 3 scans");
+  check("calib.yaml", "", "      poses: poses.txt\n      calib: bad_calib.txt\n",
+        (dir / "bad_calib.txt").string() + ": no Velodyne-to-camera transform");
+  // The same folder with a range that leaves two scans validates.
+  write(dir / "good.yaml",
+        "name: kitti-good\nrunner: odometry\nodometry:\n  source:\n    kind: kitti\n"
+        "    first: 1\n    kitti:\n      velodyne_dir: velodyne\n" +
+            good + "  protocol: sequential\n  methods: [plane-icp]\n");
+  const auto v = test::run_command(exe() + " -q validate " + q(dir / "good.yaml"));
+  EXPECT_EQ(v.exit_code, 0) << v.err;
 }
 
 }  // namespace

@@ -146,6 +146,7 @@ void OdometryRunner::check(const scenario::Value& resolved) const {
     require(n, "velodyne_sync_dir", true, true);
     require(n, "ground_truth", false, true);
   }
+  check_odometry_source(source);
   if (source.at("kind").as_string() == "sessions" && o.at("protocol").as_string() == "sequential") {
     throw InputError::at_line(source.origin().file, source.origin().line, source.origin().column,
                               "the sequential protocol runs on one sequence; a 'sessions' source "

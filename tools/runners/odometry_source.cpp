@@ -143,6 +143,40 @@ void add_odometry_source_schema(scenario::Section& s) {
   n.add_path("ground_truth", "", "ground-truth CSV (utime, x, y, z, roll, pitch, heading)");
 }
 
+void check_odometry_source(const scenario::Value& source) {
+  const std::string kind = source.at("kind").as_string();
+  if (kind != "kitti" && kind != "nclt") return;
+  const scenario::Value& section = source.at(kind);
+  const std::string key = kind == "kitti" ? "velodyne_dir" : "velodyne_sync_dir";
+  const std::size_t scans = bin_files(section.at(key), key).size();
+  const scenario::Value& first_value = source.at("first");
+  const auto first = static_cast<std::size_t>(first_value.as_int());
+  const auto count = static_cast<std::size_t>(source.at("count").as_int());
+  const std::size_t used = first >= scans ? 0
+                           : count == 0   ? scans - first
+                                          : std::min(count, scans - first);
+  if (used < 2) {
+    const scenario::Value& at = count == 1 && first < scans ? source.at("count") : first_value;
+    throw error_at(at, "first " + std::to_string(first) + " and count " + std::to_string(count) +
+                           " leave " + std::to_string(used) + " of the " + std::to_string(scans) +
+                           " scans in " + key + " '" + section.at(key).as_string() +
+                           "'; odometry needs at least 2");
+  }
+  if (kind == "kitti" && !section.at("poses").as_string().empty()) {
+    // The poses and their times are read here too, so that a count that does not fit is found
+    // before the run starts.
+    const Trajectory cam =
+        io::read_kitti_trajectory(section.at("poses").as_string(), section.at("times").as_string());
+    if (cam.size() < scans) {
+      throw error_at(section.at("poses"), "holds " + std::to_string(cam.size()) + " poses for " +
+                                              std::to_string(scans) + " scans");
+    }
+    if (!section.at("calib").as_string().empty()) {
+      io::read_kitti_calib(section.at("calib").as_string()).velo_to_cam();
+    }
+  }
+}
+
 std::size_t held_out_begin(std::size_t scans, double held_out_fraction) {
   if (scans < 2) return 0;
   return std::min(scans - 2,

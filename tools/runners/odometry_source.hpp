@@ -23,6 +23,11 @@ struct LidarSequence {
 // The `odometry.source` section.
 void add_odometry_source_schema(scenario::Section& source);
 
+// Checks what a KITTI or NCLT source reads before the run starts: that `first` and `count` leave
+// at least 2 scans, and (KITTI) that the poses, their times and the calibration can be read and
+// cover the scans. Throws InputError naming the key or file.
+void check_odometry_source(const scenario::Value& source);
+
 // The first scan the pairs protocol may draw from a sequence of `scans` scans whose last
 // `held_out_fraction` is held out.
 std::size_t held_out_begin(std::size_t scans, double held_out_fraction);
