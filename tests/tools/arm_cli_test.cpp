@@ -218,6 +218,13 @@ TEST_F(ArmCli, GenerateWritesTheArmLogLayoutWithAManifest) {
   EXPECT_EQ(ply.exit_code, 2);
   EXPECT_NE(ply.err.find("apply to lidar scenarios"), std::string::npos) << ply.err;
   EXPECT_FALSE(fs::exists(dir() / "other"));
+  // --figures serves lidar and sonar scenarios, and the message says so.
+  const auto figures = test::run_command(exe() + " generate " + q(dir() / "tiny.yaml") + " --out " +
+                                         q(dir() / "other") + " --figures");
+  EXPECT_EQ(figures.exit_code, 2);
+  EXPECT_NE(figures.err.find("--figures to lidar and sonar scenarios"), std::string::npos)
+      << figures.err;
+  EXPECT_FALSE(fs::exists(dir() / "other"));
   // A dataset without markers is not continued with them, nor are markers asked of a lidar
   // scenario.
   const auto markers = test::run_command(exe() + " generate " + q(dir() / "tiny.yaml") + " --out " +

@@ -42,6 +42,25 @@ TEST(CliBasics, VersionAndUsageErrors) {
   EXPECT_NE(r.err.find("--est"), std::string::npos) << r.err;
 }
 
+// The help names --seed beside --set only where the command takes --seed (run, generate), and
+// --figures says it serves sonar scenarios too (their fan images).
+TEST(CliBasics, HelpOfSetAndFiguresMatchesWhatTheCommandTakes) {
+  for (const char* command : {"validate", "eval gates"}) {
+    const auto r = test::run_command(exe() + " " + command + " --help");
+    EXPECT_EQ(r.exit_code, 0) << command;
+    EXPECT_NE(r.out.find("--set KEY=VALUE"), std::string::npos) << command << "\n" << r.out;
+    EXPECT_EQ(r.out.find("--seed"), std::string::npos) << command << "\n" << r.out;
+  }
+  for (const char* command : {"run", "generate"}) {
+    const auto r = test::run_command(exe() + " " + command + " --help");
+    EXPECT_EQ(r.exit_code, 0) << command;
+    EXPECT_NE(r.out.find("applied in order before --seed"), std::string::npos) << command << "\n"
+                                                                               << r.out;
+  }
+  const auto g = test::run_command(exe() + " generate --help");
+  EXPECT_NE(g.out.find("or the sonar stream's fan images"), std::string::npos) << g.out;
+}
+
 TEST(CliValidate, EveryShippedScenarioIsValid) {
   std::string files;
   for (const char* dir : {"scenarios/ci", "scenarios/demo", "scenarios/lidar", "scenarios/softarm",

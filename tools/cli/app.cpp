@@ -172,11 +172,14 @@ void add_seed_option(CLI::App& command, std::optional<std::int64_t>& seed) {
 }
 
 // `--set KEY=VALUE`, repeatable: one scenario key replaced or added (scenario::apply_override).
-void add_set_option(CLI::App& command, std::vector<std::string>& sets) {
+// `with_seed`: the command also takes `--seed`, which applies after every `--set`.
+void add_set_option(CLI::App& command, std::vector<std::string>& sets, bool with_seed) {
   command
       .add_option("--set", sets,
-                  "replace or add one scenario key, KEY=VALUE with KEY dotted and VALUE in YAML "
-                  "(e.g. --set softarm.arm_seed=2); repeatable, applied in order before --seed")
+                  std::string("replace or add one scenario key, KEY=VALUE with KEY dotted and "
+                              "VALUE in YAML (e.g. --set softarm.arm_seed=2); repeatable, applied "
+                              "in order") +
+                      (with_seed ? " before --seed" : ""))
       ->allow_extra_args(false)
       ->type_name("KEY=VALUE");
 }
@@ -205,7 +208,7 @@ int run_cli(int argc, char** argv) {
   validate->add_option("--schema", schema_runner,
                        "print every key of the scenarios of this runner, with defaults");
   std::vector<std::string> validate_sets;
-  add_set_option(*validate, validate_sets);
+  add_set_option(*validate, validate_sets, false);
 
   auto* eval = app.add_subcommand(
       "eval", "evaluate estimates against ground truth, or a finished run against gates");
@@ -243,7 +246,7 @@ int run_cli(int argc, char** argv) {
   gates->add_option("scenario", gates_scenario, "scenario file whose gates apply")->required();
   gates->add_option("--metrics", gates_metrics, "metrics.json of a run of the scenario's runner")
       ->required();
-  add_set_option(*gates, gates_sets);
+  add_set_option(*gates, gates_sets, false);
 
   auto* convert = app.add_subcommand("convert", "convert a point cloud between file formats");
   ConvertOptions co;
@@ -277,7 +280,9 @@ int run_cli(int argc, char** argv) {
       ->capture_default_str();
   generate->add_flag("--ply", go.ply, "also write every sweep as PLY");
   generate->add_flag("--nclt", go.nclt, "also write the NCLT layout");
-  generate->add_flag("--figures", go.figures, "top-down projection and range image PNGs");
+  generate->add_flag("--figures", go.figures,
+                     "PNG figures: each lidar sweep's top-down projection and range image, "
+                     "or the sonar stream's fan images");
   generate->add_flag("--markers", go.markers,
                      "softarm: keep the motion-capture markers in the arm logs");
   bool no_timestamps = false;
@@ -296,7 +301,7 @@ int run_cli(int argc, char** argv) {
   generate->add_flag("--resume", resume,
                      "continue DIR.partial, or verify DIR, making only missing or corrupt units");
   add_seed_option(*generate, go.seed);
-  add_set_option(*generate, go.sets);
+  add_set_option(*generate, go.sets, true);
 
   auto* merge = app.add_subcommand(
       "merge", "verify the shards of a generated dataset and join them into one dataset");
@@ -522,7 +527,7 @@ int run_cli(int argc, char** argv) {
   run->add_option("--junit", junit, "also write the JUnit XML of the gates here");
   run->add_flag("--force", ro.force, "replace an existing --junit file");
   add_seed_option(*run, ro.seed);
-  add_set_option(*run, ro.sets);
+  add_set_option(*run, ro.sets, true);
 
   if (argc > 1 && argv[1][0] != '-') {
     const std::string command = argv[1];

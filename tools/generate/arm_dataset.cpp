@@ -44,8 +44,8 @@ ArmLog without_markers(ArmLog log) {
 void check_lidar_options_unset(const GenerateOptions& o) {
   if (o.labels != "label" || !o.timestamps || o.ply || o.nclt || o.figures) {
     throw UsageError(
-        "--labels, --no-timestamps, --ply, --nclt and --figures apply to lidar "
-        "scenarios; " +
+        "--labels, --no-timestamps, --ply and --nclt apply to lidar scenarios, and --figures "
+        "to lidar and sonar scenarios; " +
         o.scenario.string() + " is a softarm scenario");
   }
 }
