@@ -388,7 +388,7 @@ void FrameScorer::save(const std::string& path) const {
   m["train.best_validation_loss"] = number_text(summary_.best_validation_loss);
   m["train.validation_average_precision"] = number_text(summary_.validation_average_precision);
   m["train.positive_weight"] = number_text(summary_.positive_weight);
-  m["train.seconds"] = number_text(summary_.seconds);
+  // No train.seconds: the wall-clock time would make the same data and seed give other bytes.
   m["train.train_frames"] = std::to_string(summary_.train_frames);
   m["train.train_positives"] = std::to_string(summary_.train_positives);
   m["train.validation_frames"] = std::to_string(summary_.validation_frames);
@@ -421,7 +421,7 @@ FrameScorer FrameScorer::load(const std::string& path) {
   sum.best_validation_loss = meta_summary(ck, "train.best_validation_loss");
   sum.validation_average_precision = meta_summary(ck, "train.validation_average_precision");
   sum.positive_weight = meta_summary(ck, "train.positive_weight");
-  sum.seconds = meta_summary(ck, "train.seconds");
+  sum.seconds = meta_summary(ck, "train.seconds");  // older files only; NaN otherwise
   sum.train_frames = static_cast<std::size_t>(meta_int(ck, "train.train_frames"));
   sum.train_positives = static_cast<std::size_t>(meta_int(ck, "train.train_positives"));
   sum.validation_frames = static_cast<std::size_t>(meta_int(ck, "train.validation_frames"));

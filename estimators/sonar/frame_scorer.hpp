@@ -96,7 +96,7 @@ struct ScorerTrainSummary {
   double best_validation_loss = 0.0;          // weighted binary cross-entropy of the kept model
   double validation_average_precision = 0.0;  // of the kept model, NaN with no positives
   double positive_weight = 1.0;               // weight of positives in the loss
-  double seconds = 0.0;                       // wall-clock training time
+  double seconds = 0.0;                       // wall-clock training time, not saved
   std::size_t train_frames = 0;
   std::size_t train_positives = 0;
   std::size_t validation_frames = 0;

@@ -11,6 +11,9 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "core/io/aris.hpp"
 #include "core/io/sonar_image_log.hpp"
@@ -282,6 +285,32 @@ TEST(ToolsSonarCli, TrainSonarScorerChecksItsInputsBeforeTraining) {
       r.err.find((dir / "nolabel" / "frames.csv").string() + ":1: no column named 'informative'"),
       std::string::npos)
       << r.err;
+}
+
+// The same logs, seed and options give the same weights file: it holds no wall-clock time. The
+// DCT + SVM scorer gives the same bytes on any number of threads too.
+TEST(ToolsSonarCli, TrainSonarScorerWritesTheSameBytesEachTime) {
+  const fs::path dir = test::scratch_dir("sonar_train_bytes");
+  write_labelled_log(dir / "train", {true, false, true, false, true, false});
+  write_labelled_log(dir / "validation", {true, false, false, true});
+  const std::string logs =
+      " --train " + q(dir / "train") + " --validation " + q(dir / "validation");
+  const std::vector<std::pair<std::string, std::vector<std::string>>> runs = {
+      {"cnn2", {"1", "1"}}, {"dct-svm", {"1", "1", "2"}}};
+  for (const auto& [kind, threads] : runs) {
+    std::vector<std::string> hashes;
+    for (const std::string& t : threads) {
+      const fs::path out = dir / (kind + "_" + std::to_string(hashes.size()) + ".pt");
+      const auto r = test::run_command(exe() + " -q train sonar-scorer" + logs + " --kind " + kind +
+                                       " --epochs 2 --threads " + t + " --out " + q(out));
+      ASSERT_EQ(r.exit_code, 0) << r.err;
+      hashes.push_back(tools::sha256_file(out));
+    }
+    for (std::size_t i = 1; i < hashes.size(); ++i) {
+      EXPECT_EQ(hashes[i], hashes[0])
+          << kind << ": run " << i << " on " << threads[i] << " thread(s), run 0 on " << threads[0];
+    }
+  }
 }
 
 // The realism report on a real log given by --set: a short run.
