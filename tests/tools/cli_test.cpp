@@ -136,6 +136,22 @@ TEST(CliEvalTraj, RefusesToOverwriteMetrics) {
   EXPECT_NE(io::read_file(dir / "m.json"), "mine");
 }
 
+// eval traj never replaces what it reads, not even with --force.
+TEST(CliEvalTraj, NeverReplacesAnInput) {
+  const auto dir = test::scratch_dir("cli-eval-inputs");
+  const std::string poses = io::read_file(kitti07());
+  io::write_file_atomic(dir / "gt.txt", poses);
+  const std::string cmd =
+      exe() + " eval traj --gt " + q(dir / "gt.txt") + " --est " + q(kitti07()) + " --out ";
+  auto r = test::run_command(cmd + q(dir / "." / "gt.txt") + " --force");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find(" would replace " + (dir / "gt.txt").string() +
+                       ", which this command reads (a trajectory, times or calib file)"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(io::read_file(dir / "gt.txt"), poses);
+}
+
 class CliRun : public ::testing::Test {
  protected:
   std::filesystem::path scenario(const std::string& name) {

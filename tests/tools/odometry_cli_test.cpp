@@ -293,6 +293,41 @@ TEST(ToolsOdometry, TrainDaeOnTheFirstFractionOfEachFolder) {
   EXPECT_FALSE(fs::exists(dir / "w3.pt"));
 }
 
+// train dae checks its --out before it reads a scan (the other trainers do too): an --out that
+// cannot be written failed only after the whole training, and one that names a file the training
+// reads replaced it, with --force, by the weights.
+TEST(ToolsOdometry, TrainDaeChecksItsOutputBeforeReadingScans) {
+  const fs::path dir = test::scratch_dir("odometry-dae-out");
+  write(dir / "afile", "mine");
+  auto r = test::run_command(exe() + " train dae --data " + q(dir / "missing") + " --out " +
+                             q(dir / "afile" / "w.pt"));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("--out " + (dir / "afile" / "w.pt").string() + ": " +
+                       (dir / "afile").string() + " is not a folder"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(r.err.find("velodyne"), std::string::npos) << r.err;
+  fs::create_directories(dir / "out_dir");
+  r = test::run_command(exe() + " train dae --data " + q(dir / "missing") + " --out " +
+                        q(dir / "out_dir") + " --force");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("--out " + (dir / "out_dir").string() + " is a folder"), std::string::npos)
+      << r.err;
+  // A scan of --data, named by another path: refused with --force too, the scan kept.
+  fs::create_directories(dir / "data" / "velodyne");
+  write(dir / "data" / "velodyne" / "000000.bin", std::string(16, '\0'));
+  const fs::path roundabout = dir / "data" / "velodyne" / ".." / "velodyne" / "000000.bin";
+  r = test::run_command(exe() + " train dae --data " + q(dir / "data") + " --out " + q(roundabout) +
+                        " --force");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("--out " + roundabout.string() + " would replace " +
+                       (dir / "data" / "velodyne" / "000000.bin").string() +
+                       ", which this command reads (a file of --data)"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(io::read_file(dir / "data" / "velodyne" / "000000.bin"), std::string(16, '\0'));
+}
+
 TEST(ToolsOdometry, AnNcltSourceNamesWhatIsWrongWithItsFiles) {
   const fs::path dir = test::scratch_dir("odometry-nclt-bad");
   fs::create_directories(dir / "vs");

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "core/io/aris.hpp"
+#include "core/io/atomic_file.hpp"
 #include "core/io/sonar_image_log.hpp"
 #include "estimators/sonar/frame_scorer.hpp"
 #include "tests/support/test_paths.hpp"
@@ -285,6 +286,17 @@ TEST(ToolsSonarCli, TrainSonarScorerChecksItsInputsBeforeTraining) {
       r.err.find((dir / "nolabel" / "frames.csv").string() + ":1: no column named 'informative'"),
       std::string::npos)
       << r.err;
+  // An --out that names a file of the logs read: refused with --force too, the file kept.
+  const std::string labels = io::read_file(dir / "both" / "frames.csv");
+  r = test::run_command(exe() + " train sonar-scorer --train " + q(dir / "both") +
+                        " --validation " + q(dir / "both") + " --kind dct-svm --force --out " +
+                        q(dir / "both" / "frames.csv"));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find(" would replace " + (dir / "both" / "frames.csv").string() +
+                       ", which this command reads (a file of the sonar logs)"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(io::read_file(dir / "both" / "frames.csv"), labels);
 }
 
 // The same logs, seed and options give the same weights file: it holds no wall-clock time. The

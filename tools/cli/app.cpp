@@ -22,6 +22,7 @@
 #include "tools/cli/predict_arm.hpp"
 #include "tools/cli/train.hpp"
 #include "tools/cli/train_arm.hpp"
+#include "tools/cli/train_common.hpp"
 #include "tools/cli/train_sonar.hpp"
 #include "tools/eval/trajectory_eval.hpp"
 #include "tools/generate/generate_command.hpp"
@@ -137,9 +138,12 @@ struct EvalTrajArgs {
 };
 
 int eval_traj(const EvalTrajArgs& a) {
-  if (std::filesystem::exists(a.out) && !a.force) {
-    throw UsageError("--out " + a.out + " exists; pass --force to replace it");
+  refuse_overwrite(a.out, "--out " + a.out, a.force);
+  std::vector<std::filesystem::path> inputs;
+  for (const std::string* in : {&a.gt, &a.est, &a.gt_times, &a.est_times, &a.calib}) {
+    if (!in->empty()) inputs.emplace_back(*in);
   }
+  refuse_input_as_output(a.out, "--out " + a.out, inputs, "a trajectory, times or calib file");
   const Trajectory gt = load_trajectory({a.format, a.gt, a.gt_times, a.calib});
   const Trajectory est = load_trajectory({a.format, a.est, a.est_times, a.calib});
   if (!a.by_stamp && est.size() != gt.size()) {

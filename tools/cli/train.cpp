@@ -6,17 +6,33 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <vector>
 
 #include "core/error.hpp"
 #include "estimators/lidar/dae.hpp"
 #include "tools/cli/progress.hpp"
+#include "tools/cli/train_common.hpp"
 
 namespace sb::tools {
 
 int train_dae_command(const TrainDaeArgs& a) {
   if (a.data.empty()) throw UsageError("train dae needs --data: folders written by generate");
-  if (std::filesystem::exists(a.out) && !a.force) {
-    throw UsageError("--out " + a.out + " exists; pass --force to replace it");
+  // Before any scan is read: an --out that cannot be written would fail only after the training.
+  check_output_file(a.out, "--out " + a.out, a.force);
+  if (std::filesystem::exists(a.out)) {
+    // The files training reads (the KITTI layout of generate): weights must not replace one.
+    std::vector<std::filesystem::path> inputs;
+    for (const std::string& dir : a.data) {
+      inputs.push_back(std::filesystem::path(dir) / "manifest.json");
+      for (const char* sub : {"velodyne", "labels"}) {
+        std::error_code ec;
+        for (std::filesystem::directory_iterator it(std::filesystem::path(dir) / sub, ec), end;
+             !ec && it != end; it.increment(ec)) {
+          inputs.push_back(it->path());
+        }
+      }
+    }
+    refuse_input_as_output(a.out, "--out " + a.out, inputs, "a file of --data");
   }
   est::DaeTrainOptions o;
   o.data_dirs = a.data;

@@ -108,6 +108,7 @@ int train_sonar_scorer_command(const TrainSonarScorerArgs& a) {
   check_both_labels(validation, "validation");
   std::vector<fs::path> files = train.files;
   files.insert(files.end(), validation.files.begin(), validation.files.end());
+  refuse_input_as_output(a.out, "--out " + a.out, files, "a file of the sonar logs");
   const fs::path root = a.data.size() == 1 ? fs::path(a.data.front()) : fs::current_path();
 
   est::ScorerTrainOptions o;
