@@ -362,6 +362,13 @@ TEST_F(ArmCli, UnwritableOutputsAreRefusedBeforeTraining) {
                  "--out-dir " + afile.string() + ": " + afile.string() + " is not a folder");
   expect_refused(load + q(afile / "w"), "--out-dir " + (afile / "w").string() + ": " +
                                             afile.string() + " is not a folder");
+  // --out-dir a symbolic link to nothing: it could not be made after the training.
+  const fs::path dangling = dir() / "dangling";
+  fs::create_symlink(dir() / "nowhere", dangling);
+  expect_refused(load + q(dangling), "--out-dir " + dangling.string() + ": " + dangling.string() +
+                                         " is a link to " + (dir() / "nowhere").string() +
+                                         ", which does not exist");
+  EXPECT_TRUE(fs::is_symlink(dangling));
   // An output file of --out-dir that is a folder.
   fs::create_directories(a_folder / "arm_load_80mm.pt");
   expect_refused(load + q(a_folder) + " --force",

@@ -136,8 +136,9 @@ TEST(CliEvalTraj, RefusesToOverwriteMetrics) {
   EXPECT_NE(io::read_file(dir / "m.json"), "mine");
 }
 
-// eval traj never replaces what it reads, not even with --force.
-TEST(CliEvalTraj, NeverReplacesAnInput) {
+// eval traj never replaces what it reads, not even with --force, and refuses a symbolic link to
+// nothing without --force.
+TEST(CliEvalTraj, NeverReplacesAnInputOrALinkToNothing) {
   const auto dir = test::scratch_dir("cli-eval-inputs");
   const std::string poses = io::read_file(kitti07());
   io::write_file_atomic(dir / "gt.txt", poses);
@@ -150,6 +151,13 @@ TEST(CliEvalTraj, NeverReplacesAnInput) {
             std::string::npos)
       << r.err;
   EXPECT_EQ(io::read_file(dir / "gt.txt"), poses);
+  std::filesystem::create_symlink(dir / "elsewhere.json", dir / "link.json");
+  r = test::run_command(cmd + q(dir / "link.json"));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("--out " + (dir / "link.json").string() + " exists; pass --force"),
+            std::string::npos)
+      << r.err;
+  EXPECT_TRUE(std::filesystem::is_symlink(dir / "link.json"));
 }
 
 class CliRun : public ::testing::Test {
@@ -477,6 +485,17 @@ TEST_F(CliRun, AJunitPathThatCannotBeWrittenIsRefusedBeforeTheRun) {
   EXPECT_NE(r.err.find((dir / "afile").string() + " is not a folder"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(dir / "runs"));
   EXPECT_EQ(io::read_file(dir / "afile"), "mine\n");
+  // A symbolic link to nothing is the user's: refused without --force, not replaced after the run.
+  std::filesystem::create_symlink(dir / "elsewhere.xml", dir / "link.xml");
+  const auto link =
+      test::run_command(exe() + " run " + q(scenario("kitti07_identity.yaml")) + " --out " +
+                        q(dir / "runs") + " --junit " + q(dir / "link.xml"));
+  EXPECT_EQ(link.exit_code, 2);
+  EXPECT_NE(link.err.find("--junit " + (dir / "link.xml").string() + " exists; pass --force"),
+            std::string::npos)
+      << link.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "runs"));
+  EXPECT_TRUE(std::filesystem::is_symlink(dir / "link.xml"));
 }
 
 TEST_F(CliRun, JunitStaysWellFormedAndEvalGatesSeesOnlyTheRunsMetrics) {

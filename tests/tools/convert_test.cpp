@@ -172,5 +172,19 @@ TEST(CliConvert, RefusesToOverwriteAndUnknownExtensionIsUsageError) {
   EXPECT_NE(r.err.find("cannot tell the format of"), std::string::npos) << r.err;
 }
 
+// A symbolic link to nothing is the user's too: without --force it is refused, not replaced by
+// the converted file.
+TEST(CliConvert, RefusesALinkToNothingWithoutForce) {
+  const auto dir = test::scratch_dir("convert-dangling");
+  std::filesystem::create_symlink(dir / "elsewhere.ply", dir / "link.ply");
+  const auto bunny = test::real_data_dir() / "pcl_bunny" / "bun0.pcd";
+  const auto r = convert(bunny, dir / "link.ply");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find((dir / "link.ply").string() + " exists; pass --force"), std::string::npos)
+      << r.err;
+  EXPECT_TRUE(std::filesystem::is_symlink(dir / "link.ply"));
+  EXPECT_EQ(std::filesystem::read_symlink(dir / "link.ply"), dir / "elsewhere.ply");
+}
+
 }  // namespace
 }  // namespace sb

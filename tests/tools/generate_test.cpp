@@ -90,6 +90,34 @@ TEST(CliGenerate, SameScenarioSameBytesAndNoOverwrite) {
       << r.err;
 }
 
+// An --out that is a symbolic link to nothing is in the way: generate refused it only at the
+// last rename, after every sweep was made, and kept OUT.partial that no --resume could finish.
+// generate and merge now refuse it before any work, and leave it as it is.
+TEST(CliGenerate, AnOutputThatIsALinkToNothingIsRefusedUpFront) {
+  const auto dir = test::scratch_dir("generate-dangling");
+  std::filesystem::create_symlink(dir / "elsewhere", dir / "link");
+  const std::string cmd =
+      exe() + " generate " + q(small_scenario(dir)) + " --out " + q(dir / "link");
+  auto r = test::run_command(cmd);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("--out " + (dir / "link").string() +
+                       " exists; statebench does not overwrite datasets"),
+            std::string::npos)
+      << r.err;
+  r = test::run_command(cmd + " --resume");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("--out " + (dir / "link").string() + " is not a dataset that generate made"),
+            std::string::npos)
+      << r.err;
+  r = test::run_command(exe() + " merge " + q(dir / "shard-0") + " --out " + q(dir / "link"));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("--out " + (dir / "link").string() + " exists; merge writes a new folder"),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "link.partial"));
+  EXPECT_EQ(std::filesystem::read_symlink(dir / "link"), dir / "elsewhere");
+}
+
 TEST(CliGenerate, BadInputStopsAtValidation) {
   const auto dir = test::scratch_dir("generate-bad");
   // An unknown sensor.

@@ -13,6 +13,7 @@
 #include "core/io/npy.hpp"
 #include "core/io/pcd.hpp"
 #include "core/io/ply.hpp"
+#include "tools/cli/train_common.hpp"
 
 namespace sb::tools {
 
@@ -159,9 +160,7 @@ int convert_cloud(const ConvertOptions& o) {
   const std::string from = format_of(o.from, o.in);
   const std::string to = format_of(o.to, o.out);
   if (to == "nclt-hits") throw UsageError("writing nclt-hits needs packets; write nclt instead");
-  if (std::filesystem::exists(o.out) && !o.force) {
-    throw UsageError(o.out + " exists; pass --force to replace it");
-  }
+  refuse_overwrite(o.out, o.out, o.force);
   const PointCloud cloud = read_cloud(from, o.in);
   write_cloud(to, o.out, cloud, o.ascii);
   Eigen::Vector3f lo = Eigen::Vector3f::Constant(0), hi = lo;

@@ -35,7 +35,11 @@ std::string percent(double score) {
 }
 
 void refuse_overwrite(const fs::path& file, const std::string& what, bool force) {
-  if (fs::exists(file) && !force) throw UsageError(what + " exists; pass --force to replace it");
+  // symlink_status: a link to nothing is the user's too, and the rename would replace it.
+  std::error_code ec;
+  if (fs::exists(fs::symlink_status(file, ec)) && !force) {
+    throw UsageError(what + " exists; pass --force to replace it");
+  }
 }
 
 void check_output_folder(const fs::path& dir, const std::string& what) {
@@ -46,6 +50,10 @@ void check_output_folder(const fs::path& dir, const std::string& what) {
   for (;;) {
     std::error_code ec;
     st = fs::status(at, ec);
+    if (st.type() == fs::file_type::not_found && fs::is_symlink(fs::symlink_status(at, ec))) {
+      throw UsageError(what + ": " + at.string() + " is a link to " +
+                       fs::read_symlink(at, ec).string() + ", which does not exist");
+    }
     if (st.type() != fs::file_type::not_found) {
       if (ec) throw UsageError(what + ": cannot look at " + at.string() + ": " + ec.message());
       break;

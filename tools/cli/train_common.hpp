@@ -22,7 +22,8 @@ std::string data_hash(const std::filesystem::path& data,
 // never present).
 std::string percent(double score);
 
-// Throws UsageError when `file` exists and force is false; `what` names it ("--out FILE").
+// Throws UsageError when `file` exists (a link to nothing too) and force is false; `what` names it
+// ("--out FILE").
 void refuse_overwrite(const std::filesystem::path& file, const std::string& what, bool force);
 
 // Checks before a long run that `dir` is a folder this user can write in, or can be made: the

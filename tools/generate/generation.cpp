@@ -286,7 +286,8 @@ std::pair<std::size_t, std::size_t> shard_range(std::size_t units, std::size_t i
 void check_output_folder(const fs::path& out, const ShardOptions& shard) {
   if (shard.resume) return;
   const fs::path partial = out.string() + ".partial";
-  if (fs::exists(out)) {
+  // symlink_status: a link to nothing is in the way too (the final rename would fail on it).
+  if (fs::exists(fs::symlink_status(out))) {
     throw UsageError("--out " + out.string() +
                      " exists; statebench does not overwrite datasets: choose a new folder, or "
                      "pass --resume to verify it and make again what is missing or corrupt");
@@ -306,7 +307,7 @@ GenerationResult generate_sharded(const DatasetPlan& plan, const fs::path& out,
   GenerationResult result;
   std::tie(result.first, result.last) = shard_range(plan.units, shard.index, shard.count);
 
-  if (fs::exists(out)) {
+  if (fs::exists(fs::symlink_status(out))) {
     if (fs::exists(partial)) {
       throw UsageError(out.string() + " and " + partial.string() +
                        " both exist; remove the one you do not want and run again");

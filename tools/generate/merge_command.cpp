@@ -133,8 +133,10 @@ void link_or_copy(const fs::path& from, const fs::path& to) {
 
 int merge_datasets(const std::vector<fs::path>& shard_dirs, const fs::path& out) {
   const fs::path partial = out.string() + ".partial";
-  if (fs::exists(out) || fs::exists(partial)) {
-    throw UsageError("--out " + (fs::exists(out) ? out : partial).string() +
+  // symlink_status: a link to nothing is in the way too (the final rename would fail on it).
+  const bool taken = fs::exists(fs::symlink_status(out));
+  if (taken || fs::exists(partial)) {
+    throw UsageError("--out " + (taken ? out : partial).string() +
                      " exists; merge writes a new folder: choose another or remove it");
   }
   std::vector<Shard> shards;

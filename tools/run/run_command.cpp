@@ -248,7 +248,7 @@ int run_scenarios(const RunOptions& options) {
     const fs::path& j = options.junit;
     if (fs::is_directory(j))
       throw UsageError("--junit " + j.string() + " is a folder; name a file");
-    if (fs::exists(j) && !options.force) {
+    if (fs::exists(fs::symlink_status(j)) && !options.force) {  // a link to nothing too
       throw UsageError("--junit " + j.string() +
                        " exists; pass --force to replace it, or choose another path");
     }
