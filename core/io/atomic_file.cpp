@@ -14,6 +14,13 @@
 
 namespace sb::io {
 
+namespace {
+
+constexpr const char* kNotRegular =
+    "is a device, FIFO or socket; outputs are written as regular files, never in place of one";
+
+}  // namespace
+
 std::filesystem::path create_partial(const std::filesystem::path& target, bool folder) {
   // O_EXCL (and mkdir) fail on a name that is taken, so nothing already there is opened,
   // truncated, entered or replaced; the mode is the umask's, as the target's would be. The
@@ -39,6 +46,12 @@ std::filesystem::path create_partial(const std::filesystem::path& target, bool f
 }
 
 AtomicFile::AtomicFile(std::filesystem::path target, bool binary) : target_(std::move(target)) {
+  // The rename would put a regular file in place of a device, FIFO or socket, deleting it (as
+  // root: /dev/null), or in place of a link to one (/dev/stdout).
+  std::error_code special_ec;
+  if (std::filesystem::is_other(std::filesystem::status(target_, special_ec))) {
+    throw InputError::in_file(target_.string(), kNotRegular);
+  }
   if (target_.has_parent_path()) {
     std::error_code ec;
     std::filesystem::create_directories(target_.parent_path(), ec);
@@ -116,6 +129,11 @@ void rename_all_or_none(const std::vector<StagedFile>& files) {
       undo();
       throw InputError::in_file(f.target.string(),
                                 "is a folder, expected a file; nothing was replaced");
+    }
+    if (fs::is_other(fs::status(f.target, ec))) {
+      undo();
+      throw InputError::in_file(f.target.string(),
+                                std::string(kNotRegular) + "; nothing was replaced");
     }
     if (type != fs::file_type::not_found) {
       const fs::path aside = free_name(f.target);

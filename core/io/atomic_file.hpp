@@ -23,7 +23,7 @@ std::filesystem::path create_partial(const std::filesystem::path& target, bool f
 class AtomicFile {
  public:
   // Creates the target's folder if needed. Every failure (a parent that is a regular file, no
-  // permission) is an InputError naming the target.
+  // permission, a target that is a device, FIFO or socket) is an InputError naming the target.
   explicit AtomicFile(std::filesystem::path target, bool binary = true);
   ~AtomicFile();
   AtomicFile(const AtomicFile&) = delete;
@@ -51,7 +51,7 @@ struct StagedFile {
 // aside (to "<target>.previous", or ".previous.N" where that name is taken) and removed once every
 // file is in place. A target that is a folder is refused. If a rename fails, what was moved is put
 // back: the targets hold what they held before, the staged files are where they were, and an
-// InputError names the target that failed.
+// InputError names the target that failed. A target that is a device, FIFO or socket is refused.
 void rename_all_or_none(const std::vector<StagedFile>& files);
 
 // Writes bytes to path through an AtomicFile.

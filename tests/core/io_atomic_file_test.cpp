@@ -1,6 +1,7 @@
 // Outputs that appear whole or not at all: one file (AtomicFile) and a set of files replaced
 // together (rename_all_or_none).
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <filesystem>
 #include <map>
@@ -91,4 +92,29 @@ TEST(IoAtomicFile, AFolderInATargetsPlaceIsNeverMovedOrReplaced) {
   EXPECT_NE(error.find("is a folder"), std::string::npos) << error;
   EXPECT_EQ(sb::test::file_tree(dir), before);
   EXPECT_FALSE(fs::exists(dir / "b.previous"));
+}
+
+// The rename put a regular file in place of a device, FIFO or socket, deleting it (as root,
+// `--out /dev/null --force` replaced /dev/null). Such a target, or a link to one, is refused.
+TEST(IoAtomicFile, ADeviceFifoOrSocketInATargetsPlaceIsNeverReplaced) {
+  const fs::path dir = sb::test::scratch_dir("atomic-fifo");
+  ASSERT_EQ(::mkfifo((dir / "fifo").c_str(), 0644), 0);
+  fs::create_symlink(dir / "fifo", dir / "link");
+  for (const char* name : {"fifo", "link"}) {
+    const std::string error =
+        sb::test::input_error_of([&] { sb::io::write_file_atomic(dir / name, "new"); });
+    EXPECT_NE(error.find((dir / name).string() + ": is a device, FIFO or socket"),
+              std::string::npos)
+        << error;
+  }
+  sb::test::spit(dir / "a.new", "new a");
+  sb::test::spit(dir / "b.new", "new b");
+  const std::string error = sb::test::input_error_of([&] {
+    sb::io::rename_all_or_none({{dir / "a.new", dir / "a"}, {dir / "b.new", dir / "fifo"}});
+  });
+  EXPECT_NE(error.find("is a device, FIFO or socket"), std::string::npos) << error;
+  EXPECT_TRUE(fs::is_fifo(dir / "fifo"));
+  EXPECT_TRUE(fs::is_symlink(dir / "link"));
+  EXPECT_FALSE(fs::exists(dir / "a"));
+  EXPECT_EQ(sb::test::slurp(dir / "a.new"), "new a");
 }

@@ -2,6 +2,7 @@
 // foundation issue, each an exit code 2 naming the file and the byte offset or line, with no
 // output left behind.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <cstdint>
 #include <fstream>
@@ -184,6 +185,20 @@ TEST(CliConvert, RefusesALinkToNothingWithoutForce) {
       << r.err;
   EXPECT_TRUE(std::filesystem::is_symlink(dir / "link.ply"));
   EXPECT_EQ(std::filesystem::read_symlink(dir / "link.ply"), dir / "elsewhere.ply");
+}
+
+// --force replaces a file, never a device, FIFO or socket (as root, `--out /dev/null --force`
+// deleted /dev/null and left a regular file there).
+TEST(CliConvert, NeverReplacesAFifoEvenWithForce) {
+  const auto dir = test::scratch_dir("convert-fifo");
+  ASSERT_EQ(::mkfifo((dir / "fifo.ply").c_str(), 0644), 0);
+  const auto bunny = test::real_data_dir() / "pcl_bunny" / "bun0.pcd";
+  const auto r = convert(bunny, dir / "fifo.ply", " --force");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find((dir / "fifo.ply").string() + ": is a device, FIFO or socket"),
+            std::string::npos)
+      << r.err;
+  EXPECT_TRUE(std::filesystem::is_fifo(dir / "fifo.ply"));
 }
 
 }  // namespace

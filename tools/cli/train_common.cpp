@@ -81,6 +81,9 @@ void check_output_file(const fs::path& file, const std::string& what, bool force
   if (fs::is_directory(file, ec)) {
     throw UsageError(what + " is a folder; name the file to write (a new path in it, say)");
   }
+  if (fs::is_other(fs::status(file, ec))) {
+    throw UsageError(what + " is a device, FIFO or socket; name a regular file to write");
+  }
   refuse_overwrite(file, what, force);
   check_output_folder(file.parent_path(), what);
 }
