@@ -224,6 +224,34 @@ TEST_F(CliRun, PassingScenarioWritesTheWholeRunFolder) {
               m["kitti"]["translation_pct"].get<double>(), 1e-6);
 }
 
+// A run is made in <stamp>.partial and renamed once its summary is written: a finished run leaves
+// no .partial, and one that was interrupted never looks finished (it had a folder with only
+// scenario.resolved.yaml in it, beside the finished ones).
+TEST_F(CliRun, AnInterruptedRunIsLeftAsAPartialFolder) {
+  namespace fs = std::filesystem;
+  const auto out = test::scratch_dir("cli-run-partial");
+  auto r = test::run_command(exe() + " -q run " + q(scenario("kitti07_identity.yaml")) + " --out " +
+                             q(out / "done"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(out / "done")) names.push_back(e.path().filename());
+  ASSERT_EQ(names.size(), 1u);
+  EXPECT_EQ(names[0].find(".partial"), std::string::npos) << names[0];
+  EXPECT_TRUE(fs::exists(out / "done" / names[0] / "summary.csv"));
+  // The soft-arm classification simulates for minutes; SIGINT stops it a few seconds in.
+  r = test::run_command("timeout -s INT 6 " + exe() + " -q run " +
+                        q(test::source_dir() / "scenarios" / "softarm" / "classification.yaml") +
+                        " --out " + q(out / "cut"));
+  EXPECT_NE(r.exit_code, 0);
+  names.clear();
+  for (const auto& e : fs::directory_iterator(out / "cut")) names.push_back(e.path().filename());
+  ASSERT_EQ(names.size(), 1u);
+  const std::string suffix = ".partial";
+  ASSERT_GT(names[0].size(), suffix.size());
+  EXPECT_EQ(names[0].substr(names[0].size() - suffix.size()), suffix) << names[0];
+  EXPECT_FALSE(fs::exists(out / "cut" / names[0] / "summary.csv"));
+}
+
 TEST_F(CliRun, FailedGateIsExitOne) {
   const auto dir = test::scratch_dir("cli-run-fail");
   std::ofstream(dir / "strict.yaml")

@@ -54,6 +54,28 @@ std::filesystem::path new_folder(const std::filesystem::path& root, const std::s
   throw InputError::in_file(root.string(), "no free folder name for '" + base + "'");
 }
 
+// The folder of one run, <root>/<stamp>, is made as <stamp>.partial and renamed once the run's
+// summary is written: a run that was interrupted, or failed as a whole, never looks finished.
+// Both names must be free (base-2, base-3, ... when taken). Returns the final path.
+std::filesystem::path new_run_folder(const std::filesystem::path& root, const std::string& base) {
+  std::error_code ec;
+  std::filesystem::create_directories(root, ec);
+  if (ec) throw InputError::in_file(root.string(), "cannot create the folder: " + ec.message());
+  for (int n = 1; n < 10000; ++n) {
+    const auto dir = root / (n == 1 ? base : base + "-" + std::to_string(n));
+    if (std::filesystem::exists(std::filesystem::symlink_status(dir))) continue;
+    const std::filesystem::path partial = dir.string() + ".partial";
+    if (std::filesystem::create_directory(partial, ec)) return dir;
+    if (ec)
+      throw InputError::in_file(partial.string(), "cannot create the folder: " + ec.message());
+  }
+  throw InputError::in_file(root.string(), "no free folder name for '" + base + "'");
+}
+
+std::filesystem::path partial_of(const std::filesystem::path& dir) {
+  return dir.string() + ".partial";
+}
+
 std::string slug(const std::string& title) {
   std::string out;
   for (char c : title) {
@@ -122,6 +144,7 @@ void write_scenario_outputs(const ScenarioFile& sc, const RunContext& ctx,
   }
 }
 
+// `run_dir`: the run's final folder; the scenario's folder is made in its .partial.
 ScenarioOutcome run_one(const ScenarioFile& sc, const std::filesystem::path& run_dir) {
   ScenarioOutcome outcome;
   outcome.name = sc.name;
@@ -129,7 +152,7 @@ ScenarioOutcome run_one(const ScenarioFile& sc, const std::filesystem::path& run
   const auto start = std::chrono::steady_clock::now();
   spdlog::info("scenario {} ({}): running", sc.name, sc.runner->name());
   try {
-    outcome.dir = new_folder(run_dir, sc.name);
+    outcome.dir = new_folder(partial_of(run_dir), sc.name);
     io::write_file_atomic(
         outcome.dir / "scenario.resolved.yaml",
         "# resolved from " + sc.path.filename().string() + "\n" + scenario::to_yaml(sc.resolved));
@@ -153,7 +176,7 @@ ScenarioOutcome run_one(const ScenarioFile& sc, const std::filesystem::path& run
       outcome.kept = true;
       spdlog::error("{}", outcome.message);
       spdlog::error("scenario {}: the run finished; its outputs are kept in {}", sc.name,
-                    outcome.dir.string());
+                    (run_dir / outcome.dir.filename()).string());
     }
   } catch (const InputError& e) {
     // No half-written scenario folder: what failed leaves nothing behind.
@@ -268,15 +291,27 @@ int run_scenarios(const RunOptions& options) {
   for (const auto& path : options.scenarios)
     scenarios.push_back(load_scenario(path, options.seed, options.sets));
 
-  const auto run_dir = new_folder(options.out_root, utc_stamp());
+  const auto run_dir = new_run_folder(options.out_root, utc_stamp());
+  const std::filesystem::path partial = partial_of(run_dir);
   std::vector<ScenarioOutcome> outcomes;
   for (const auto& sc : scenarios) outcomes.push_back(run_one(sc, run_dir));
 
-  const report::Table summary = summary_table(outcomes, run_dir);
-  summary.write_csv(run_dir / "summary.csv");
-  summary.write_markdown(run_dir / "summary.md");
+  const report::Table summary = summary_table(outcomes, partial);
+  summary.write_csv(partial / "summary.csv");
+  summary.write_markdown(partial / "summary.md");
   const std::string junit = junit_xml(outcomes);
-  io::write_file_atomic(run_dir / "junit.xml", junit);
+  io::write_file_atomic(partial / "junit.xml", junit);
+  std::error_code renamed;
+  std::filesystem::rename(partial, run_dir, renamed);
+  if (renamed) {
+    throw InputError::in_file(partial.string(),
+                              "the run finished, but its folder could not be "
+                              "renamed to " +
+                                  run_dir.string() + ": " + renamed.message());
+  }
+  for (auto& o : outcomes) {
+    if (!o.dir.empty()) o.dir = run_dir / o.dir.filename();
+  }
 
   std::cout << summary.to_markdown() << "\n";
   for (const auto& o : outcomes) {
