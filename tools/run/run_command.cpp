@@ -41,39 +41,27 @@ std::string utc_stamp() {
   return buf;
 }
 
-// Creates a new folder under root named `base`, or base-2, base-3, ... when taken.
-std::filesystem::path new_folder(const std::filesystem::path& root, const std::string& base) {
-  std::error_code ec;
-  std::filesystem::create_directories(root, ec);
-  if (ec) throw InputError::in_file(root.string(), "cannot create the folder: " + ec.message());
-  for (int n = 1; n < 10000; ++n) {
-    const auto dir = root / (n == 1 ? base : base + "-" + std::to_string(n));
-    if (std::filesystem::create_directory(dir, ec)) return dir;
-    if (ec) throw InputError::in_file(dir.string(), "cannot create the folder: " + ec.message());
-  }
-  throw InputError::in_file(root.string(), "no free folder name for '" + base + "'");
-}
-
-// The folder of one run, <root>/<stamp>, is made as <stamp>.partial and renamed once the run's
-// summary is written: a run that was interrupted, or failed as a whole, never looks finished.
-// Both names must be free (base-2, base-3, ... when taken). Returns the final path.
-std::filesystem::path new_run_folder(const std::filesystem::path& root, const std::string& base) {
-  std::error_code ec;
-  std::filesystem::create_directories(root, ec);
-  if (ec) throw InputError::in_file(root.string(), "cannot create the folder: " + ec.message());
-  for (int n = 1; n < 10000; ++n) {
-    const auto dir = root / (n == 1 ? base : base + "-" + std::to_string(n));
-    if (std::filesystem::exists(std::filesystem::symlink_status(dir))) continue;
-    const std::filesystem::path partial = dir.string() + ".partial";
-    if (std::filesystem::create_directory(partial, ec)) return dir;
-    if (ec)
-      throw InputError::in_file(partial.string(), "cannot create the folder: " + ec.message());
-  }
-  throw InputError::in_file(root.string(), "no free folder name for '" + base + "'");
-}
-
 std::filesystem::path partial_of(const std::filesystem::path& dir) {
   return dir.string() + ".partial";
+}
+
+// Creates a new folder under root named `base`, or base-2, base-3, ... when taken, and returns
+// its path. `staged`: the folder made is <name>.partial, with both names free; a run's folder is
+// made so and renamed once the run's summary is written, so that a run that was interrupted, or
+// failed as a whole, never looks finished.
+std::filesystem::path new_folder(const std::filesystem::path& root, const std::string& base,
+                                 bool staged = false) {
+  std::error_code ec;
+  std::filesystem::create_directories(root, ec);
+  if (ec) throw InputError::in_file(root.string(), "cannot create the folder: " + ec.message());
+  for (int n = 1; n < 10000; ++n) {
+    const auto dir = root / (n == 1 ? base : base + "-" + std::to_string(n));
+    if (staged && std::filesystem::exists(std::filesystem::symlink_status(dir))) continue;
+    const std::filesystem::path made = staged ? partial_of(dir) : dir;
+    if (std::filesystem::create_directory(made, ec)) return dir;
+    if (ec) throw InputError::in_file(made.string(), "cannot create the folder: " + ec.message());
+  }
+  throw InputError::in_file(root.string(), "no free folder name for '" + base + "'");
 }
 
 std::string slug(const std::string& title) {
@@ -291,7 +279,7 @@ int run_scenarios(const RunOptions& options) {
   for (const auto& path : options.scenarios)
     scenarios.push_back(load_scenario(path, options.seed, options.sets));
 
-  const auto run_dir = new_run_folder(options.out_root, utc_stamp());
+  const auto run_dir = new_folder(options.out_root, utc_stamp(), true);
   const std::filesystem::path partial = partial_of(run_dir);
   std::vector<ScenarioOutcome> outcomes;
   for (const auto& sc : scenarios) outcomes.push_back(run_one(sc, run_dir));
