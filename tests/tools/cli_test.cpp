@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <utility>
 
 #include "core/io/atomic_file.hpp"
 #include "core/io/kitti.hpp"
@@ -274,6 +275,29 @@ TEST_F(CliRun, BadScenarioStopsBeforeWritingAnything) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("bad.yaml:3:7: 'seed' = -3 is out of range"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(dir / "runs"));
+}
+
+// The simulated odometry's up axis is checked by validate as by run, before the run folder is
+// made: a zero axis was refused only by run, inside a new run folder, and an axis whose length
+// overflows a double ran and lost the vertical drift (1 % read as 1e-12 %).
+TEST_F(CliRun, AnUpAxisOfNoDirectionIsRefusedBeforeTheRun) {
+  const auto dir = test::scratch_dir("cli-run-up-axis");
+  const auto sc = q(scenario("kitti07_vertical_drift.yaml"));
+  const std::pair<std::string, std::string> cases[] = {
+      {"[0,0,0]", "--set trajectory.estimate.odometry.up_axis:1:1: 'up_axis' must not be zero"},
+      {"[1e300,1e300,0]",
+       "--set trajectory.estimate.odometry.up_axis:1:2: "
+       "'trajectory.estimate.odometry.up_axis' = 1e300 is out of range"}};
+  for (const auto& [axis, message] : cases) {
+    const std::string set = " --set 'trajectory.estimate.odometry.up_axis=" + axis + "'";
+    auto r = test::run_command(exe() + " -q validate " + sc + set);
+    EXPECT_EQ(r.exit_code, 2) << axis << ": " << r.err;
+    EXPECT_NE(r.err.find(message), std::string::npos) << axis << ": " << r.err;
+    r = test::run_command(exe() + " -q run " + sc + set + " --out " + q(dir / "runs"));
+    EXPECT_EQ(r.exit_code, 2) << axis << ": " << r.err;
+    EXPECT_NE(r.err.find(message), std::string::npos) << axis << ": " << r.err;
+    EXPECT_FALSE(std::filesystem::exists(dir / "runs")) << axis;
+  }
 }
 
 TEST_F(CliRun, UnknownGateMetricIsBadInputThatKeepsTheFinishedRun) {

@@ -4,6 +4,7 @@
 
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <utility>
 
 #include "core/io/atomic_file.hpp"
 #include "core/io/kitti.hpp"
@@ -148,6 +149,29 @@ TEST(CliGenerate, BadInputStopsAtValidation) {
     EXPECT_NE(r.err.find("s.yaml:"), std::string::npos) << r.err;
     EXPECT_NE(r.err.find(message), std::string::npos) << r.err;
   }
+}
+
+// A campus whose lowest building is taller than its highest is refused at the key by validate,
+// run and generate alike (it was an internal error once the world was being built).
+TEST(CliGenerate, CampusBuildingHeightsOutOfOrderAreRefusedAtTheKey) {
+  const auto dir = test::scratch_dir("generate-building-heights");
+  const auto sc = test::source_dir() / "scenarios" / "ci" / "lidar_hdl32e_campus.yaml";
+  const std::string set = " --set world.campus.building_height_min_m=30";
+  for (const std::string& command :
+       {" validate " + q(sc), " run " + q(sc) + " --out " + q(dir / "runs"),
+        " generate " + q(sc) + " --out " + q(dir / "data")}) {
+    const auto r = test::run_command(exe() + " -q" + command + set);
+    EXPECT_EQ(r.exit_code, 2) << command << ": " << r.err;
+    EXPECT_NE(r.err.find("--set world.campus.building_height_min_m:1:1: "
+                         "world.campus.building_height_min_m 30 is above building_height_max_m 20"),
+              std::string::npos)
+        << command << ": " << r.err;
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir / "runs"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "data"));
+  const auto r = test::run_command(exe() + " -q validate " + q(sc) +
+                                   " --set world.campus.building_height_min_m=20");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <utility>
 
 #include "core/io/atomic_file.hpp"
 #include "core/io/csv.hpp"
@@ -437,6 +438,34 @@ TEST(ToolsOdometry, AKittiSourceIsCheckedBeforeTheRun) {
             good + "  protocol: sequential\n  methods: [plane-icp]\n");
   const auto v = test::run_command(exe() + " -q validate " + q(dir / "good.yaml"));
   EXPECT_EQ(v.exit_code, 0) << v.err;
+}
+
+// Keys that leave nothing to register, or a DAE that keeps every pixel or none, are refused at the
+// key before the run folder is made: an empty method list ran and reported nothing, a threshold
+// of 0 or 1 was an internal error, and a sessions source without sessions passed validation.
+TEST(ToolsOdometry, KeysThatLeaveNothingToRegisterAreRefusedBeforeTheRun) {
+  const fs::path dir = test::scratch_dir("odometry-degenerate-keys");
+  const fs::path sc = test::source_dir() / "scenarios" / "ci" / "odometry_sim_campus.yaml";
+  const std::pair<std::string, std::string> cases[] = {
+      {"odometry.methods=[]",
+       "--set odometry.methods:1:1: 'odometry.methods' must be a list of at least 1 name, got 0"},
+      {"odometry.dae.threshold=0",
+       "--set odometry.dae.threshold:1:1: odometry.dae.threshold 0 is not within (0, 1)"},
+      {"odometry.dae.threshold=1",
+       "--set odometry.dae.threshold:1:1: odometry.dae.threshold 1 is not within (0, 1)"},
+      {"odometry.source.kind=sessions", "odometry_sim_campus.yaml:"},
+      {"odometry.source.kind=sessions",
+       "a 'sessions' source needs at least one entry in 'sessions'"}};
+  for (const auto& [set, message] : cases) {
+    const auto v = test::run_command(exe() + " -q validate " + q(sc) + " --set '" + set + "'");
+    EXPECT_EQ(v.exit_code, 2) << set << ": " << v.err;
+    EXPECT_NE(v.err.find(message), std::string::npos) << set << ": " << v.err;
+    const auto r = test::run_command(exe() + " -q run " + q(sc) + " --set '" + set + "' --out " +
+                                     q(dir / "runs"));
+    EXPECT_EQ(r.exit_code, 2) << set << ": " << r.err;
+    EXPECT_NE(r.err.find(message), std::string::npos) << set << ": " << r.err;
+    EXPECT_FALSE(fs::exists(dir / "runs")) << set;
+  }
 }
 
 }  // namespace

@@ -403,5 +403,40 @@ TEST(ToolsSonarCli, RealismReadsArisInAnyCaseAndRefusesWhatItCannotCompare) {
   EXPECT_TRUE(scenario_folders(dir / "runs_wide").empty());
 }
 
+// A pass shorter than one ping interval, and an operator whose mean time per frame is below the
+// shortest time she takes, are refused at the key before anything is simulated: both were
+// internal errors (a navigation of a single pose; an annotator that could draw no time).
+TEST(ToolsSonarCli, PassesShorterThanOnePingAndTooQuickAnOperatorAreRefused) {
+  const fs::path dir = test::scratch_dir("sonar_degenerate_keys");
+  const fs::path sc = test::source_dir() / "scenarios" / "ci" / "sonar_pool.yaml";
+  const std::pair<std::string, std::string> cases[] = {
+      {" --set sonar.ping_rate_hz=0.039",
+       "sonar_pool.yaml:12:15: sonar.duration_s 25 s is shorter than one ping at ping_rate_hz "
+       "0.039; a pass needs at least two pings"},
+      {" --set sonar.ping_rate_hz=0.5 --set sonar.duration_s=10 --set 'sonar.scorer.weights=\"\"'"
+       " --set sonar.scorer.pass_duration_s=1",
+       "--set sonar.scorer.pass_duration_s:1:1: sonar.scorer.pass_duration_s 1 s is shorter "
+       "than one ping at ping_rate_hz 0.5"},
+      {" --set sonar.experiment=transfer --set sonar.ping_rate_hz=0.02",
+       "sonar.transfer.pass_duration_s 30 s is shorter than one ping at ping_rate_hz 0.02"},
+      {" --set sonar.annotator.seconds_mean=0.2",
+       "--set sonar.annotator.seconds_mean:1:1: 'sonar.annotator.seconds_mean' = 0.2 is out of "
+       "range [0.5, 600]"}};
+  for (const auto& [set, message] : cases) {
+    const auto v = test::run_command(exe() + " -q validate " + q(sc) + set);
+    EXPECT_EQ(v.exit_code, 2) << set << ": " << v.err;
+    EXPECT_NE(v.err.find(message), std::string::npos) << set << ": " << v.err;
+    const auto r =
+        test::run_command(exe() + " -q run " + q(sc) + set + " --out " + q(dir / "runs"));
+    EXPECT_EQ(r.exit_code, 2) << set << ": " << r.err;
+    EXPECT_NE(r.err.find(message), std::string::npos) << set << ": " << r.err;
+    EXPECT_FALSE(fs::exists(dir / "runs")) << set;
+  }
+  // Two pings (at 0 and 25 s) make a stream; the run is left to the pipeline tests.
+  const auto v =
+      test::run_command(exe() + " -q validate " + q(sc) + " --set sonar.ping_rate_hz=0.04");
+  EXPECT_EQ(v.exit_code, 0) << v.err;
+}
+
 }  // namespace
 }  // namespace sb

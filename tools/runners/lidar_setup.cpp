@@ -136,6 +136,15 @@ void add_lidar_sections(scenario::Section& top) {
 void check_lidar_sections(const scenario::Value& resolved) {
   const scenario::Value& lidar = resolved.at("lidar");
   sim::load_lidar_spec(spec_path(lidar));
+  const scenario::Value& world = resolved.at("world");
+  if (world.at("kind").as_string() == "campus") {
+    const scenario::Value& lo = world.at("campus").at("building_height_min_m");
+    const scenario::Value& hi = world.at("campus").at("building_height_max_m");
+    if (lo.as_double() > hi.as_double()) {
+      throw error_at(lo, "world.campus.building_height_min_m " + lo.text() +
+                             " is above building_height_max_m " + hi.text());
+    }
+  }
   sim::check_platform(resolved.at("platform"));
   for (const auto& object : resolved.at("objects").items()) load_object_mesh(object);
 }

@@ -80,7 +80,8 @@ void OdometryRunner::add_schema(scenario::Section& top) const {
                "pairs: random pairs of the held-out end (the seed protocol); sequential: odometry "
                "over the whole sequence with a constant-velocity guess");
   o.add_string_list("methods", {"point-icp", "plane-icp"}, odometry_method_names(),
-                    "registration methods, optionally with a pre-processing: sor+plane-icp, ...");
+                    "registration methods, optionally with a pre-processing: sor+plane-icp, ...")
+      .length(1);
   scenario::Section& p = o.add_section("pairs", "the pairs protocol");
   p.add_int("count", 100, "pairs drawn").range(1, 1e6);
   p.add_float("held_out_fraction", 0.2, "", "pairs come from this last part of the sequence")
@@ -158,6 +159,12 @@ void OdometryRunner::check(const scenario::Value& resolved) const {
                                 "method '" + m.text() + "' needs odometry.dae.weights");
     }
     if (m.text().rfind("dae", 0) == 0) require(o.at("dae"), "weights", false, true);
+  }
+  // The DAE keeps pixels whose output exceeds the threshold: 0 keeps every pixel, 1 none.
+  const scenario::Value& threshold = o.at("dae").at("threshold");
+  if (!(threshold.as_double() > 0.0 && threshold.as_double() < 1.0)) {
+    throw scenario::error_at(
+        threshold, "odometry.dae.threshold " + threshold.text() + " is not within (0, 1)");
   }
 }
 

@@ -145,6 +145,10 @@ void add_odometry_source_schema(scenario::Section& s) {
 
 void check_odometry_source(const scenario::Value& source) {
   const std::string kind = source.at("kind").as_string();
+  if (kind == "sessions" && source.at("sessions").items().empty()) {
+    throw error_at(source.at("sessions"),
+                   "a 'sessions' source needs at least one entry in 'sessions'");
+  }
   if (kind != "kitti" && kind != "nclt") return;
   const scenario::Value& section = source.at(kind);
   const std::string key = kind == "kitti" ? "velodyne_dir" : "velodyne_sync_dir";

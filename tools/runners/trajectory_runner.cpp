@@ -70,7 +70,8 @@ void TrajectoryRunner::add_schema(scenario::Section& top) const {
   odo.add_float("noise_rotation_deg", 0.0, "deg", "white noise per increment and axis")
       .range(0, 10);
   odo.add_vector3("up_axis", 0, 0, 1, "",
-                  "up in the body and world frames; KITTI camera poses: [0, -1, 0]");
+                  "up in the body and world frames; KITTI camera poses: [0, -1, 0]")
+      .range(-1e6, 1e6);
 
   scenario::Section& eval = top.subsection("evaluate");
   eval.add_int("rpe_step_frames", 1, "RPE over this many frames").range(1, 1e6);
@@ -81,6 +82,19 @@ void TrajectoryRunner::add_schema(scenario::Section& top) const {
       .range(0.01, 1e7);
   eval.add_int("drift_step_frames", 10, "first frames of drift segments are this far apart")
       .range(1, 1e6);
+}
+
+void TrajectoryRunner::check(const scenario::Value& resolved) const {
+  const scenario::Value& est_cfg = resolved.at("trajectory").at("estimate");
+  if (est_cfg.at("source").as_string() == "file") {
+    if (est_cfg.at("poses").as_string().empty()) {
+      throw InputError::at_line(est_cfg.origin().file, est_cfg.origin().line,
+                                est_cfg.origin().column,
+                                "estimate source 'file' needs 'poses', the estimate's pose file");
+    }
+  } else if (est_cfg.at("odometry").at("up_axis").as_vector3().norm() < 1e-9) {
+    throw scenario::error_at(est_cfg.at("odometry").at("up_axis"), "'up_axis' must not be zero");
+  }
 }
 
 void TrajectoryRunner::run(RunContext& ctx) const {
@@ -96,11 +110,6 @@ void TrajectoryRunner::run(RunContext& ctx) const {
   const scenario::Value& est_cfg = cfg.at("estimate");
   Trajectory est;
   if (est_cfg.at("source").as_string() == "file") {
-    if (est_cfg.at("poses").as_string().empty()) {
-      throw InputError::at_line(est_cfg.origin().file, est_cfg.origin().line,
-                                est_cfg.origin().column,
-                                "estimate source 'file' needs 'poses', the estimate's pose file");
-    }
     est = load_trajectory(source_of(est_cfg));
     ctx.notes.push_back("The estimate was read from " + est_cfg.at("poses").as_string() + ".");
   } else {
@@ -112,10 +121,6 @@ void TrajectoryRunner::run(RunContext& ctx) const {
     spec.noise_translation_m = o.at("noise_translation_m").as_double();
     spec.noise_rotation_deg = o.at("noise_rotation_deg").as_double();
     spec.up_axis = o.at("up_axis").as_vector3();
-    if (spec.up_axis.norm() < 1e-9) {
-      const auto& u = o.at("up_axis").origin();
-      throw InputError::at_line(u.file, u.line, u.column, "'up_axis' must not be zero");
-    }
     RandomStream rng = ctx.rng.substream("trajectory/odometry");
     const auto increments = sim::simulate_odometry(gt, spec, rng);
     est = est::integrate(gt.poses.front(), increments, gt.stamps_s);

@@ -18,6 +18,7 @@ class TrajectoryRunner : public Runner {
            "against ground truth";
   }
   void add_schema(scenario::Section& top) const override;
+  void check(const scenario::Value& resolved) const override;
   void run(RunContext& context) const override;
 };
 

@@ -42,7 +42,9 @@ void add_sonar_lab_schema(scenario::Section& s) {
       .range(1, 100);
   scenario::Section& a = s.add_section("annotator", "the simulated operator (sim/sonar)");
   const sim::AnnotatorOptions da;
-  a.add_float("seconds_mean", da.seconds_mean, "", "seconds per frame, mean").range(0.0, 600.0);
+  // Draws below seconds_min are drawn again, so a mean below it has no draws to give.
+  a.add_float("seconds_mean", da.seconds_mean, "", "seconds per frame, mean")
+      .range(da.seconds_min, 600.0);
   a.add_float("seconds_std", da.seconds_std, "", "seconds per frame, std").range(0.0, 600.0);
   a.add_float("click_sigma_px", da.click_sigma_px, "", "hand noise per axis, pixels")
       .range(0.0, 100.0);
