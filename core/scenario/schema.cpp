@@ -199,6 +199,16 @@ Value check_value(const Key& key, const Value& v, const std::string& name) {
           throw error_at(item.origin(), msg);
         }
       }
+      const auto& items = v.items();
+      for (std::size_t i = 0; key.distinct && i < items.size(); ++i) {
+        for (std::size_t j = 0; j < i; ++j) {
+          if (items[j].text() == items[i].text()) {
+            throw error_at(items[i].origin(), name + " lists '" + items[i].text() +
+                                                  "' twice (first at " + items[j].where() +
+                                                  "); name each once");
+          }
+        }
+      }
       return v;
     }
     case KeyType::Section:

@@ -50,6 +50,7 @@ struct Key {
   double max = std::numeric_limits<double>::infinity();
   std::size_t min_items = 0;  // FloatList, StringList: how many items the list may hold
   std::size_t max_items = std::numeric_limits<std::size_t>::max();
+  bool distinct = false;             // StringList: no name may be given twice
   std::vector<std::string> choices;  // Choice
   std::shared_ptr<Section> section;  // Section; List: the schema of each item
   bool optional_section = false;     // Section: absent unless the file gives it
@@ -63,6 +64,12 @@ struct Key {
   Key& length(std::size_t lo, std::size_t hi = std::numeric_limits<std::size_t>::max()) {
     min_items = lo;
     max_items = hi;
+    return *this;
+  }
+  // StringList: a name given twice is refused at the repeat, with the first place named (a
+  // method or configuration would be run twice, its results written over the first's).
+  Key& distinct_names() {
+    distinct = true;
     return *this;
   }
 };

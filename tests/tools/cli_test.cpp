@@ -284,19 +284,27 @@ TEST_F(CliRun, AnUpAxisOfNoDirectionIsRefusedBeforeTheRun) {
   const auto dir = test::scratch_dir("cli-run-up-axis");
   const auto sc = q(scenario("kitti07_vertical_drift.yaml"));
   const std::pair<std::string, std::string> cases[] = {
-      {"[0,0,0]", "--set trajectory.estimate.odometry.up_axis:1:1: 'up_axis' must not be zero"},
-      {"[1e300,1e300,0]",
+      {"trajectory.estimate.odometry.up_axis=[0,0,0]",
+       "--set trajectory.estimate.odometry.up_axis:1:1: 'up_axis' must not be zero"},
+      {"trajectory.estimate.odometry.up_axis=[1e300,1e300,0]",
        "--set trajectory.estimate.odometry.up_axis:1:2: "
-       "'trajectory.estimate.odometry.up_axis' = 1e300 is out of range"}};
-  for (const auto& [axis, message] : cases) {
-    const std::string set = " --set 'trajectory.estimate.odometry.up_axis=" + axis + "'";
+       "'trajectory.estimate.odometry.up_axis' = 1e300 is out of range"},
+      // One frame failed inside the run folder naming no key; no drift length left the KITTI
+      // metrics undefined.
+      {"trajectory.frames=1",
+       "--set trajectory.frames:1:1: trajectory.frames 1 leaves a single pose; give 0"},
+      {"evaluate.drift_lengths_m=[]",
+       "--set evaluate.drift_lengths_m:1:1: 'evaluate.drift_lengths_m' must be a list of at least "
+       "1 number, got 0"}};
+  for (const auto& [key, message] : cases) {
+    const std::string set = " --set '" + key + "'";
     auto r = test::run_command(exe() + " -q validate " + sc + set);
-    EXPECT_EQ(r.exit_code, 2) << axis << ": " << r.err;
-    EXPECT_NE(r.err.find(message), std::string::npos) << axis << ": " << r.err;
+    EXPECT_EQ(r.exit_code, 2) << key << ": " << r.err;
+    EXPECT_NE(r.err.find(message), std::string::npos) << key << ": " << r.err;
     r = test::run_command(exe() + " -q run " + sc + set + " --out " + q(dir / "runs"));
-    EXPECT_EQ(r.exit_code, 2) << axis << ": " << r.err;
-    EXPECT_NE(r.err.find(message), std::string::npos) << axis << ": " << r.err;
-    EXPECT_FALSE(std::filesystem::exists(dir / "runs")) << axis;
+    EXPECT_EQ(r.exit_code, 2) << key << ": " << r.err;
+    EXPECT_NE(r.err.find(message), std::string::npos) << key << ": " << r.err;
+    EXPECT_FALSE(std::filesystem::exists(dir / "runs")) << key;
   }
 }
 

@@ -455,7 +455,11 @@ TEST(ToolsOdometry, KeysThatLeaveNothingToRegisterAreRefusedBeforeTheRun) {
        "--set odometry.dae.threshold:1:1: odometry.dae.threshold 1 is not within (0, 1)"},
       {"odometry.source.kind=sessions", "odometry_sim_campus.yaml:"},
       {"odometry.source.kind=sessions",
-       "a 'sessions' source needs at least one entry in 'sessions'"}};
+       "a 'sessions' source needs at least one entry in 'sessions'"},
+      // A method named twice was registered twice, its rows and metrics over the first's.
+      {"odometry.methods=[point-icp, plane-icp, point-icp]",
+       "--set odometry.methods:1:24: odometry.methods lists 'point-icp' twice (first at --set "
+       "odometry.methods:1:2); name each once"}};
   for (const auto& [set, message] : cases) {
     const auto v = test::run_command(exe() + " -q validate " + q(sc) + " --set '" + set + "'");
     EXPECT_EQ(v.exit_code, 2) << set << ": " << v.err;
@@ -466,6 +470,17 @@ TEST(ToolsOdometry, KeysThatLeaveNothingToRegisterAreRefusedBeforeTheRun) {
     EXPECT_NE(r.err.find(message), std::string::npos) << set << ": " << r.err;
     EXPECT_FALSE(fs::exists(dir / "runs")) << set;
   }
+  // A gap as long as the held-out part is skipped; with every gap so long, nothing was
+  // registered and the metrics were null with no word why.
+  const auto r =
+      test::run_command(exe() + " -q run " + q(sc) +
+                        " --set odometry.pairs.max_gap_frames=1000 --out " + q(dir / "gap"));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("--set odometry.pairs.max_gap_frames:1:1: no pair was drawn: every gap "
+                       "drawn (1 to max_gap_frames 1000) spans the held-out part"),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(only_subfolder(dir / "gap") / "odometry-sim-campus"));
 }
 
 }  // namespace

@@ -188,6 +188,9 @@ TEST(ToolsSonarCli, BadSonarScenariosStopAtValidation) {
       {"  scorer:\n", "  asfm:\n    target: 5\n  scorer:\n",
        "scenario.yaml:11:13: sonar.asfm.target 5: the pool scene has 1 target(s) (x0); expected an "
        "index 0..0"},
+      // A scorer compared twice was trained twice, its rows and metrics over the first's.
+      {"  scorer:\n", "  transfer:\n    scorers: [cnn2, atrous, cnn2]\n  scorer:\n",
+       "scenario.yaml:11:29: sonar.transfer.scorers lists 'cnn2' twice (first at "},
       {"  scorer:\n", "  asfm:\n    elevation_starts_deg: []\n  scorer:\n",
        "scenario.yaml:11:27: 'sonar.asfm.elevation_starts_deg' must be a list of at least 1 "
        "number, got 0"},

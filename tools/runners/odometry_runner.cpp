@@ -81,7 +81,8 @@ void OdometryRunner::add_schema(scenario::Section& top) const {
                "over the whole sequence with a constant-velocity guess");
   o.add_string_list("methods", {"point-icp", "plane-icp"}, odometry_method_names(),
                     "registration methods, optionally with a pre-processing: sor+plane-icp, ...")
-      .length(1);
+      .length(1)
+      .distinct_names();
   scenario::Section& p = o.add_section("pairs", "the pairs protocol");
   p.add_int("count", 100, "pairs drawn").range(1, 1e6);
   p.add_float("held_out_fraction", 0.2, "", "pairs come from this last part of the sequence")
@@ -191,6 +192,20 @@ void OdometryRunner::run(RunContext& ctx) const {
                                    : ctx.rng.substream("odometry/pairs/" + std::to_string(s));
       const auto some = sample_pairs(s, seqs[s].scans.size(), held_out, share, max_gap, rng);
       pairs.insert(pairs.end(), some.begin(), some.end());
+    }
+    // A drawn gap as long as the held-out part has no pair: it is skipped.
+    if (pairs.empty()) {
+      throw scenario::error_at(p.at("max_gap_frames"),
+                               "no pair was drawn: every gap drawn (1 to max_gap_frames " +
+                                   p.at("max_gap_frames").text() +
+                                   ") spans the held-out part of its sequence; lower "
+                                   "max_gap_frames or raise held_out_fraction");
+    }
+    if (pairs.size() < count) {
+      spdlog::warn(
+          "{} of the {} pairs drawn are skipped: their gap spans the held-out part of "
+          "the sequence (max_gap_frames {})",
+          count - pairs.size(), count, max_gap);
     }
   }
   std::vector<std::vector<bool>> needed(seqs.size());

@@ -22,22 +22,6 @@ void SoftarmRunner::add_schema(scenario::Section& top) const {
 
 namespace {
 
-// A list that names something twice (a configuration, a classifier, a method) is refused at the
-// repeat, with the first place named: each would be simulated, trained or driven again, and its
-// results written over the first's.
-void check_distinct(const scenario::Value& list, const std::string& key) {
-  const auto& items = list.items();
-  for (std::size_t i = 0; i < items.size(); ++i) {
-    for (std::size_t j = 0; j < i; ++j) {
-      if (items[j].text() == items[i].text()) {
-        throw scenario::error_at(items[i], "softarm." + key + " lists '" + items[i].text() +
-                                               "' twice (first at " + items[j].where() +
-                                               "); name each once");
-      }
-    }
-  }
-}
-
 // The place to name for a check of two keys: the one the scenario gives (a default has no line).
 const scenario::Value& given(const scenario::Value& first, const scenario::Value& second) {
   return first.origin().line > 0 || second.origin().line == 0 ? first : second;
@@ -74,10 +58,6 @@ void check_clocks(const scenario::Value& a) {
 
 void SoftarmRunner::check(const scenario::Value& resolved) const {
   const scenario::Value& a = resolved.at("softarm");
-  check_distinct(a.at("configurations"), "configurations");
-  check_distinct(a.at("classification").at("classifiers"), "classification.classifiers");
-  check_distinct(a.at("load_model").at("methods"), "load_model.methods");
-  check_distinct(a.at("end_effector").at("methods"), "end_effector.methods");
   check_clocks(a);
   // Loads every configuration's spec: a bad configuration or spec file stops validation.
   const ArmLab lab = make_arm_lab(a, RandomStream(0));

@@ -79,12 +79,19 @@ void TrajectoryRunner::add_schema(scenario::Section& top) const {
   eval.add_choice("ate_alignment", alignment_names(), "se3", "alignment before ATE");
   eval.add_float_list("drift_lengths_m", {100, 200, 300, 400, 500, 600, 700, 800}, "m",
                       "segment lengths of the KITTI drift metric")
-      .range(0.01, 1e7);
+      .range(0.01, 1e7)
+      .length(1);
   eval.add_int("drift_step_frames", 10, "first frames of drift segments are this far apart")
       .range(1, 1e6);
 }
 
 void TrajectoryRunner::check(const scenario::Value& resolved) const {
+  const scenario::Value& frames = resolved.at("trajectory").at("frames");
+  if (frames.as_int() == 1) {
+    throw scenario::error_at(frames,
+                             "trajectory.frames 1 leaves a single pose; give 0 (all of "
+                             "them) or at least 2");
+  }
   const scenario::Value& est_cfg = resolved.at("trajectory").at("estimate");
   if (est_cfg.at("source").as_string() == "file") {
     if (est_cfg.at("poses").as_string().empty()) {

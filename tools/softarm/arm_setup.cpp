@@ -12,7 +12,8 @@ namespace sb::tools {
 
 void add_arm_lab_schema(scenario::Section& a) {
   a.add_string_list("configurations", {"80-65-50", "80-65-35", "80-50-35"}, {},
-                    "arm configurations (segment widths in mm, base first), as in models/arms");
+                    "arm configurations (segment widths in mm, base first), as in models/arms")
+      .distinct_names();
   a.add_int("threads", 2, "threads that simulate arms in parallel").range(1, 256);
   a.add_int("arm_seed", 1,
             "which arms the lab has built: the seed of their manufacturing variation, apart from "

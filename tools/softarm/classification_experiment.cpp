@@ -33,7 +33,8 @@ void add_arm_experiment_schema(scenario::Section& a) {
       .range(0, 1000);
   c.add_int("held_out_sweeps", 150, "calibration sweeps per configuration and held-out set")
       .range(1, 100000);
-  c.add_string_list("classifiers", {"lstm", "fc"}, {"lstm", "fc"}, "networks to train and compare");
+  c.add_string_list("classifiers", {"lstm", "fc"}, {"lstm", "fc"}, "networks to train and compare")
+      .distinct_names();
   c.add_path("weights", "", "a trained classifier to evaluate instead of training one");
   c.add_path("logs", "",
              "a folder of recorded calibration sweeps, <configuration>/*.csv arm logs "
@@ -55,7 +56,8 @@ void add_arm_experiment_schema(scenario::Section& a) {
   l.add_int("goals", 25, "curvature goals per loaded segment and load state").range(1, 10000);
   l.add_string_list("methods",
                     {"curvature-control", "individual-fit", "surface-fit", "quasistatic+load"},
-                    arm_method_names(), "control methods compared");
+                    arm_method_names(), "control methods compared")
+      .distinct_names();
   l.add_path("weights_dir", "",
              "a folder with trained load models arm_load_<width>mm.pt (and arm_posed_load_"
              "<width>mm.pt when a method is quasistatic+posed-load) to use instead of training");
@@ -90,7 +92,8 @@ void add_arm_experiment_schema(scenario::Section& a) {
   e.add_float("goal_max_psi", 11.0, "psi", "highest pressure of a held-pressure goal")
       .range(0.0, 12.0);
   e.add_string_list("methods", {"curvature-control", "quasistatic", "quasistatic+load"},
-                    arm_method_names(), "control methods compared");
+                    arm_method_names(), "control methods compared")
+      .distinct_names();
   add_arm_replay_schema(a);
   a.add_bool("save_models", true, "write the trained networks and fits into the run folder");
 }

@@ -58,7 +58,8 @@ void add_sonar_experiment_schema(scenario::Section& s) {
                "block's top corners; its bottom corners share their range and bearing)");
   scenario::Section& x = s.add_section("transfer", "Experiment 1: transfer of the scorers");
   x.add_string_list("scorers", {"atrous", "cnn2", "cnn3", "dct-svm"},
-                    {"atrous", "cnn2", "cnn3", "dct-svm"}, "scorers compared");
+                    {"atrous", "cnn2", "cnn3", "dct-svm"}, "scorers compared")
+      .distinct_names();
   x.add_int("x_passes", 16, "X-pool training passes").range(1, 100000);
   x.add_int("validation_passes", 4, "X-pool validation passes").range(1, 100000);
   x.add_int("seeding_passes", 6, "multi-object passes the seeding frames come from")
