@@ -32,10 +32,9 @@ std::vector<std::filesystem::path> bin_files(const scenario::Value& dir_value,
   return files;
 }
 
-LidarSequence load_kitti(const scenario::Value& k, std::size_t first, std::size_t count) {
-  LidarSequence seq;
-  seq.name = "kitti";
-  const auto files = bin_files(k.at("velodyne_dir"), "velodyne_dir");
+// The LIDAR pose of each of a KITTI sequence's `scans` scans: its camera poses (and times) made
+// LIDAR poses by the calibration's Tr. Throws InputError naming the file or key.
+Trajectory kitti_lidar_poses(const scenario::Value& k, std::size_t scans) {
   if (k.at("poses").as_string().empty()) {
     throw error_at(k, "a KITTI source needs 'poses' (the ground truth)");
   }
@@ -44,12 +43,18 @@ LidarSequence load_kitti(const scenario::Value& k, std::size_t first, std::size_
   }
   const Trajectory cam =
       io::read_kitti_trajectory(k.at("poses").as_string(), k.at("times").as_string());
-  if (cam.size() < files.size()) {
+  if (cam.size() < scans) {
     throw error_at(k.at("poses"), "holds " + std::to_string(cam.size()) + " poses for " +
-                                      std::to_string(files.size()) + " scans");
+                                      std::to_string(scans) + " scans");
   }
-  const Trajectory lidar =
-      cam.conjugated(io::read_kitti_calib(k.at("calib").as_string()).velo_to_cam());
+  return cam.conjugated(io::read_kitti_calib(k.at("calib").as_string()).velo_to_cam());
+}
+
+LidarSequence load_kitti(const scenario::Value& k, std::size_t first, std::size_t count) {
+  LidarSequence seq;
+  seq.name = "kitti";
+  const auto files = bin_files(k.at("velodyne_dir"), "velodyne_dir");
+  const Trajectory lidar = kitti_lidar_poses(k, files.size());
   const std::size_t end = count == 0 ? files.size() : std::min(files.size(), first + count);
   for (std::size_t i = first; i < end; ++i) {
     seq.scans.push_back(io::read_kitti_scan(files[i]));
@@ -101,11 +106,9 @@ LidarSequence load_sim(const scenario::Value& resolved, const RandomStream& root
   return seq;
 }
 
-// Each session is a lidar scenario of its own: its seed, world, platform and lidar sections.
+// Each session is a lidar scenario of its own: its seed, world, platform and lidar sections. An
+// empty list is refused by check_odometry_source.
 std::vector<LidarSequence> load_sessions(const scenario::Value& list, double held_out_fraction) {
-  if (list.items().empty()) {
-    throw error_at(list, "a 'sessions' source needs at least one entry in 'sessions'");
-  }
   std::vector<LidarSequence> out;
   for (const auto& item : list.items()) {
     const scenario::Value& file = item.at("scenario");
@@ -166,19 +169,9 @@ void check_odometry_source(const scenario::Value& source) {
                            " scans in " + key + " '" + section.at(key).as_string() +
                            "'; odometry needs at least 2");
   }
-  if (kind == "kitti" && !section.at("poses").as_string().empty()) {
-    // The poses and their times are read here too, so that a count that does not fit is found
-    // before the run starts.
-    const Trajectory cam =
-        io::read_kitti_trajectory(section.at("poses").as_string(), section.at("times").as_string());
-    if (cam.size() < scans) {
-      throw error_at(section.at("poses"), "holds " + std::to_string(cam.size()) + " poses for " +
-                                              std::to_string(scans) + " scans");
-    }
-    if (!section.at("calib").as_string().empty()) {
-      io::read_kitti_calib(section.at("calib").as_string()).velo_to_cam();
-    }
-  }
+  // The poses, their times and the calibration are read here too, so that a count that does not
+  // fit is found before the run starts.
+  if (kind == "kitti") kitti_lidar_poses(section, scans);
 }
 
 std::size_t held_out_begin(std::size_t scans, double held_out_fraction) {

@@ -23,9 +23,9 @@ struct LidarSequence {
 // The `odometry.source` section.
 void add_odometry_source_schema(scenario::Section& source);
 
-// Checks what a KITTI or NCLT source reads before the run starts: that `first` and `count` leave
-// at least 2 scans, and (KITTI) that the poses, their times and the calibration can be read and
-// cover the scans. Throws InputError naming the key or file.
+// Checks what a source reads before the run starts: a sessions source names at least one; a KITTI
+// or NCLT source's `first` and `count` leave at least 2 scans, and (KITTI) the poses, their times
+// and the calibration can be read and cover the scans. Throws InputError naming the key or file.
 void check_odometry_source(const scenario::Value& source);
 
 // The first scan the pairs protocol may draw from a sequence of `scans` scans whose last
