@@ -10,7 +10,6 @@
 #include <map>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
 #include <optional>
 #include <string>
 #include <system_error>
@@ -248,19 +247,39 @@ SonarPing::Image load_image(const std::filesystem::path& path, const std::string
                      " cannot be decoded; expected a PNG or JPEG file");
   }
   if (raw.depth() != CV_8U) {
-    throw InputError(where + ": image " + detail::quoted(name) + " is not 8-bit (OpenCV depth " +
-                     std::to_string(raw.depth()) + "); expected 8-bit gray or colour");
+    // A 16-bit sample may be 0..65535 or 0..255 stored wide: which one is not guessed.
+    throw InputError(where + ": image " + detail::quoted(name) + " has " +
+                     (raw.depth() == CV_16U
+                          ? std::string("16-bit")
+                          : "non-8-bit (OpenCV depth " + std::to_string(raw.depth()) + ")") +
+                     " samples; expected 8-bit gray (intensities 0..255): convert the image to "
+                     "8 bits, scaling it as the sonar's display does");
   }
+  if (raw.channels() != 1 && raw.channels() != 3 && raw.channels() != 4) {
+    throw InputError(where + ": image " + detail::quoted(name) + " has " +
+                     std::to_string(raw.channels()) + " channels; expected 1, 3 or 4");
+  }
+  // Colour is accepted only as gray stored in colour: a colour map (jet, a display palette) is
+  // not monotonic in luminance, so converting it would give wrong intensities without an error.
   cv::Mat gray;
   if (raw.channels() == 1) {
     gray = raw;
-  } else if (raw.channels() == 3) {
-    cv::cvtColor(raw, gray, cv::COLOR_BGR2GRAY);
-  } else if (raw.channels() == 4) {
-    cv::cvtColor(raw, gray, cv::COLOR_BGRA2GRAY);
   } else {
-    throw InputError(where + ": image " + detail::quoted(name) + " has " +
-                     std::to_string(raw.channels()) + " channels; expected 1, 3 or 4");
+    for (int i = 0; i < raw.rows; ++i) {
+      const auto* row = raw.ptr<std::uint8_t>(i);
+      for (int j = 0; j < raw.cols; ++j) {
+        const std::uint8_t* px = row + static_cast<std::ptrdiff_t>(j) * raw.channels();
+        if (px[0] != px[1] || px[0] != px[2]) {
+          throw InputError(where + ": image " + detail::quoted(name) +
+                           " is in colour: pixel (row " + std::to_string(i) + ", column " +
+                           std::to_string(j) + ") has blue, green, red " + std::to_string(px[0]) +
+                           ", " + std::to_string(px[1]) + ", " + std::to_string(px[2]) +
+                           "; expected gray (equal channels): export the sonar's gray "
+                           "intensities, not a colour-mapped display");
+        }
+      }
+    }
+    cv::extractChannel(raw, gray, 0);
   }
   SonarPing::Image image(gray.rows, gray.cols);
   for (int i = 0; i < gray.rows; ++i) {
@@ -282,11 +301,10 @@ struct Entry {
   bool informative = false;
 };
 
+// An optional column; one given twice is refused (CsvTable::column) rather than the first taken.
 std::optional<std::size_t> find_column(const CsvTable& t, const char* name) {
-  for (std::size_t c = 0; c < t.header.size(); ++c) {
-    if (t.header[c] == name) return c;
-  }
-  return std::nullopt;
+  if (std::find(t.header.begin(), t.header.end(), name) == t.header.end()) return std::nullopt;
+  return t.column(name);
 }
 
 std::vector<Entry> entries_from_csv(const std::filesystem::path& dir) {
@@ -313,6 +331,7 @@ std::vector<Entry> entries_from_csv(const std::filesystem::path& dir) {
                               "the header is followed by no frames; expected at least one row");
   }
   std::vector<Entry> entries(t.rows.size());
+  std::map<std::string, std::size_t> listed;  // image name -> its line
   for (std::size_t r = 0; r < t.rows.size(); ++r) {
     Entry& e = entries[r];
     const std::size_t line = t.row_lines[r];
@@ -332,6 +351,14 @@ std::vector<Entry> entries_from_csv(const std::filesystem::path& dir) {
       throw InputError::at_line(
           t.source, line, file_col + 1,
           "field " + std::to_string(file_col + 1) + " ('file'): empty; expected an image path");
+    }
+    const auto [first, inserted] = listed.emplace(name, line);
+    if (!inserted) {
+      throw InputError::at_line(t.source, line, file_col + 1,
+                                "field " + std::to_string(file_col + 1) + " ('file'): image " +
+                                    detail::quoted(name) + " is listed again (first on line " +
+                                    std::to_string(first->second) +
+                                    "); expected one row for each frame");
     }
     e.image = dir / name;
     e.name = name;
@@ -363,6 +390,34 @@ std::vector<Entry> entries_from_csv(const std::filesystem::path& dir) {
   return entries;
 }
 
+// Filename order with runs of digits compared as numbers, so that ping_2.png comes before
+// ping_10.png as the tool that numbered them meant; names equal that way fall back to bytes.
+bool natural_less(const std::string& a, const std::string& b) {
+  const auto digit = [](char c) { return c >= '0' && c <= '9'; };
+  std::size_t i = 0, j = 0;
+  while (i < a.size() && j < b.size()) {
+    if (digit(a[i]) && digit(b[j])) {
+      std::size_t ie = i, je = j;
+      while (ie < a.size() && digit(a[ie])) ++ie;
+      while (je < b.size() && digit(b[je])) ++je;
+      std::size_t is = i, js = j;  // past leading zeros
+      while (is + 1 < ie && a[is] == '0') ++is;
+      while (js + 1 < je && b[js] == '0') ++js;
+      if (ie - is != je - js) return ie - is < je - js;
+      const int c = a.compare(is, ie - is, b, js, je - js);
+      if (c != 0) return c < 0;
+      i = ie;
+      j = je;
+    } else {
+      if (a[i] != b[j]) return static_cast<unsigned char>(a[i]) < static_cast<unsigned char>(b[j]);
+      ++i;
+      ++j;
+    }
+  }
+  if (i < a.size() || j < b.size()) return j < b.size() && !(i < a.size());
+  return a < b;
+}
+
 std::vector<Entry> entries_from_folder(const std::filesystem::path& dir,
                                        const SonarImageGeometry& g) {
   std::vector<std::filesystem::path> images;
@@ -372,7 +427,10 @@ std::vector<Entry> entries_from_folder(const std::filesystem::path& dir,
     if (it->is_regular_file(type_ec) && is_image_name(it->path())) images.push_back(it->path());
   }
   if (ec) throw InputError::in_file(dir.string(), "cannot list the folder: " + ec.message());
-  std::sort(images.begin(), images.end());
+  std::sort(images.begin(), images.end(),
+            [](const std::filesystem::path& a, const std::filesystem::path& b) {
+              return natural_less(a.filename().string(), b.filename().string());
+            });
   if (images.empty()) {
     throw InputError::in_file(dir.string(),
                               "no frames.csv and no *.png, *.jpg or *.jpeg image; expected an "

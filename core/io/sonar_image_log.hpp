@@ -3,8 +3,8 @@
 // (docs/sonar-logs.md describes the folder, with examples).
 //
 // Image layout: polar, rows = range bins near to far (top row nearest), columns = beams port to
-// starboard, 8-bit gray (colour images are converted to gray with OpenCV's BGR -> gray weights;
-// an alpha channel is dropped). Pixel values become SonarPing intensities 0..255 unchanged.
+// starboard, 8-bit gray, or gray stored as colour (equal channels; an alpha channel is dropped).
+// Pixel values become SonarPing intensities 0..255 unchanged.
 //
 // frames.csv (header row; columns found by name, others ignored):
 //   file                  image path relative to the folder (required)
@@ -13,8 +13,9 @@
 //   roll_deg, pitch_deg,  world x east, y north, z up; R = Rz(yaw) Ry(pitch) Rx(roll) as in
 //   yaw_deg               core/geometry/se3.hpp): all six or none; sets nav_pose
 //   informative           0 or 1: the frame's label (optional)
-// Without frames.csv every *.png, *.jpg and *.jpeg of the folder is a frame, in filename order,
-// stamped k * frame_period_s.
+// Images no row names are not frames. Without frames.csv every *.png, *.jpg and *.jpeg of the
+// folder is a frame, in filename order with runs of digits compared by value (ping_2 before
+// ping_10), stamped k * frame_period_s.
 //
 // sonar.yaml (every key optional):
 //   layout: polar            the only layout
@@ -54,9 +55,11 @@ struct SonarImageGeometry {
 // frame's position in the log, sound speed, frequency), its navigation when frames.csv has the
 // pose columns and its label when it has `informative`. Throws InputError naming the file and
 // line (frames.csv, sonar.yaml) or the image on: a folder that does not exist or holds no image;
-// missing `file` or `stamp_s` columns, or some but not all pose columns (the header line named);
+// missing `file` or `stamp_s` columns, some but not all pose columns, or a column given twice
+// (the header line named); an image named by two rows (both lines named);
 // a number that does not parse or is not finite; times that do not increase (both lines named);
-// an `informative` other than 0 or 1; a missing or undecodable image, or one that is not 8-bit;
+// an `informative` other than 0 or 1; a missing or undecodable image, one that is not 8-bit, or a
+// colour image whose channels differ (a colour map: the first such pixel named);
 // a PNG or JPEG header declaring more pixels than the file can code (checked before decoding, so
 // a few bytes cannot claim a gigapixel image; core/io/image_header.hpp);
 // an image whose size differs from sonar.yaml's beams x range_bins or from the first image, or that

@@ -5,6 +5,7 @@
 #include <limits>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "core/geometry/se3.hpp"
 #include "core/io/image_header.hpp"
@@ -135,13 +136,13 @@ TEST(IoSonarImageLog, FolderWithoutCsvUsesFilenameOrderColourAndDefaults) {
   const auto dir = sb::test::scratch_dir("image_log_plain");
   write_gray(dir / "b.png", 10, 20, 7);
   cv::imwrite((dir / "a.jpg").string(), cv::Mat(10, 20, CV_8UC3, cv::Scalar(100, 100, 100)));
-  cv::imwrite((dir / "c.png").string(), cv::Mat(10, 20, CV_8UC4, cv::Scalar(0, 0, 255, 255)));
+  cv::imwrite((dir / "c.png").string(), cv::Mat(10, 20, CV_8UC4, cv::Scalar(90, 90, 90, 128)));
   spit(dir / "notes.txt", "not an image");
   const auto frames = sb::io::read_sonar_image_log(dir);
   ASSERT_EQ(frames.size(), 3u);
   EXPECT_EQ(frames[0].ping.intensity(0, 0), 100.0f);  // a.jpg: gray stays gray through JPEG
   EXPECT_EQ(frames[1].ping.intensity(9, 19), 7.0f);   // b.png
-  EXPECT_EQ(frames[2].ping.intensity(0, 0), 76.0f);   // c.png: pure red, 0.299 * 255
+  EXPECT_EQ(frames[2].ping.intensity(0, 0), 90.0f);   // c.png: gray in BGRA, alpha dropped
   EXPECT_EQ(frames[2].ping.stamp_s, 0.2);             // k * 0.1 s
   EXPECT_FALSE(frames[0].has_navigation);
   EXPECT_FALSE(frames[0].labelled);
@@ -156,6 +157,58 @@ TEST(IoSonarImageLog, FolderWithoutCsvUsesFilenameOrderColourAndDefaults) {
   EXPECT_NEAR(sb::geom::rad2deg(with_yaml[0].ping.bearings_rad[19]), 15.0 - 0.75, 1e-5);
   EXPECT_NEAR(with_yaml[0].ping.ranges_m[0], 1.05, 1e-6);
   EXPECT_EQ(with_yaml[1].ping.stamp_s, 0.5);
+}
+
+// Without frames.csv, numbers in file names are ordered by value: a tool that numbers its frames
+// without zeros in front (ping_2, ping_10) gets them in time order, not as ping_10, ping_2.
+TEST(IoSonarImageLog, FolderWithoutCsvOrdersNumberedNamesByValue) {
+  const auto dir = sb::test::scratch_dir("image_log_numbered");
+  const std::vector<std::string> names = {"ping_10.png", "ping_2.png", "ping_1.png", "ping_02b.png",
+                                          "ping_009.png"};
+  const std::vector<int> values = {10, 2, 1, 3, 9};
+  for (std::size_t k = 0; k < names.size(); ++k) write_gray(dir / names[k], 4, 6, values[k]);
+  const auto frames = sb::io::read_sonar_image_log(dir);
+  ASSERT_EQ(frames.size(), 5u);
+  std::vector<float> order;
+  for (const auto& f : frames) order.push_back(f.ping.intensity(0, 0));
+  EXPECT_EQ(order, (std::vector<float>{1, 2, 3, 9, 10}));
+  EXPECT_EQ(frames[4].ping.stamp_s, 0.4);
+}
+
+// A colour-mapped image is refused: its luminance is not the sonar's intensity (jet maps the
+// strongest echoes to a dark red). Gray stored as colour, as the ARIS crops are, is read as gray.
+TEST(IoSonarImageLog, ColourMappedImagesAreRefused) {
+  const auto dir = sb::test::scratch_dir("image_log_colour");
+  cv::Mat gray(4, 6, CV_8UC1, cv::Scalar(200));
+  gray.at<std::uint8_t>(2, 3) = 255;
+  cv::Mat jet;
+  cv::applyColorMap(gray, jet, cv::COLORMAP_JET);
+  cv::imwrite((dir / "a.png").string(), jet);
+  spit(dir / "frames.csv", "file,stamp_s\na.png,0\n");
+  const std::string e = input_error_of([&] { sb::io::read_sonar_image_log(dir); });
+  EXPECT_NE(e.find("frames.csv:2: image 'a.png' is in colour: pixel (row 0, column 0) has blue, "
+                   "green, red "),
+            std::string::npos)
+      << e;
+  EXPECT_NE(e.find("expected gray (equal channels)"), std::string::npos) << e;
+  cv::Mat gray_bgr;
+  cv::cvtColor(gray, gray_bgr, cv::COLOR_GRAY2BGR);
+  cv::imwrite((dir / "a.png").string(), gray_bgr);
+  const auto frames = sb::io::read_sonar_image_log(dir);
+  EXPECT_EQ(frames[0].ping.intensity(2, 3), 255.0f);
+  EXPECT_EQ(frames[0].ping.intensity(0, 0), 200.0f);
+}
+
+// 16-bit samples are refused, saying so: 0..65535 or 0..255 stored wide cannot be told apart.
+TEST(IoSonarImageLog, SixteenBitImagesAreRefusedSayingSo) {
+  const auto dir = sb::test::scratch_dir("image_log_16bit");
+  cv::imwrite((dir / "a.png").string(), cv::Mat(4, 6, CV_16UC1, cv::Scalar(200 * 257)));
+  spit(dir / "frames.csv", "file,stamp_s\na.png,0\n");
+  const std::string e = input_error_of([&] { sb::io::read_sonar_image_log(dir); });
+  EXPECT_NE(e.find("frames.csv:2: image 'a.png' has 16-bit samples; expected 8-bit gray "
+                   "(intensities 0..255): convert the image to 8 bits"),
+            std::string::npos)
+      << e;
 }
 
 // A log folder with frames.csv text and two 4 x 6 images; returns the error reading it gives.
@@ -197,6 +250,17 @@ TEST(IoSonarImageLog, BadInputIsRejectedWithFileAndLine) {
   EXPECT_TRUE(has(e, "frames.csv:2:8: field 8 ('yaw_deg'): expected a finite number")) << e;
   e = csv_error("label", "file,stamp_s,informative\na.png,0,yes\n");
   EXPECT_TRUE(has(e, "frames.csv:2:3: field 3 ('informative'): expected 0 or 1, got 'yes'")) << e;
+  e = csv_error("listed_twice", "file,stamp_s,informative\na.png,0,1\nb.png,1,0\na.png,2,0\n");
+  EXPECT_TRUE(has(e,
+                  "frames.csv:4:1: field 1 ('file'): image 'a.png' is listed again (first on "
+                  "line 2); expected one row for each frame"))
+      << e;
+  e = csv_error("label_twice", "file,stamp_s,informative,informative\na.png,0,1,0\n");
+  EXPECT_TRUE(has(e, "frames.csv:1: column 'informative' is given twice (fields 3 and 4)")) << e;
+  e = csv_error("pose_twice",
+                "file,stamp_s,x_m,y_m,z_m,roll_deg,pitch_deg,yaw_deg,x_m\n"
+                "a.png,0,1,2,3,0,0,0,5\n");
+  EXPECT_TRUE(has(e, "frames.csv:1: column 'x_m' is given twice (fields 3 and 9)")) << e;
   e = csv_error("missing", "file,stamp_s\na.png,0\nnone.png,1\n");
   EXPECT_TRUE(has(e, "frames.csv:3: image 'none.png' does not exist")) << e;
   e = csv_error("broken", "file,stamp_s\nbroken.png,0\n");
