@@ -289,6 +289,16 @@ TEST(ToolsSonarCli, TrainSonarScorerChecksItsInputsBeforeTraining) {
       r.err.find((dir / "nolabel" / "frames.csv").string() + ":1: no column named 'informative'"),
       std::string::npos)
       << r.err;
+  // Fields split by ';' are one column to a CSV reader: the message shows the header it read.
+  std::ofstream(dir / "nolabel" / "frames.csv") << "file;stamp_s;informative\na.png;0;1\n";
+  r = test::run_command(exe() + " train sonar-scorer --train " + q(dir / "nolabel") +
+                        " --validation " + q(dir / "both") + " --out " + q(dir / "w.pt"));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find(":1: no column named 'informative' (the header has "
+                       "file;stamp_s;informative); a scorer trains on labels: add a column "
+                       "`informative` of 0 and 1, comma-separated like the others"),
+            std::string::npos)
+      << r.err;
   // An --out that names a file of the logs read: refused with --force too, the file kept.
   const std::string labels = io::read_file(dir / "both" / "frames.csv");
   r = test::run_command(exe() + " train sonar-scorer --train " + q(dir / "both") +

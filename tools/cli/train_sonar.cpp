@@ -56,8 +56,12 @@ void read_log(const fs::path& dir, LogSet& set) {
   if (fs::is_regular_file(csv)) {
     const io::CsvTable t = io::read_csv(csv);
     if (std::find(t.header.begin(), t.header.end(), "informative") == t.header.end()) {
+      std::string names;
+      for (const auto& h : t.header) names += (names.empty() ? "" : ", ") + h;
       throw InputError::at_line(t.source, t.header_line, 0,
-                                "no column named 'informative'; a scorer trains on labels");
+                                "no column named 'informative' (the header has " + names +
+                                    "); a scorer trains on labels: add a column `informative` "
+                                    "of 0 and 1, comma-separated like the others");
     }
   }
   const std::vector<SonarFrame> frames = io::read_sonar_image_log(dir);
