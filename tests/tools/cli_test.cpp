@@ -308,6 +308,61 @@ TEST_F(CliRun, AnUpAxisOfNoDirectionIsRefusedBeforeTheRun) {
   }
 }
 
+// The ground truth's range is read by validate as by run, before the run folder is made: a
+// first_frame past the end of the pose file (or at its last pose) was found only inside a new run
+// folder, the last pose naming no key. A count of frames past the end takes the poses to the end,
+// and says so at validate, in the run's log and in its report.
+TEST_F(CliRun, AGroundTruthRangeThePoseFileDoesNotHoldIsFoundBeforeTheRun) {
+  namespace fs = std::filesystem;
+  const auto dir = test::scratch_dir("cli-run-first-frame");
+  const std::string base = "include: " + scenario("kitti07_vertical_drift.yaml").string() +
+                           "\ntrajectory:\n  first_frame: ";
+  std::ofstream(dir / "past.yaml") << base << "1101\n";
+  std::ofstream(dir / "last.yaml") << base << "1100\n";
+  const std::string holds = "07.txt', which holds 1101 poses (0 to 1100); give at most 1099";
+  const std::pair<std::string, std::string> cases[] = {
+      {"past.yaml",
+       "past.yaml:3:16: trajectory.first_frame 1101 is past the end of the ground "
+       "truth '"},
+      {"last.yaml",
+       "last.yaml:3:16: trajectory.first_frame 1100 leaves 1 pose of the ground "
+       "truth '"}};
+  for (const auto& [file, message] : cases) {
+    auto r = test::run_command(exe() + " -q validate " + q(dir / file));
+    EXPECT_EQ(r.exit_code, 2) << file << ": " << r.err;
+    EXPECT_NE(r.err.find(message), std::string::npos) << file << ": " << r.err;
+    EXPECT_NE(r.err.find(holds), std::string::npos) << file << ": " << r.err;
+    r = test::run_command(exe() + " -q run " + q(dir / file) + " --out " + q(dir / "runs"));
+    EXPECT_EQ(r.exit_code, 2) << file << ": " << r.err;
+    EXPECT_NE(r.err.find(message), std::string::npos) << file << ": " << r.err;
+    EXPECT_FALSE(fs::exists(dir / "runs")) << file;
+  }
+
+  std::ofstream(dir / "long.yaml") << base << "1000\n  frames: 500\n";
+  const std::string cut =
+      "long.yaml:4:11: trajectory.frames 500 from first_frame 1000 runs past "
+      "the end of the ground truth '";
+  const std::string uses =
+      "07.txt', which holds 1101 poses: the run uses the 101 poses 1000 to "
+      "1100";
+  auto r = test::run_command(exe() + " -q validate " + q(dir / "long.yaml"));
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.err.rfind("[warning] ", 0), 0u) << r.err;
+  EXPECT_NE(r.err.find(cut), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(uses), std::string::npos) << r.err;
+  // Without the gates, which 101 frames (a 100 m path) cannot pass.
+  r = test::run_command(exe() + " -q run " + q(dir / "long.yaml") + " --set 'evaluate.gates=[]' " +
+                        "--out " + q(dir / "long"));
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find(cut), std::string::npos) << r.err;
+  const fs::path run = only_subfolder(only_subfolder(dir / "long"));
+  EXPECT_NE(io::read_file(run / "report.html").find("the run uses the 101 poses 1000 to 1100."),
+            std::string::npos);
+  std::size_t estimate_lines = 0;
+  for (char c : io::read_file(run / "estimate.txt")) estimate_lines += c == '\n';
+  EXPECT_EQ(estimate_lines, 101u);
+}
+
 TEST_F(CliRun, UnknownGateMetricIsBadInputThatKeepsTheFinishedRun) {
   const auto dir = test::scratch_dir("cli-run-metric");
   std::ofstream(dir / "g.yaml") << "include: " << scenario("kitti07_identity.yaml").string()

@@ -33,18 +33,52 @@ TrajectorySource source_of(const scenario::Value& v) {
   return s;
 }
 
-Trajectory slice(const Trajectory& t, std::size_t first, std::size_t count,
-                 const scenario::Value& where) {
-  if (first >= t.size()) {
-    throw InputError::at_line(where.origin().file, where.origin().line, where.origin().column,
-                              "first_frame " + std::to_string(first) + " is past the end (" +
-                                  std::to_string(t.size()) + " frames)");
+// The ground truth a run evaluates against: the pose file from trajectory.first_frame on, at most
+// trajectory.frames poses of it (0: to the end). check() reads it here, so that a range the file
+// does not hold is refused before the run, and run() reads it here too. Throws InputError at
+// first_frame, with the poses the file holds, when fewer than 2 poses are left. `frames` running
+// past the end of the file is no error: the poses to the end are used, and `cut` says so.
+struct GroundTruth {
+  Trajectory poses;
+  std::string cut;  // empty, or a sentence (no full stop) on why there are fewer than `frames`
+};
+
+GroundTruth read_ground_truth(const scenario::Value& cfg) {
+  const scenario::Value& file = cfg.at("ground_truth").at("poses");
+  const scenario::Value& first_value = cfg.at("first_frame");
+  const scenario::Value& frames_value = cfg.at("frames");
+  const Trajectory all = load_trajectory(source_of(cfg.at("ground_truth")));
+  const auto first = static_cast<std::size_t>(first_value.as_int());
+  const auto frames = static_cast<std::size_t>(frames_value.as_int());
+  const std::string holds = "'" + file.as_string() + "', which holds " +
+                            std::to_string(all.size()) + (all.size() == 1 ? " pose" : " poses");
+  if (all.size() < 2) {
+    throw scenario::error_at(file,
+                             "the ground truth " + holds + "; an evaluation needs at least 2");
   }
-  const std::size_t last = count == 0 ? t.size() : std::min(t.size(), first + count);
-  Trajectory out;
-  out.frame = t.frame;
-  for (std::size_t i = first; i < last; ++i) out.push_back(t.stamps_s[i], t.poses[i]);
-  return out;
+  const std::string range = " (0 to " + std::to_string(all.size() - 1) + "); give at most " +
+                            std::to_string(all.size() - 2) + ", which leaves the last 2";
+  if (first >= all.size()) {
+    throw scenario::error_at(first_value, "trajectory.first_frame " + first_value.text() +
+                                              " is past the end of the ground truth " + holds +
+                                              range);
+  }
+  if (first + 1 == all.size()) {
+    throw scenario::error_at(first_value, "trajectory.first_frame " + first_value.text() +
+                                              " leaves 1 pose of the ground truth " + holds +
+                                              range);
+  }
+  GroundTruth gt;
+  const std::size_t last = frames == 0 ? all.size() : std::min(all.size(), first + frames);
+  if (frames > 0 && first + frames > all.size()) {
+    gt.cut = "trajectory.frames " + frames_value.text() + " from first_frame " +
+             first_value.text() + " runs past the end of the ground truth " + holds +
+             ": the run uses the " + std::to_string(last - first) + " poses " +
+             std::to_string(first) + " to " + std::to_string(last - 1);
+  }
+  gt.poses.frame = all.frame;
+  for (std::size_t i = first; i < last; ++i) gt.poses.push_back(all.stamps_s[i], all.poses[i]);
+  return gt;
 }
 
 }  // namespace
@@ -53,8 +87,12 @@ void TrajectoryRunner::add_schema(scenario::Section& top) const {
   scenario::Section& s =
       top.add_section("trajectory", "the trajectory runner's source and estimate");
   add_source_keys(s.add_section("ground_truth", "the reference trajectory"), true);
-  s.add_int("first_frame", 0, "first ground-truth frame used").range(0, 1e9);
-  s.add_int("frames", 0, "number of frames used; 0 = all").range(0, 1e9);
+  s.add_int("first_frame", 0, "first ground-truth frame used; at least 2 must follow from it")
+      .range(0, 1e9);
+  s.add_int("frames", 0,
+            "number of frames used, at most (past the end of the file: to its end, with a "
+            "warning); 0 = all")
+      .range(0, 1e9);
   scenario::Section& est = s.add_section("estimate", "the trajectory under test");
   est.add_choice("source", {"odometry", "file"}, "odometry",
                  "odometry: dead reckoning of a simulated odometry sensor; file: read from disk");
@@ -102,17 +140,20 @@ void TrajectoryRunner::check(const scenario::Value& resolved) const {
   } else if (est_cfg.at("odometry").at("up_axis").as_vector3().norm() < 1e-9) {
     throw scenario::error_at(est_cfg.at("odometry").at("up_axis"), "'up_axis' must not be zero");
   }
+  // The ground truth is read here as by the run: a range that leaves it too short is refused
+  // before the run folder is made, and a `frames` cut short by its end is told at validate.
+  const GroundTruth gt = read_ground_truth(resolved.at("trajectory"));
+  if (!gt.cut.empty()) spdlog::warn("{}: {}", frames.where(), gt.cut);
 }
 
 void TrajectoryRunner::run(RunContext& ctx) const {
   const scenario::Value& cfg = ctx.scenario.at("trajectory");
   const scenario::Value& eval = ctx.scenario.at("evaluate");
 
-  Trajectory gt_all = load_trajectory(source_of(cfg.at("ground_truth")));
-  const Trajectory gt =
-      slice(gt_all, static_cast<std::size_t>(cfg.at("first_frame").as_int()),
-            static_cast<std::size_t>(cfg.at("frames").as_int()), cfg.at("first_frame"));
+  GroundTruth ground_truth = read_ground_truth(cfg);
+  const Trajectory& gt = ground_truth.poses;
   spdlog::info("ground truth: {} poses", gt.size());
+  if (!ground_truth.cut.empty()) ctx.notes.push_back(ground_truth.cut + ".");
 
   const scenario::Value& est_cfg = cfg.at("estimate");
   Trajectory est;
