@@ -177,5 +177,71 @@ TEST(EstimatorsRegistrationSynthetic, BadInputThrowsWithAClearMessage) {
   }
 }
 
+// Source voxels so large that too little is left to register throw a RegistrationOptionError
+// naming source_voxel_m (a caller can name its key), not the advice to move the initial guess or
+// widen the correspondence distance: fewer than 6 voxels, or voxels whose kept points find no
+// target point where the other points of the source would. A guess too far for every point is
+// still the correspondence error.
+TEST(EstimatorsRegistrationSynthetic, VoxelsThatLeaveTooLittleNameSourceVoxel) {
+  const auto expect_voxel_error = [](const PointCloud& s, const PointCloud& t,
+                                     const RegistrationOptions& o, const std::string& fragment) {
+    try {
+      register_clouds(s, t, o);
+      ADD_FAILURE() << "no exception, expected one mentioning '" << fragment << "'";
+    } catch (const RegistrationOptionError& e) {
+      EXPECT_EQ(e.option(), "source_voxel_m");
+      EXPECT_EQ(e.message().rfind("source_voxel_m = ", 0), 0u) << e.message();
+      EXPECT_EQ(std::string(e.what()), "register_clouds: " + e.message());
+      EXPECT_NE(e.message().find(fragment), std::string::npos) << e.message();
+      EXPECT_NE(e.message().find("give a smaller source_voxel_m (0 keeps every point)"),
+                std::string::npos)
+          << e.message();
+    }
+  };
+  // The room moved to positive coordinates: one 1 km voxel holds it all.
+  geom::Pose shift = geom::Pose::Identity();
+  shift.translation() = Eigen::Vector3d(10, 10, 10);
+  const Pair p = room_pair(17, 3000);
+  RegistrationOptions o = registration_preset("plane-icp");
+  o.source_voxel_m = 1000;
+  expect_voxel_error(transformed(p.source, shift), transformed(p.target, shift), o,
+                     "source_voxel_m = 1000 leaves 1 of the 3000 finite source points, one per "
+                     "voxel (need at least 6)");
+
+  // Eight 10 m voxels along x, each kept as its first point, 4.5 m below a floor of 800 points
+  // that the target holds too: no kept point has a target point within 1 m, all the others do.
+  PointCloud floor, source;
+  for (int i = 0; i < 8; ++i) source.push_back(Eigen::Vector3f(10.0f * i + 5.0f, 5.0f, 0.5f));
+  for (int i = 0; i < 80; ++i) {
+    for (int j = 0; j < 10; ++j) floor.push_back(Eigen::Vector3f(i + 0.5f, j + 0.5f, 5.0f));
+  }
+  for (const Eigen::Vector3f& q : floor.xyz) source.push_back(q);
+  for (const std::string& method : registration_methods()) {
+    SCOPED_TRACE(method);
+    RegistrationOptions m = registration_preset(method);
+    m.source_voxel_m = 10;
+    expect_voxel_error(source, floor, m,
+                       "source_voxel_m = 10 leaves 8 of the 808 finite source points, of which 0 "
+                       "have a target point within the correspondence distance (1 m) in "
+                       "iteration 0, where 800 of all the points do (need at least 6)");
+    m.source_voxel_m = 0;
+    EXPECT_NO_THROW(register_clouds(source, floor, m));
+  }
+
+  // Too far apart for any point: the correspondence error, not the voxels'.
+  geom::Pose far = geom::Pose::Identity();
+  far.translation() = Eigen::Vector3d(100, 0, 0);
+  try {
+    register_clouds(p.source, p.target, registration_preset("plane-icp"), far);
+    ADD_FAILURE() << "no exception";
+  } catch (const RegistrationOptionError& e) {
+    ADD_FAILURE() << e.what();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("give a closer initial guess or a larger distance"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace sb::est

@@ -483,5 +483,29 @@ TEST(ToolsOdometry, KeysThatLeaveNothingToRegisterAreRefusedBeforeTheRun) {
   EXPECT_FALSE(fs::exists(only_subfolder(dir / "gap") / "odometry-sim-campus"));
 }
 
+// Source voxels too large for the scans are found only once a pair is registered; the error named
+// the method and blamed the initial guess and the correspondence distance. It names the key, in
+// its file, and asks for smaller voxels; the scenario's run folder is not kept.
+TEST(ToolsOdometry, SourceVoxelsTooLargeForTheScansAreNamedAtTheirKey) {
+  const fs::path dir = test::scratch_dir("odometry-huge-voxels");
+  const fs::path sc = test::source_dir() / "scenarios" / "ci" / "odometry_sim_campus.yaml";
+  write(dir / "huge.yaml", "include: " + sc.string() +
+                               "\nodometry:\n  registration:\n    source_voxel_m: 100\n"
+                               "  methods: [dae+plane-icp]\n");
+  const auto v = test::run_command(exe() + " -q validate " + q(dir / "huge.yaml"));
+  EXPECT_EQ(v.exit_code, 0) << v.err;
+  const auto r =
+      test::run_command(exe() + " -q run " + q(dir / "huge.yaml") + " --out " + q(dir / "runs"));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("huge.yaml:4:21: dae+plane-icp: odometry.registration.source_voxel_m = 100 "
+                       "leaves 8 of the "),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("give a smaller source_voxel_m (0 keeps every point)"), std::string::npos)
+      << r.err;
+  EXPECT_EQ(r.err.find("give a closer initial guess"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(only_subfolder(dir / "runs") / "odometry-sim-campus"));
+}
+
 }  // namespace
 }  // namespace sb

@@ -25,6 +25,7 @@ struct OdometryMethod::Impl {
   std::optional<est::DaeFilter> dae;
   est::RegistrationOptions ours;
   est::PclRegistrationOptions pcl;
+  scenario::Origin source_voxel_at;  // of odometry.registration.source_voxel_m
 };
 
 std::vector<std::string> preprocessing_names() {
@@ -62,6 +63,7 @@ OdometryMethod::OdometryMethod(const std::string& name, const scenario::Value& c
     impl_->ours.max_iterations = static_cast<int>(r.at("max_iterations").as_int());
     impl_->ours.threads = static_cast<int>(r.at("threads").as_int());
     impl_->ours.source_voxel_m = r.at("source_voxel_m").as_double();
+    impl_->source_voxel_at = r.at("source_voxel_m").origin();
     impl_->ours.geometry.neighbours = static_cast<int>(r.at("normal_neighbours").as_int());
   }
   impl_->sor.mean_k = static_cast<int>(config.at("sor").at("mean_k").as_int());
@@ -135,6 +137,12 @@ MethodResult OdometryMethod::align(const PointCloud& source, const PointCloud& t
       m.iterations = r.iterations;
       m.converged = r.converged;
     }
+  } catch (const est::RegistrationOptionError& e) {
+    // Voxels too large for these scans: only known once they are registered, named at the key.
+    if (e.option() != "source_voxel_m") throw InputError(name_ + ": " + e.what());
+    const scenario::Origin& at = impl_->source_voxel_at;
+    throw InputError::at_line(at.file, at.line, at.column,
+                              name_ + ": odometry.registration." + e.message());
   } catch (const std::invalid_argument& e) {
     throw InputError(name_ + ": " + e.what());
   }

@@ -102,6 +102,7 @@ void parallel_chunks(std::size_t n, const F& body) {
 // Buffers of one registration, sized once before the loop (no allocation inside it).
 struct Problem {
   std::vector<Eigen::Vector3f> source;
+  const std::vector<Eigen::Vector3f>* all_source = nullptr;  // finite, before source_voxel_m
   const KdTree* target = nullptr;
   std::vector<PointGeometry> target_geometry;  // filled on demand for matched target points
   std::vector<std::uint8_t> has_geometry;
@@ -155,6 +156,28 @@ void run_loop(Factor factor, Problem& pb, const RegistrationOptions& o, geom::Po
     });
     std::size_t matches = 0;
     for (std::uint32_t j : pb.match) matches += j != kNoMatch;
+    if (matches < kMinPoints && o.source_voxel_m > 0 && pb.all_source->size() > n) {
+      // Would every source point have given enough? Then the voxels are what to change.
+      std::size_t all_matches = 0;
+      for (const Eigen::Vector3f& s : *pb.all_source) {
+        std::uint32_t j = kNoMatch;
+        float d2 = 0.0f;
+        all_matches +=
+            pb.target->nearest_within((T * s.cast<double>()).cast<float>(), max_d2f, j, d2);
+      }
+      if (all_matches >= kMinPoints) {
+        throw RegistrationOptionError(
+            "source_voxel_m",
+            "source_voxel_m = " + num(o.source_voxel_m) + " leaves " + std::to_string(n) +
+                " of the " + std::to_string(pb.all_source->size()) +
+                " finite source points, of which " + std::to_string(matches) +
+                " have a target point within the correspondence distance (" +
+                num(o.max_correspondence_distance_m) + " m) in iteration " + std::to_string(it) +
+                ", where " + std::to_string(all_matches) +
+                " of all the points do (need at least 6): give a smaller source_voxel_m (0 "
+                "keeps every point)");
+      }
+    }
     if (matches < kMinPoints)
       throw std::invalid_argument(
           "register_clouds: only " + std::to_string(matches) + " of " + std::to_string(n) +
@@ -241,9 +264,17 @@ RegistrationResult register_clouds(const PointCloud& source, const PointCloud& t
   arena.execute([&] {
     Problem pb;
     pb.source = voxel_subsample(source_all, options.source_voxel_m);
+    pb.all_source = &source_all;
+    const std::size_t n = pb.source.size();
+    if (n < kMinPoints) {
+      throw RegistrationOptionError(
+          "source_voxel_m", "source_voxel_m = " + num(options.source_voxel_m) + " leaves " +
+                                std::to_string(n) + " of the " + std::to_string(source_all.size()) +
+                                " finite source points, one per voxel (need at least 6): give a "
+                                "smaller source_voxel_m (0 keeps every point)");
+    }
     const KdTree target_tree(std::move(target_points));
     pb.target = &target_tree;
-    const std::size_t n = pb.source.size();
     pb.moved.resize(n);
     pb.match.resize(n);
     pb.abs_error.resize(n);
@@ -267,6 +298,7 @@ RegistrationResult register_clouds(const PointCloud& source, const PointCloud& t
       case RegistrationFactor::kGicp: {
         // Source covariances from the neighbours in the whole (finite) source cloud.
         const KdTree source_tree(std::move(source_all));
+        pb.all_source = &source_tree.points();
         std::vector<Eigen::Matrix3d> source_cov(n);
         tbb::parallel_for(
             tbb::blocked_range<std::size_t>(0, n, 64),

@@ -16,10 +16,14 @@
 // Input: points with a NaN or infinite coordinate are dropped from both clouds before anything
 // else (a documented filtering, not an error). Fewer than 6 finite points in either cloud, or
 // fewer than 6 correspondences in an iteration, throw std::invalid_argument saying which and
-// what to change; so do invalid options. Nothing else is checked per point.
+// what to change; so do invalid options. Nothing else is checked per point. When the source voxels
+// are what leaves fewer than 6 (source points, or correspondences that the whole source would
+// have), the exception is a RegistrationOptionError naming source_voxel_m.
 #pragma once
 
+#include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/geometry/se3.hpp"
@@ -73,6 +77,23 @@ struct RegistrationResult {
   double final_cost = 0.0;
   bool converged = false;  // stopped on the tolerances rather than on max_iterations
   double time_s = 0.0;     // wall time of the call, trees and normals included
+};
+
+// What register_clouds throws when an option that is valid in itself leaves too little of these
+// clouds to register: option() is the RegistrationOptions field to change ("source_voxel_m"), and
+// message(), what() without its "register_clouds: " prefix, begins with that name and says what to
+// change. A caller that set the option from a key of its own can name the key.
+class RegistrationOptionError : public std::invalid_argument {
+ public:
+  RegistrationOptionError(std::string option, const std::string& message)
+      : std::invalid_argument("register_clouds: " + message),
+        option_(std::move(option)),
+        message_(message) {}
+  const std::string& option() const { return option_; }
+  const std::string& message() const { return message_; }
+
+ private:
+  std::string option_, message_;
 };
 
 // Registers source onto target from initial_guess (source to target). Throws
