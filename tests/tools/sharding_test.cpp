@@ -148,6 +148,55 @@ TEST(ToolsSharding, FourSonarShardsMergeToTheUnshardedBytes) {
   expect_shards_merge_to_unsharded(dir, sonar_scenario(dir));
 }
 
+// More shards than units, as a job array sized for a larger dataset makes: the shards past the
+// units are made empty (the shared files and a manifest) with one warning each, even under -q, and
+// exit 0; merge takes them and gives the unsharded bytes.
+TEST(ToolsSharding, ShardsBeyondTheUnitsWarnAndMergeToTheUnshardedBytes) {
+  const fs::path dir = test::scratch_dir("shard-empty");
+  const fs::path sc = lidar_scenario(dir, 3, 4);
+  const auto full =
+      test::run_command(exe() + " -q generate " + q(sc) + " --out " + q(dir / "full"));
+  ASSERT_EQ(full.exit_code, 0) << full.err;
+  const std::string warning =
+      "holds no sweeps (the dataset has 3, fewer than the 5 shards): it is "
+      "written empty, with the shared files and a manifest, and merge "
+      "accepts it";
+  std::string shards;
+  for (int i = 0; i < 5; ++i) {
+    const fs::path out = dir / ("s" + std::to_string(i));
+    const auto r = test::run_command(exe() + " -q generate " + q(sc) + " --out " + q(out) +
+                                     " --shard-count 5 --shard-index " + std::to_string(i));
+    ASSERT_EQ(r.exit_code, 0) << i << ": " << r.err;
+    const std::string line = "[warning] shard " + std::to_string(i) + " of 5 " + warning + "\n";
+    if (i < 3) {
+      EXPECT_EQ(r.err, "") << i;
+    } else {
+      EXPECT_EQ(r.err, line) << i;
+      EXPECT_NE(r.out.find("generated 0 sweeps, shard " + std::to_string(i) + " of 5"),
+                std::string::npos)
+          << r.out;
+      EXPECT_EQ(manifest(out)["shard"]["first"], 3);
+      EXPECT_EQ(manifest(out)["shard"]["last"], 3);
+      EXPECT_TRUE(fs::exists(out / "poses.txt"));
+      EXPECT_FALSE(fs::exists(out / "velodyne"));
+    }
+    shards += " " + q(out);
+  }
+  const auto merged = test::run_command(exe() + " merge" + shards + " --out " + q(dir / "merged"));
+  ASSERT_EQ(merged.exit_code, 0) << merged.err;
+  EXPECT_NE(merged.out.find("merged 5 shards (3 units"), std::string::npos) << merged.out;
+  EXPECT_EQ(difference(dir / "full", dir / "merged"), "");
+  // A resumed empty shard verifies, and says it again.
+  const auto resumed =
+      test::run_command(exe() + " -q generate " + q(sc) + " --out " + q(dir / "s4") +
+                        " --shard-count 5 --shard-index 4 "
+                        "--resume");
+  EXPECT_EQ(resumed.exit_code, 0) << resumed.err;
+  EXPECT_NE(resumed.out.find("verified 0 sweeps: nothing to make"), std::string::npos)
+      << resumed.out;
+  EXPECT_NE(resumed.err.find(warning), std::string::npos) << resumed.err;
+}
+
 // Starts `statebench generate` and kills it with SIGKILL once `records` units are recorded.
 // Returns false when the generation finished first.
 bool generate_and_kill(const fs::path& scenario, const fs::path& out, std::size_t records) {

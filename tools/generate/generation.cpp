@@ -306,6 +306,14 @@ GenerationResult generate_sharded(const DatasetPlan& plan, const fs::path& out,
   const nlohmann::json want = identity(plan, shard);
   GenerationResult result;
   std::tie(result.first, result.last) = shard_range(plan.units, shard.index, shard.count);
+  // More shards than units: this one is empty. It is still written (the shared files and a
+  // manifest), and merge takes it, so that a job array larger than the dataset does not fail.
+  if (shard.count > 1 && result.first == result.last) {
+    spdlog::warn(
+        "shard {} of {} holds no {} (the dataset has {}, fewer than the {} shards): it "
+        "is written empty, with the shared files and a manifest, and merge accepts it",
+        shard.index, shard.count, plan.unit_name, plan.units, shard.count);
+  }
 
   if (fs::exists(fs::symlink_status(out))) {
     if (fs::exists(partial)) {
