@@ -155,7 +155,8 @@ TEST(EstimatorsRegistrationSynthetic, BadInputThrowsWithAClearMessage) {
   // Too far apart for any correspondence.
   geom::Pose far = geom::Pose::Identity();
   far.translation() = Eigen::Vector3d(100, 0, 0);
-  expect_invalid(p.source, p.target, o, "have a target point within", far);
+  expect_invalid(p.source, p.target, o, "max_correspondence_distance_m = 1 m leaves only 0 of ",
+                 far);
   geom::Pose bad_guess = geom::Pose::Identity();
   bad_guess.translation().x() = std::numeric_limits<double>::quiet_NaN();
   expect_invalid(p.source, p.target, o, "initial_guess", bad_guess);
@@ -181,7 +182,7 @@ TEST(EstimatorsRegistrationSynthetic, BadInputThrowsWithAClearMessage) {
 // naming source_voxel_m (a caller can name its key), not the advice to move the initial guess or
 // widen the correspondence distance: fewer than 6 voxels, or voxels whose kept points find no
 // target point where the other points of the source would. A guess too far for every point is
-// still the correspondence error.
+// the correspondence distance's error.
 TEST(EstimatorsRegistrationSynthetic, VoxelsThatLeaveTooLittleNameSourceVoxel) {
   const auto expect_voxel_error = [](const PointCloud& s, const PointCloud& t,
                                      const RegistrationOptions& o, const std::string& fragment) {
@@ -235,8 +236,9 @@ TEST(EstimatorsRegistrationSynthetic, VoxelsThatLeaveTooLittleNameSourceVoxel) {
     register_clouds(p.source, p.target, registration_preset("plane-icp"), far);
     ADD_FAILURE() << "no exception";
   } catch (const RegistrationOptionError& e) {
-    ADD_FAILURE() << e.what();
-  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(e.option(), "max_correspondence_distance_m") << e.what();
+    EXPECT_EQ(e.message().rfind("max_correspondence_distance_m = 1 m leaves only 0 of ", 0), 0u)
+        << e.what();
     EXPECT_NE(std::string(e.what()).find("give a closer initial guess or a larger distance"),
               std::string::npos)
         << e.what();

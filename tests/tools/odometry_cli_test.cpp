@@ -507,5 +507,42 @@ TEST(ToolsOdometry, SourceVoxelsTooLargeForTheScansAreNamedAtTheirKey) {
   EXPECT_FALSE(fs::exists(only_subfolder(dir / "runs") / "odometry-sim-campus"));
 }
 
+// A correspondence distance too short for the scans' motion named the method and the estimator's
+// own option, not the scenario's key. It names the key, in its file.
+TEST(ToolsOdometry, ACorrespondenceDistanceTooShortIsNamedAtItsKey) {
+  const fs::path dir = test::scratch_dir("odometry-short-distance");
+  fs::create_directories(dir / "velodyne");
+  std::vector<geom::Pose> poses;
+  for (int k = 0; k < 2; ++k) {
+    // A floor and a wall, the second scan 0.55 m farther along x than the first.
+    PointCloud cloud;
+    for (int i = 0; i < 10; ++i) {
+      for (int j = 0; j < 10; ++j) {
+        cloud.push_back(Eigen::Vector3f(2.0f + 0.2f * i + 0.55f * k, 0.2f * j, -1.0f));
+        cloud.push_back(Eigen::Vector3f(6.0f + 0.55f * k, 0.2f * i, -1.0f + 0.2f * j));
+      }
+    }
+    io::write_kitti_scan(dir / "velodyne" / ("00000" + std::to_string(k) + ".bin"), cloud);
+    poses.push_back(geom::Pose::Identity());
+  }
+  io::write_kitti_poses(dir / "poses.txt", poses);
+  write(dir / "calib.txt", "Tr: 1 0 0 0 0 1 0 0 0 0 1 0\n");
+  write(dir / "short.yaml",
+        "name: kitti-short\nrunner: odometry\nodometry:\n  source:\n    kind: kitti\n"
+        "    kitti:\n      velodyne_dir: velodyne\n      poses: poses.txt\n"
+        "      calib: calib.txt\n  protocol: sequential\n  methods: [plane-icp]\n"
+        "  registration:\n    max_correspondence_m: 0.01\n");
+  const auto r =
+      test::run_command(exe() + " -q run " + q(dir / "short.yaml") + " --out " + q(dir / "runs"));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("short.yaml:13:27: plane-icp: odometry.registration.max_correspondence_m = "
+                       "0.01 m leaves only 0 of 32 source points with a target point in "
+                       "iteration 0 (need at least 6): give a closer initial guess or a larger "
+                       "distance"),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(only_subfolder(dir / "runs") / "kitti-short"));
+}
+
 }  // namespace
 }  // namespace sb

@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <chrono>
+#include <map>
 #include <optional>
+#include <string>
+#include <utility>
 
 #include "core/error.hpp"
 #include "estimators/learn/runtime.hpp"
@@ -25,7 +28,8 @@ struct OdometryMethod::Impl {
   std::optional<est::DaeFilter> dae;
   est::RegistrationOptions ours;
   est::PclRegistrationOptions pcl;
-  scenario::Origin source_voxel_at;  // of odometry.registration.source_voxel_m
+  // Where odometry.registration's keys were set, by the RegistrationOptions field they fill.
+  std::map<std::string, std::pair<std::string, scenario::Origin>> option_keys;
 };
 
 std::vector<std::string> preprocessing_names() {
@@ -63,7 +67,9 @@ OdometryMethod::OdometryMethod(const std::string& name, const scenario::Value& c
     impl_->ours.max_iterations = static_cast<int>(r.at("max_iterations").as_int());
     impl_->ours.threads = static_cast<int>(r.at("threads").as_int());
     impl_->ours.source_voxel_m = r.at("source_voxel_m").as_double();
-    impl_->source_voxel_at = r.at("source_voxel_m").origin();
+    impl_->option_keys["source_voxel_m"] = {"source_voxel_m", r.at("source_voxel_m").origin()};
+    impl_->option_keys["max_correspondence_distance_m"] = {"max_correspondence_m",
+                                                           r.at("max_correspondence_m").origin()};
     impl_->ours.geometry.neighbours = static_cast<int>(r.at("normal_neighbours").as_int());
   }
   impl_->sor.mean_k = static_cast<int>(config.at("sor").at("mean_k").as_int());
@@ -138,11 +144,14 @@ MethodResult OdometryMethod::align(const PointCloud& source, const PointCloud& t
       m.converged = r.converged;
     }
   } catch (const est::RegistrationOptionError& e) {
-    // Voxels too large for these scans: only known once they are registered, named at the key.
-    if (e.option() != "source_voxel_m") throw InputError(name_ + ": " + e.what());
-    const scenario::Origin& at = impl_->source_voxel_at;
-    throw InputError::at_line(at.file, at.line, at.column,
-                              name_ + ": odometry.registration." + e.message());
+    // An option that leaves these scans too little to register (voxels too large, a distance
+    // too short for the guess): only known once they are registered, named at its key.
+    const auto key = impl_->option_keys.find(e.option());
+    if (key == impl_->option_keys.end()) throw InputError(name_ + ": " + e.what());
+    const auto& [name, at] = key->second;
+    throw InputError::at_line(
+        at.file, at.line, at.column,
+        name_ + ": odometry.registration." + name + e.message().substr(e.option().size()));
   } catch (const std::invalid_argument& e) {
     throw InputError(name_ + ": " + e.what());
   }

@@ -179,11 +179,12 @@ void run_loop(Factor factor, Problem& pb, const RegistrationOptions& o, geom::Po
       }
     }
     if (matches < kMinPoints)
-      throw std::invalid_argument(
-          "register_clouds: only " + std::to_string(matches) + " of " + std::to_string(n) +
-          " source points have a target point within max_correspondence_distance_m = " +
-          num(o.max_correspondence_distance_m) + " m in iteration " + std::to_string(it) +
-          " (need at least 6): give a closer initial guess or a larger distance");
+      throw RegistrationOptionError(
+          "max_correspondence_distance_m",
+          "max_correspondence_distance_m = " + num(o.max_correspondence_distance_m) +
+              " m leaves only " + std::to_string(matches) + " of " + std::to_string(n) +
+              " source points with a target point in iteration " + std::to_string(it) +
+              " (need at least 6): give a closer initial guess or a larger distance");
     if constexpr (Factor::kNeedsTargetGeometry) ensure_target_geometry(pb, o.geometry);
     if constexpr (std::is_same_v<Factor, GicpFactor>) factor.rotation = T.linear();
 

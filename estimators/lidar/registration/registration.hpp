@@ -16,9 +16,11 @@
 // Input: points with a NaN or infinite coordinate are dropped from both clouds before anything
 // else (a documented filtering, not an error). Fewer than 6 finite points in either cloud, or
 // fewer than 6 correspondences in an iteration, throw std::invalid_argument saying which and
-// what to change; so do invalid options. Nothing else is checked per point. When the source voxels
-// are what leaves fewer than 6 (source points, or correspondences that the whole source would
-// have), the exception is a RegistrationOptionError naming source_voxel_m.
+// what to change; so do invalid options. Nothing else is checked per point. When an option left
+// too little (fewer than 6 source points after the voxels, or fewer than 6 correspondences), the
+// exception is a RegistrationOptionError naming it: source_voxel_m when the voxels are what
+// leaves too little (the whole source would have enough), otherwise
+// max_correspondence_distance_m.
 #pragma once
 
 #include <stdexcept>
@@ -80,9 +82,10 @@ struct RegistrationResult {
 };
 
 // What register_clouds throws when an option that is valid in itself leaves too little of these
-// clouds to register: option() is the RegistrationOptions field to change ("source_voxel_m"), and
-// message(), what() without its "register_clouds: " prefix, begins with that name and says what to
-// change. A caller that set the option from a key of its own can name the key.
+// clouds to register: option() is the RegistrationOptions field to change ("source_voxel_m" or
+// "max_correspondence_distance_m"), and message(), what() without its "register_clouds: " prefix,
+// begins with that name and says what to change. A caller that set the option from a key of its
+// own can name the key.
 class RegistrationOptionError : public std::invalid_argument {
  public:
   RegistrationOptionError(std::string option, const std::string& message)
