@@ -87,7 +87,7 @@ void TrajectoryRunner::add_schema(scenario::Section& top) const {
   scenario::Section& s =
       top.add_section("trajectory", "the trajectory runner's source and estimate");
   add_source_keys(s.add_section("ground_truth", "the reference trajectory"), true);
-  s.add_int("first_frame", 0, "first ground-truth frame used; at least 2 must follow from it")
+  s.add_int("first_frame", 0, "first ground-truth frame used; one more at least must follow it")
       .range(0, 1e9);
   s.add_int("frames", 0,
             "number of frames used, at most (past the end of the file: to its end, with a "
