@@ -57,23 +57,38 @@ class Parser {
   csv_parser p_{};
 };
 
-std::string_view strip_bom(std::string_view text) {
+// A UTF-8 byte-order mark is dropped; a UTF-16 one (a spreadsheet's "Unicode text") is refused,
+// since every other byte of such a file is a NUL.
+std::string_view strip_bom(const std::string& file, std::string_view text) {
   if (text.size() >= 3 && text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);
+  if (text.size() >= 2 && (text.substr(0, 2) == "\xFF\xFE" || text.substr(0, 2) == "\xFE\xFF")) {
+    throw InputError::at_byte(file, 0,
+                              "UTF-16 text (byte-order mark " + detail::quoted(text.substr(0, 2)) +
+                                  "); expected UTF-8 or ASCII text: save the file as UTF-8 CSV");
+  }
   return text;
+}
+
+// End of the line that starts at pos: after its '\n', its "\r\n" or a lone '\r' (classic Mac
+// line ends, which libcsv also takes as row ends), or the end of the text.
+std::size_t line_end(std::string_view text, std::size_t pos) {
+  const std::size_t brk = text.find_first_of("\r\n", pos);
+  if (brk == std::string_view::npos) return text.size();
+  if (text[brk] == '\r' && brk + 1 < text.size() && text[brk + 1] == '\n') return brk + 2;
+  return brk + 1;
 }
 
 // skip_comments: lines starting (outside a quoted field) with '#' are not data.
 CsvTable parse_csv_text(const std::string& file, std::string_view text, const CsvOptions& options,
                         bool skip_comments = false) {
-  text = strip_bom(text);
+  text = strip_bom(file, text);
   Parser parser(options.delimiter);
   Collector c;
   std::size_t pos = 0;
   std::size_t line = 0;
   while (pos < text.size()) {
     ++line;
-    const std::size_t nl = text.find('\n', pos);
-    const std::size_t end = nl == std::string_view::npos ? text.size() : nl + 1;
+    const std::size_t end = line_end(text, pos);
     const std::string_view chunk = text.substr(pos, end - pos);
     pos = end;
     if (!c.in_row && skip_comments && detail::blank_or_comment(chunk)) continue;
@@ -114,11 +129,21 @@ CsvTable parse_csv_text(const std::string& file, std::string_view text, const Cs
       options.has_header ? table.header.size() : (c.rows.empty() ? 0 : c.rows[0].size());
   for (std::size_t r = first; r < c.rows.size(); ++r) {
     if (c.rows[r].size() != width) {
+      // A first row of one field is most likely no header at all: a title line above it, or
+      // fields separated by another delimiter (';' where the decimal point is a comma).
+      const std::string hint =
+          width == 1 && c.rows[r].size() > 1
+              ? "; line " + std::to_string(c.lines[0]) + " is one field, " +
+                    detail::quoted(options.has_header ? table.header[0] : c.rows[0][0]) +
+                    ": expected " + (options.has_header ? "the header" : "the first row") +
+                    " there, its fields separated by '" + options.delimiter +
+                    "', and no line above it"
+              : "";
       throw InputError::at_line(file, c.lines[r], 0,
                                 "expected " + std::to_string(width) + " fields (as in " +
                                     (options.has_header ? "the header" : "the first row") +
                                     ", line " + std::to_string(c.lines[0]) + "), got " +
-                                    std::to_string(c.rows[r].size()));
+                                    std::to_string(c.rows[r].size()) + hint);
     }
   }
   table.rows.assign(std::make_move_iterator(c.rows.begin() + static_cast<std::ptrdiff_t>(first)),
@@ -335,7 +360,7 @@ void write_csv(const std::filesystem::path& path, const std::vector<std::string>
 PointCloud read_point_cloud_text(const std::filesystem::path& path) {
   const std::string file = path.string();
   const std::string bytes = read_file(path);
-  const std::string_view text = strip_bom(bytes);
+  const std::string_view text = strip_bom(file, bytes);
   detail::LineCursor lines(text);
   detail::Line line;
   while (lines.next(line)) {

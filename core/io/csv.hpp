@@ -42,10 +42,12 @@ struct CsvTable {
   double number(std::size_t row, std::size_t col) const;
 };
 
-// Reads a CSV file. Blank lines are skipped; quoted fields may hold delimiters, quotes ("") and
-// line breaks (such a row's line is where it starts). A UTF-8 byte-order mark is ignored. Throws
+// Reads a CSV file. Lines end in LF, CRLF or a lone CR. Blank lines are skipped; quoted fields may
+// hold delimiters, quotes ("") and line breaks (such a row's line is where it starts). A UTF-8
+// byte-order mark is ignored; a UTF-16 one is refused (InputError::at_byte 0). Throws
 // InputError::at_line on malformed quoting (libcsv strict mode) and on a row with another number
-// of fields than the first row.
+// of fields than the first row (saying so when the first row is one field, as a title line above
+// the header or another delimiter leaves it).
 CsvTable read_csv(const std::filesystem::path& path, const CsvOptions& options = {});
 
 // Writes header (when not empty) and rows, one row a line ending in '\n'. Fields holding the

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <map>
 
@@ -143,6 +144,59 @@ TEST(ArmLog, ColumnsAreFoundByNameInAnyOrder) {
   EXPECT_EQ(log.samples[1].command_psi, (std::vector<double>{4.0, 0.0}));
   EXPECT_EQ(log.samples[1].curvature_per_m, (std::vector<double>{0.75}));
   EXPECT_EQ(log.samples[1].configuration, "35");
+}
+
+// The text of a written log as a rig's own software might spell it: columns in reverse order,
+// numbers in exponent form with a '+' where positive, fields quoted and padded outside the
+// quotes, a UTF-8 byte-order mark, line ends `eol` and no line end after the last row.
+std::string respelled(const std::string& written, const std::string& eol) {
+  std::vector<std::vector<std::string>> rows;
+  std::size_t pos = 0;
+  while (pos < written.size()) {
+    const std::size_t nl = written.find('\n', pos);
+    const std::string line = written.substr(pos, nl - pos);
+    pos = nl + 1;
+    rows.emplace_back();
+    for (std::size_t a = 0;;) {
+      const std::size_t b = line.find(',', a);
+      rows.back().push_back(line.substr(a, b == std::string::npos ? b : b - a));
+      if (b == std::string::npos) break;
+      a = b + 1;
+    }
+    std::reverse(rows.back().begin(), rows.back().end());
+  }
+  std::string out = "\xEF\xBB\xBF";
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    for (std::size_t c = 0; c < rows[r].size(); ++c) {
+      const std::string& name = rows[0][c];
+      std::string f = rows[r][c];
+      const bool decimal = name != "configuration" && name != "markers_per_plate" &&
+                           name.find("_visible") == std::string::npos;
+      if (r > 0 && decimal && !f.empty()) {
+        char buf[40];
+        std::snprintf(buf, sizeof buf, "%+.16e", std::stod(f));
+        f = buf;
+      }
+      out += (c > 0 ? ", \"" : " \"") + f + "\"\t";
+    }
+    if (r + 1 < rows.size()) out += eol;
+  }
+  return out;
+}
+
+TEST(ArmLog, ARigsSpellingOfTheLogReadsAsTheWrittenOne) {
+  const auto dir = sb::test::scratch_dir("arm_log_rig");
+  const sb::ArmLog log = sample_log(4, 1);
+  sb::io::write_arm_log(dir / "written.csv", log);
+  const std::string written = slurp(dir / "written.csv");
+  for (const std::string eol : {"\n", "\r\n", "\r"}) {
+    const std::string text = respelled(written, eol);
+    ASSERT_NE(text.find(" \"+1.7000000000000000e+09\"\t"), std::string::npos) << text;
+    spit(dir / "rig.csv", text);
+    const sb::ArmLog read = sb::io::read_arm_log(dir / "rig.csv");
+    expect_logs_equal(log, read);
+    EXPECT_EQ(read.sample_lines, (std::vector<std::size_t>{2, 3, 4, 5}));
+  }
 }
 
 TEST(ArmLog, MissingColumnNamesFileLineAndColumn) {

@@ -91,6 +91,42 @@ TEST(IoCsv, RaggedRowsAndBadQuotingNameTheLine) {
   EXPECT_NE(msg.find(":2: quoted field opened here is never closed"), std::string::npos) << msg;
 }
 
+TEST(IoCsv, LoneCarriageReturnsEndLinesAndErrorsNameTheirLine) {
+  const auto path = sb::test::scratch_dir("csv_cr") / "a.csv";
+  spit(path, "t,x\r0.1,2\r\r0.2,two\r0.3,\"a\rb\"\r0.4,4");
+  const sb::io::CsvTable t = sb::io::read_csv(path);
+  ASSERT_EQ(t.row_count(), 4u);
+  EXPECT_EQ(t.row_lines, (std::vector<std::size_t>{2, 4, 5, 7}));
+  EXPECT_EQ(t.rows[2][1], "a\rb");
+  const std::string msg = input_error_of([&] { t.number(1, 1); });
+  EXPECT_EQ(msg, path.string() + ":4:2: field 2 ('x'): expected a number, got 'two'");
+}
+
+TEST(IoCsv, Utf16IsRefusedNamingTheEncoding) {
+  const auto path = sb::test::scratch_dir("csv_utf16") / "a.csv";
+  spit(path, std::string("\xFF\xFEt\0,\0x\0\n\0", 10));
+  const std::string msg = input_error_of([&] { sb::io::read_csv(path); });
+  EXPECT_EQ(msg, path.string() +
+                     ": byte 0: UTF-16 text (byte-order mark '\\xff\\xfe'); expected UTF-8 or "
+                     "ASCII text: save the file as UTF-8 CSV");
+}
+
+TEST(IoCsv, AFirstRowOfOneFieldIsNamedWhenTheRowsAreWider) {
+  const auto path = sb::test::scratch_dir("csv_one_field") / "a.csv";
+  spit(path, "# rig 2\nt,x\n0.1,2\n");
+  std::string msg = input_error_of([&] { sb::io::read_csv(path); });
+  EXPECT_EQ(msg, path.string() +
+                     ":2: expected 1 fields (as in the header, line 1), got 2; line 1 is one "
+                     "field, '# rig 2': expected the header there, its fields separated by ',', "
+                     "and no line above it");
+  spit(path, "t;x\n0,1;2\n");
+  msg = input_error_of([&] { sb::io::read_csv(path); });
+  EXPECT_NE(msg.find(":2: expected 1 fields (as in the header, line 1), got 2; line 1 is one "
+                     "field, 't;x': expected the header there"),
+            std::string::npos)
+      << msg;
+}
+
 TEST(IoCsv, RealCommaCloudWithHeader) {
   ASSERT_TRUE(std::filesystem::exists(kCar / "car_cloud400.csv")) << "set STATEBENCH_SHARED_DIR";
   const sb::PointCloud c = sb::io::read_point_cloud_text(kCar / "car_cloud400.csv");
