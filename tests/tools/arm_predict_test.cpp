@@ -413,8 +413,9 @@ TEST(ArmPredictFixture, ASweepOfAnUnknownArmIsClassified) {
   const auto t = test::run_command(exe() + " -q train arm-classifier --data " + q(dir / "data") +
                                    " --out " + q(dir / "c.pt"));
   EXPECT_EQ(t.exit_code, 2);
-  EXPECT_NE(t.err.find("sweep.csv: a log of the unknown configuration in the folder of "
-                       "configuration 80-65-50"),
+  EXPECT_NE(t.err.find("sweep.csv:2: a log of the unknown configuration in the folder of "
+                       "configuration 80-65-50; write 80-65-50 in its configuration column if "
+                       "that arm recorded it, or take the log out of the folder"),
             std::string::npos)
       << t.err;
   EXPECT_FALSE(std::filesystem::exists(dir / "c.pt"));

@@ -42,11 +42,12 @@ ArmLogFolders read_arm_log_folders(const fs::path& dir, const std::string& expec
     for (const fs::path& f : files) {
       ArmLog log = io::read_arm_log(f);
       if (log.configuration == kUnknownArmConfiguration) {
-        throw InputError::in_file(f.string(),
+        throw InputError::at_line(f.string(), log.sample_lines.front(), 0,
                                   "a log of the unknown configuration in the folder of "
                                   "configuration " +
-                                      name + "; expected only logs of " + name +
-                                      " there, naming it");
+                                      name + "; write " + name +
+                                      " in its configuration column if that arm recorded it, "
+                                      "or take the log out of the folder");
       }
       if (log.configuration != name) {
         throw InputError::in_file(f.string(), "a log of configuration " + log.configuration +
