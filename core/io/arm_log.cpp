@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cctype>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -264,6 +265,16 @@ class LogReader {
     }
   }
 
+  // A dropout's position field that holds no position: empty, or NaN as MATLAB and NumPy write
+  // it (any case). Infinities and text are still errors.
+  static bool no_position(const std::string& f) {
+    if (f.empty()) return true;
+    if (f.size() != 3) return false;
+    std::string lower(f);
+    for (char& ch : lower) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+    return lower == "nan";
+  }
+
   double finite(std::size_t row, std::size_t col) const {
     const std::string& f = t_.rows[row][col];
     double v = 0.0;
@@ -332,7 +343,7 @@ class LogReader {
       s.marker_visible[m] = visible;
       for (int a = 0; a < 3; ++a) {
         const std::size_t c = cols[static_cast<std::size_t>(a)];
-        s.markers_m[m][a] = (!visible && t_.rows[r][c].empty())
+        s.markers_m[m][a] = (!visible && no_position(t_.rows[r][c]))
                                 ? std::numeric_limits<double>::quiet_NaN()
                                 : finite(r, c);
       }

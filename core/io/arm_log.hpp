@@ -11,7 +11,7 @@
 //   marker_<m>_x_m, _y_m, _z_m   position of marker m in the mocap frame, metres
 //   marker_<m>_visible           1 when the marker was seen, 0 for a dropout
 // S is the segment count of the configuration; actuator 2s lifts segment s (core/types/
-// arm_sample.hpp). A dropout's position fields may be empty (read as NaN).
+// arm_sample.hpp). A dropout's position fields may be empty or NaN (read as NaN).
 #pragma once
 
 #include <filesystem>
@@ -23,8 +23,8 @@ namespace sb::io {
 // Reads an arm log. Every sample carries the log's configuration. Throws InputError naming the
 // file and the line (and the field number where one field is at fault) on: a missing, unknown or
 // repeated column; a row with another field count than the header; a value that is not a finite
-// number (an empty position of a dropout excepted); a visibility other than 0 or 1; times that
-// do not increase (both times and lines named); a configuration that does not parse or changes
+// number (an empty or NaN position of a dropout excepted); a visibility other than 0 or 1; times
+// that do not increase (both times and lines named); a configuration that does not parse or changes
 // between rows; markers_per_plate not an integer >= 1 that divides the marker count or not the
 // same every row; a file with no data rows.
 ArmLog read_arm_log(const std::filesystem::path& path);

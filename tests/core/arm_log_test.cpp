@@ -373,6 +373,31 @@ TEST(ArmLog, DropoutMayHaveAnEmptyPosition) {
   EXPECT_EQ(log.samples[1].markers_m[0], Eigen::Vector3d(0.5, 0.25, -1));
 }
 
+// A dropout's position written as NaN (MATLAB, NumPy) was refused as no finite number. It reads as
+// an empty one; a visible marker at NaN and a dropout at inf are still refused.
+TEST(ArmLog, DropoutMayHaveANanPosition) {
+  const auto path = sb::test::scratch_dir("arm_log_dropout_nan") / "log.csv";
+  const std::string base = std::string(kHeader).substr(0, std::string(kHeader).size() - 1) +
+                           ",markers_per_plate,marker_0_x_m,marker_0_y_m,marker_0_z_m,"
+                           "marker_0_visible\n";
+  spit(path, base + "0,35,1,0,1,0,0,1,NaN,nan,NAN,0\n1,35,1,0,1,0,0,1,0.5,0.25,-1,1\n");
+  const sb::ArmLog log = sb::io::read_arm_log(path);
+  EXPECT_FALSE(log.samples[0].marker_visible[0]);
+  EXPECT_TRUE(std::isnan(log.samples[0].markers_m[0].x()));
+  EXPECT_TRUE(std::isnan(log.samples[0].markers_m[0].z()));
+  EXPECT_EQ(log.samples[1].markers_m[0], Eigen::Vector3d(0.5, 0.25, -1));
+  const std::string visible = reject("visible_nan", base + "0,35,1,0,1,0,0,1,NaN,0,0,1\n");
+  EXPECT_NE(visible.find(at("visible_nan",
+                            "2:9: field 9 ('marker_0_x_m'): expected a finite "
+                            "number, got 'NaN'")),
+            std::string::npos)
+      << visible;
+  const std::string inf = reject("dropout_inf", base + "0,35,1,0,1,0,0,1,inf,0,0,0\n");
+  EXPECT_NE(inf.find("field 9 ('marker_0_x_m'): expected a finite number, got 'inf'"),
+            std::string::npos)
+      << inf;
+}
+
 TEST(ArmLog, EmptyAndHeaderOnlyFilesAreRejected) {
   const std::string header_only = reject("header_only", kHeader);
   EXPECT_NE(header_only.find(at("header_only", "1: the header is followed by no data rows")),
