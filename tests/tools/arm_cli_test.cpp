@@ -712,8 +712,9 @@ TEST(ArmCliFixture, MalformedLogsStopTheClassifierTrainerNamingFileAndLine) {
   auto r = train_clf();
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find(misplaced.string() +
-                       ": a log of configuration 80-65-50 in the folder of configuration "
-                       "80-50-35"),
+                       ":2: a log of configuration 80-65-50 in the folder of configuration "
+                       "80-50-35; expected only logs of 80-50-35 there: move it to the folder of "
+                       "80-65-50"),
             std::string::npos)
       << r.err;
   EXPECT_FALSE(fs::exists(cal / "c.pt"));

@@ -50,9 +50,11 @@ ArmLogFolders read_arm_log_folders(const fs::path& dir, const std::string& expec
                                       "or take the log out of the folder");
       }
       if (log.configuration != name) {
-        throw InputError::in_file(f.string(), "a log of configuration " + log.configuration +
-                                                  " in the folder of configuration " + name +
-                                                  "; expected only logs of " + name + " there");
+        throw InputError::at_line(f.string(), log.sample_lines.front(), 0,
+                                  "a log of configuration " + log.configuration +
+                                      " in the folder of configuration " + name +
+                                      "; expected only logs of " + name +
+                                      " there: move it to the folder of " + log.configuration);
       }
       logs.push_back(std::move(log));
     }
