@@ -4,7 +4,6 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <stdexcept>
 
@@ -12,9 +11,7 @@
 #include "core/geometry/se3.hpp"
 #include "core/geometry/sonar_fan.hpp"
 #include "core/geometry/sonar_polar.hpp"
-#include "core/io/aris.hpp"
-#include "core/io/oculus.hpp"
-#include "core/io/sonar_image_log.hpp"
+#include "core/io/sonar_log.hpp"
 #include "core/metrics/sonar_realism.hpp"
 #include "core/report/canvas.hpp"
 #include "core/report/figure.hpp"
@@ -25,27 +22,6 @@
 namespace sb::tools {
 
 namespace {
-
-// ARIS recordings are named .aris, in any case (Windows tools write .ARIS as well).
-bool is_aris_name(const std::filesystem::path& path) {
-  std::string ext = path.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return ext == ".aris";
-}
-
-// Every ping of a real log: an Oculus message file, an ARIS file or an image-folder log.
-std::vector<SonarPing> read_real(const std::filesystem::path& path) {
-  std::vector<SonarPing> pings;
-  if (std::filesystem::is_directory(path)) {
-    for (auto& f : io::read_sonar_image_log(path)) pings.push_back(std::move(f.ping));
-  } else if (is_aris_name(path)) {
-    pings = io::read_aris(path).frames;
-  } else {
-    for (auto& p : io::read_oculus_file(path)) pings.push_back(std::move(p.ping));
-  }
-  return pings;
-}
 
 constexpr int kFanWidthPx = 600;
 // The tallest fan drawn: a sector reaching about 0.9 deg from the centre line at most (a fan of
@@ -131,7 +107,7 @@ void run_realism_experiment(const SonarLab& lab, const scenario::Value& s, RunCo
                               "sonar.realism.real must name a real log (an Oculus message file, "
                               "an ARIS file or an image-folder log)");
   }
-  const std::vector<SonarPing> real = read_real(real_path);
+  const std::vector<SonarPing> real = io::read_sonar_log(real_path);
   if (real.empty()) throw InputError::in_file(real_path, "holds no ping");
   metrics::RealismOptions ro;
   ro.range_bands = static_cast<std::size_t>(r.at("range_bands").as_int());
