@@ -107,7 +107,9 @@ ProposalRun run_proposer(const std::vector<double>& stamps_s, const std::vector<
       propose(finish_s);
     }
     if (proposer.done()) break;
+    const std::size_t before = proposer.candidate_count();
     proposer.offer(i, stamp_s, scores[i]);
+    if (proposer.candidate_count() > before) run.candidates.push_back(i);
     if (proposer.operator_busy() && finish_s <= stamp_s) finish();
     propose(stamp_s);
   }

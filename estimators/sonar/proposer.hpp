@@ -82,6 +82,10 @@ struct ProposalRun {
   std::vector<std::size_t> proposed;   // frame indices, in proposal order
   std::vector<double> proposed_at_s;   // when each was proposed (stream time)
   std::vector<double> annotated_at_s;  // when its annotation finished
+  // Frames that joined the candidates when they arrived (eq. 5.3), in stream order: the proposed
+  // ones and those a better or earlier candidate left behind. Frames after the n_thresh-th
+  // annotation finished are offered to no one.
+  std::vector<std::size_t> candidates;
   // When the n_thresh-th annotation finished, or, if the stream ran out first, the later of the
   // last stamp and the last annotation.
   double finished_at_s = 0.0;

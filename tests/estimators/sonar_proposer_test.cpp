@@ -68,6 +68,9 @@ TEST(EstimatorsSonarProposer, BusyOperatorGetsTheBestCandidateAndTheSetIsCleared
   EXPECT_EQ(run.proposed_at_s, (Times{0.0, 3.5, 7.0}));
   EXPECT_EQ(run.annotated_at_s, (Times{3.5, 7.0, 10.5}));
   EXPECT_EQ(run.finished_at_s, 10.5);
+  // Candidates as they arrived: 0, then 2, 3 (1 too soon), 6, 7 (4, 5 too soon after 3.5), then
+  // 9 and 10 (2 s and more after 7.0), left when the third annotation ends at 10.5.
+  EXPECT_EQ(run.candidates, (Frames{0, 2, 3, 6, 7, 9, 10}));
 }
 
 TEST(EstimatorsSonarProposer, NoProposalAfterTheStreamEnds) {
