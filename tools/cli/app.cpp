@@ -20,6 +20,7 @@
 #include "core/scenario/schema.hpp"
 #include "tools/cli/convert.hpp"
 #include "tools/cli/predict_arm.hpp"
+#include "tools/cli/predict_sonar.hpp"
 #include "tools/cli/train.hpp"
 #include "tools/cli/train_arm.hpp"
 #include "tools/cli/train_common.hpp"
@@ -520,6 +521,52 @@ int run_cli(int argc, char** argv) {
   predict_psi->add_option("--out", pp.out, "also write the commands to this CSV file");
   predict_psi->add_flag("--force", pp.force, "replace an existing --out file");
 
+  auto* predict_sonar = predict->add_subcommand(
+      "sonar-frames", "sonar frame scores and proposals, from recorded sonar logs");
+  predict_sonar->footer(
+      "Scores every frame of each sonar log (an Oculus ping log, an .aris recording or an "
+      "image-folder log, docs/sonar-logs.md) with a scorer written by `statebench train "
+      "sonar-scorer` (the shipped one: models/weights/sonar_atrous.pt), then plays the frames "
+      "through the frame proposer at their stamps, each log a stream of its own: a frame scoring "
+      "at least --t-info and --t-motion-s after the last proposal is a candidate, and whenever "
+      "the operator is free, the best candidate is proposed, until --n-thresh frames are "
+      "annotated. Prints per log the frames, how many score at least --t-info (informative) and "
+      "the proposed frames. Oculus pings of message version 0 and 1 carry no stamp: give "
+      "--frame-period-s.");
+  PredictSonarFramesArgs ps;
+  predict_sonar
+      ->add_option("logs", ps.logs, "sonar logs: Oculus ping logs, .aris files or image folders")
+      ->required();
+  predict_sonar->add_option("--weights", ps.weights, "the scorer's weights file")->required();
+  predict_sonar->add_option("--t-info", ps.proposer.t_info, "score a frame needs to be a candidate")
+      ->check(kDecimalNumber)
+      ->capture_default_str();
+  predict_sonar
+      ->add_option("--t-motion-s", ps.proposer.t_motion_s,
+                   "seconds between the last proposal and a candidate's stamp")
+      ->check(kDecimalNumber)
+      ->capture_default_str();
+  predict_sonar
+      ->add_option("--n-thresh", ps.proposer.n_thresh, "stop after this many annotated frames")
+      ->transform(whole_number(1, std::numeric_limits<int>::max()))
+      ->capture_default_str();
+  predict_sonar
+      ->add_option("--annotation-s", ps.annotation_s,
+                   "seconds the operator takes for each proposed frame (the seed's measured mean "
+                   "for the X target)")
+      ->check(kDecimalNumber)
+      ->capture_default_str();
+  predict_sonar
+      ->add_option("--frame-period-s", ps.frame_period_s,
+                   "stamp frame k of every log at k x this many seconds, in place of its stamps "
+                   "(default: the log's stamps)")
+      ->check(kFinitePositive);
+  predict_sonar->add_option("--threads", ps.threads, "CPU threads")
+      ->transform(whole_number(1, kMaxTrainThreads))
+      ->capture_default_str();
+  predict_sonar->add_option("--out", ps.out, "also write a row per frame to this CSV file");
+  predict_sonar->add_flag("--force", ps.force, "replace an existing --out file");
+
   auto* run =
       app.add_subcommand("run", "run scenarios: simulate or read, estimate, evaluate, gate");
   RunOptions ro;
@@ -577,6 +624,7 @@ int run_cli(int argc, char** argv) {
     if (train_sonar->parsed()) return train_sonar_scorer_command(ts);
     if (predict_cfg->parsed()) return predict_arm_configuration_command(pc);
     if (predict_psi->parsed()) return predict_arm_pressures_command(pp);
+    if (predict_sonar->parsed()) return predict_sonar_frames_command(ps);
     if (generate->parsed()) {
       go.scenario = go_scenario;
       go.out = folder_argument(go_out);
