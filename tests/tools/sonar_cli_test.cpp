@@ -382,15 +382,34 @@ TEST(ToolsSonarCli, RealismReadsArisInAnyCaseAndRefusesWhatItCannotCompare) {
   EXPECT_EQ(m["realism"]["real_pings"], 2);
 
   // A log the readers accept but the report cannot fit (every intensity 0): exit 2, naming the
-  // log, and no half-written scenario folder.
+  // log, from validate as from run, before the run folder is made (the log was read only once
+  // the run had started).
   write_labelled_log(dir / "black", {false});  // frame 0 of write_labelled_log is all 0
   r = realism(dir / "runs_black", dir / "black");
   EXPECT_EQ(r.exit_code, 2) << r.out << r.err;
-  EXPECT_NE(r.out.find((dir / "black").string() +
+  EXPECT_NE(r.err.find((dir / "black").string() +
                        ": cannot be compared with simulated pings: all amplitudes are 0"),
             std::string::npos)
       << r.out << r.err;
-  EXPECT_TRUE(scenario_folders(dir / "runs_black").empty());
+  EXPECT_FALSE(fs::exists(dir / "runs_black"));
+  const fs::path sc = test::source_dir() / "scenarios" / "sonar" / "realism_oculus.yaml";
+  const auto v = test::run_command(exe() + " -q validate " + q(sc) +
+                                   " --set sonar.realism.real=" + q(dir / "black"));
+  EXPECT_EQ(v.exit_code, 2) << v.err;
+  EXPECT_NE(v.err.find((dir / "black").string() + ": cannot be compared"), std::string::npos)
+      << v.err;
+  // A truncated Oculus file: the reader's byte offset, at validation.
+  {
+    std::ifstream in(test::real_data_dir() / "oculus_m1200d" / "one_ping_8bit.raw",
+                     std::ios::binary);
+    std::string bytes(std::istreambuf_iterator<char>(in), {});
+    bytes.resize(10);
+    std::ofstream(dir / "short.raw", std::ios::binary) << bytes;
+  }
+  const auto t = test::run_command(exe() + " -q validate " + q(sc) +
+                                   " --set sonar.realism.real=" + q(dir / "short.raw"));
+  EXPECT_EQ(t.exit_code, 2) << t.err;
+  EXPECT_NE(t.err.find((dir / "short.raw").string() + ": byte "), std::string::npos) << t.err;
 
   // An Oculus ping whose outer beam edge reaches past 90 deg: the reader accepts each bearing,
   // the fan cannot be drawn.
@@ -408,12 +427,12 @@ TEST(ToolsSonarCli, RealismReadsArisInAnyCaseAndRefusesWhatItCannotCompare) {
   std::ofstream(dir / "wide.raw", std::ios::binary) << real;
   r = realism(dir / "runs_wide", dir / "wide.raw");
   EXPECT_EQ(r.exit_code, 2) << r.out << r.err;
-  EXPECT_NE(r.out.find((dir / "wide.raw").string() +
+  EXPECT_NE(r.err.find((dir / "wide.raw").string() +
                        ": cannot be compared with simulated pings: ping 0's outer beam edges "
                        "reach"),
             std::string::npos)
       << r.out << r.err;
-  EXPECT_TRUE(scenario_folders(dir / "runs_wide").empty());
+  EXPECT_FALSE(fs::exists(dir / "runs_wide"));
 }
 
 // A pass shorter than one ping interval, and an operator whose mean time per frame is below the

@@ -38,6 +38,7 @@ void SonarRunner::check(const scenario::Value& resolved) const {
     return;
   }
   one_ping(s.at("duration_s"), "duration_s");
+  if (experiment == "realism") check_realism_experiment(s);
   if (experiment != "realism" && s.at("scorer").at("weights").as_string().empty()) {
     one_ping(s.at("scorer").at("pass_duration_s"), "scorer.pass_duration_s");
   }

@@ -96,22 +96,43 @@ report::PngBytes side_by_side(const geom::FanImage& a, const SonarPing& simulate
   return canvas.png();
 }
 
-}  // namespace
+// The real log of sonar.realism.real, read and checked as the report needs it.
+struct RealLog {
+  std::string path;
+  std::vector<SonarPing> pings;
+  RealSide side;
+};
 
-void run_realism_experiment(const SonarLab& lab, const scenario::Value& s, RunContext& ctx) {
+RealLog read_real_log(const scenario::Value& s) {
   const scenario::Value& r = s.at("realism");
-  const std::string real_path = r.at("real").as_string();
-  if (real_path.empty()) {
+  RealLog log;
+  log.path = r.at("real").as_string();
+  if (log.path.empty()) {
     const auto& o = r.origin();
     throw InputError::at_line(o.file, o.line, o.column,
                               "sonar.realism.real must name a real log (an Oculus message file, "
                               "an ARIS file or an image-folder log)");
   }
-  const std::vector<SonarPing> real = io::read_sonar_log(real_path);
-  if (real.empty()) throw InputError::in_file(real_path, "holds no ping");
+  log.pings = io::read_sonar_log(log.path);
+  if (log.pings.empty()) throw InputError::in_file(log.path, "holds no ping");
   metrics::RealismOptions ro;
   ro.range_bands = static_cast<std::size_t>(r.at("range_bands").as_int());
-  const RealSide real_side = compare_real(real, real_path, ro);
+  log.side = compare_real(log.pings, log.path, ro);
+  return log;
+}
+
+}  // namespace
+
+void check_realism_experiment(const scenario::Value& s) { read_real_log(s); }
+
+void run_realism_experiment(const SonarLab& lab, const scenario::Value& s, RunContext& ctx) {
+  const scenario::Value& r = s.at("realism");
+  const RealLog real_log = read_real_log(s);
+  const std::string& real_path = real_log.path;
+  const std::vector<SonarPing>& real = real_log.pings;
+  const RealSide& real_side = real_log.side;
+  metrics::RealismOptions ro;
+  ro.range_bands = static_cast<std::size_t>(r.at("range_bands").as_int());
   const double duration = s.at("duration_s").as_double();
   const SonarPass pass =
       simulate_pass(lab, lab.scene, lab.path, duration, lab.stream("realism", 0));

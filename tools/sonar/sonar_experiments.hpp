@@ -28,6 +28,9 @@ void run_sonar_pipeline(const SonarLab& lab, const scenario::Value& sonar, RunCo
 void run_transfer_experiment(const SonarLab& lab, const scenario::Value& sonar, RunContext& ctx);
 void run_frames_experiment(const SonarLab& lab, const scenario::Value& sonar, RunContext& ctx);
 void run_proposal_experiment(const SonarLab& lab, const scenario::Value& sonar, RunContext& ctx);
+// Reads sonar.realism.real as the realism report does, so that validate refuses a log the report
+// cannot take (missing, malformed, no ping, nothing to compare) before a run folder is made.
+void check_realism_experiment(const scenario::Value& sonar);
 // The realism report: simulated frames beside a real log (histogram, speckle fit, mean
 // intensity against range) and the scorer on the real frames.
 void run_realism_experiment(const SonarLab& lab, const scenario::Value& sonar, RunContext& ctx);
