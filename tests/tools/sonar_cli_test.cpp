@@ -20,6 +20,7 @@
 #include "core/io/sonar_image_log.hpp"
 #include "estimators/sonar/frame_scorer.hpp"
 #include "tests/support/test_paths.hpp"
+#include "tests/tools/sonar_test_logs.hpp"
 #include "tools/generate/manifest.hpp"
 
 namespace sb {
@@ -228,20 +229,7 @@ TEST(ToolsSonarCli, AsfmFilterMatchingNothingStopsTheRunUpFront) {
   EXPECT_FALSE(fs::exists(dir / "runs")) << "nothing is written before the checks";
 }
 
-// Labelled 8 x 8 frames (the labels given), written as an image log.
-void write_labelled_log(const fs::path& dir, const std::vector<bool>& labels) {
-  std::vector<SonarFrame> frames(labels.size());
-  for (std::size_t k = 0; k < labels.size(); ++k) {
-    SonarPing& p = frames[k].ping;
-    p.stamp_s = 0.1 * static_cast<double>(k);
-    for (int c = 0; c < 8; ++c) p.bearings_rad.push_back(-0.35f + 0.1f * static_cast<float>(c));
-    for (int i = 0; i < 8; ++i) p.ranges_m.push_back(1.0f + 0.5f * static_cast<float>(i));
-    p.intensity = SonarPing::Image::Constant(8, 8, static_cast<float>(10 * k));
-    frames[k].labelled = true;
-    frames[k].informative = labels[k];
-  }
-  io::write_sonar_image_log(dir, frames);
-}
+using test::write_labelled_log;
 
 TEST(ToolsSonarCli, TrainSonarScorerChecksItsInputsBeforeTraining) {
   const fs::path dir = test::scratch_dir("sonar_train_checks");

@@ -22,6 +22,7 @@
 #include "estimators/sonar/frame_scorer.hpp"
 #include "estimators/sonar/proposer.hpp"
 #include "tests/support/test_paths.hpp"
+#include "tests/tools/sonar_test_logs.hpp"
 
 namespace sb {
 namespace {
@@ -57,21 +58,7 @@ sonar:
       radius_m: 4.5
 )";
 
-// Labelled 8 x 8 frames of constant intensity 10 k (frame k), written as an image log: a DCT +
-// SVM scorer trains on them in a second.
-void write_labelled_log(const fs::path& dir, const std::vector<bool>& labels) {
-  std::vector<SonarFrame> frames(labels.size());
-  for (std::size_t k = 0; k < labels.size(); ++k) {
-    SonarPing& p = frames[k].ping;
-    p.stamp_s = 0.1 * static_cast<double>(k);
-    for (int c = 0; c < 8; ++c) p.bearings_rad.push_back(-0.35f + 0.1f * static_cast<float>(c));
-    for (int i = 0; i < 8; ++i) p.ranges_m.push_back(1.0f + 0.5f * static_cast<float>(i));
-    p.intensity = SonarPing::Image::Constant(8, 8, static_cast<float>(10 * k));
-    frames[k].labelled = true;
-    frames[k].informative = labels[k];
-  }
-  io::write_sonar_image_log(dir, frames);
-}
+using test::write_labelled_log;
 
 // Two ARIS 3000 frames, 128 beams by 40 samples, 0.1 s apart.
 void write_aris_log(const fs::path& file) {
