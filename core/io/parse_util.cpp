@@ -14,13 +14,13 @@ namespace sb::io::detail {
 
 bool LineCursor::next(Line& line) {
   if (pos_ >= text_.size()) return false;
-  const std::size_t end = text_.find('\n', pos_);
-  const std::size_t stop = end == std::string_view::npos ? text_.size() : end;
-  std::string_view t = text_.substr(pos_, stop - pos_);
-  if (!t.empty() && t.back() == '\r') t.remove_suffix(1);
-  line.text = t;
+  // A line ends at '\n', "\r\n" or a lone '\r' (classic Mac OS), as in the CSV reader.
+  const std::size_t stop = std::min(text_.find_first_of("\r\n", pos_), text_.size());
+  line.text = text_.substr(pos_, stop - pos_);
   line.number = next_number_++;
-  pos_ = end == std::string_view::npos ? text_.size() : end + 1;
+  pos_ = stop;
+  if (pos_ < text_.size() && text_[pos_] == '\r') ++pos_;
+  if (pos_ < text_.size() && text_[pos_] == '\n') ++pos_;
   return true;
 }
 

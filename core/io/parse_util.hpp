@@ -25,7 +25,7 @@ static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__,
 
 struct Line {
   std::size_t number = 0;  // counts from 1
-  std::string_view text;   // without '\n' and a trailing '\r'
+  std::string_view text;   // without its line end ('\n', "\r\n" or a lone '\r')
 };
 
 // Walks the lines of a text buffer without copying it.
@@ -33,7 +33,8 @@ class LineCursor {
  public:
   explicit LineCursor(std::string_view text, std::size_t first_line_number = 1)
       : text_(text), next_number_(first_line_number) {}
-  // Next line, or false at the end. A last line without '\n' counts as a line.
+  // Next line, or false at the end. Lines end at '\n', "\r\n" or a lone '\r'; a last line
+  // without one counts as a line.
   bool next(Line& line);
   // Byte offset of the start of the next line (== text size at the end).
   std::size_t offset() const { return pos_; }

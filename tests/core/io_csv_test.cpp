@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include "core/io/csv.hpp"
+#include "core/io/tum.hpp"
 #include "tests/core/io_test_support.hpp"
 #include "tests/support/test_paths.hpp"
 
@@ -173,6 +174,24 @@ TEST(IoCsv, TextCloudsMapNamedColumnsAndNameBadValues) {
   spit(dir / "e.csv", "a,b,c\n1,2,3\n");
   msg = input_error_of([&] { sb::io::read_point_cloud_text(dir / "e.csv"); });
   EXPECT_NE(msg.find(":1: header names no x, y and z columns"), std::string::npos) << msg;
+}
+
+// A whitespace-separated cloud with lone-CR line ends (classic Mac OS) was one line of nine values,
+// read as a single point with no error. Its lines are lines, as in the CSV reader, and so are a
+// trajectory's.
+TEST(IoCsv, LoneCarriageReturnsEndTheLinesOfTextCloudsAndTrajectories) {
+  const auto dir = sb::test::scratch_dir("text_lone_cr");
+  spit(dir / "a.txt", "1 2 3\r4 5 6\r7 8 9\r");
+  const sb::PointCloud a = sb::io::read_point_cloud_text(dir / "a.txt");
+  ASSERT_EQ(a.size(), 3u);
+  EXPECT_EQ(a.xyz[2], Eigen::Vector3f(7, 8, 9));
+  spit(dir / "b.txt", "1 2 3\r\n4 5 6\r7 8\n");
+  const std::string msg = input_error_of([&] { sb::io::read_point_cloud_text(dir / "b.txt"); });
+  EXPECT_NE(msg.find(":3:1: expected 3 values (as on line 1), got 2"), std::string::npos) << msg;
+  spit(dir / "t.txt", "0 0 0 0 0 0 0 1\r0.1 1 0 0 0 0 0 1\r0.2 2 0 0 0 0 0 1");
+  const sb::Trajectory t = sb::io::read_tum(dir / "t.txt");
+  ASSERT_EQ(t.size(), 3u);
+  EXPECT_EQ(t.poses[2].translation().x(), 2.0);
 }
 
 TEST(IoCsv, FailedWritesLeaveNoFile) {
