@@ -182,9 +182,15 @@ class LogReader {
       const std::string& h = t_.header[c];
       const auto role = classify(h);
       if (!role) {
+        // A header of one field that holds ';' or a tab: another delimiter, not unknown names.
+        const std::size_t other = t_.header.size() == 1 ? h.find_first_of(";\t") : h.npos;
+        const std::string delimiter = other == h.npos ? "" : (h[other] == ';' ? "';'" : "tabs");
         throw InputError::at_line(
             t_.source, t_.header_line, c + 1,
-            "unknown column " + detail::quoted(h) + "; expected " + kColumnForms);
+            "unknown column " + detail::quoted(h) + "; expected " + kColumnForms +
+                (delimiter.empty() ? ""
+                                   : ": the header is one field whose names are separated by " +
+                                         delimiter + "; separate the fields with ','"));
       }
       const auto [it, fresh] = seen.emplace(h, c);
       if (!fresh) {

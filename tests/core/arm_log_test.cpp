@@ -398,6 +398,31 @@ TEST(ArmLog, DropoutMayHaveANanPosition) {
       << inf;
 }
 
+// A log saved with ';' (a spreadsheet set for decimal commas) or tabs between its fields was
+// refused as one unknown column; the message now says which delimiter it found.
+TEST(ArmLog, AHeaderSeparatedBySemicolonsOrTabsSaysSo) {
+  std::string semi = std::string(kHeader) + "0,35,1,0,1,0,0,1\n";
+  for (char& ch : semi) ch = ch == ',' ? ';' : ch;
+  const std::string s = reject("semicolons", semi);
+  EXPECT_NE(s.find(at("semicolons", "1:1: unknown column 'time_s;configuration;")),
+            std::string::npos)
+      << s;
+  EXPECT_NE(s.find(": the header is one field whose names are separated by ';'; separate the "
+                   "fields with ','"),
+            std::string::npos)
+      << s;
+  std::string tabs = std::string(kHeader) + "0,35,1,0,1,0,0,1\n";
+  for (char& ch : tabs) ch = ch == ',' ? '\t' : ch;
+  const std::string t = reject("tabs", tabs);
+  EXPECT_NE(t.find("whose names are separated by tabs; separate the fields with ','"),
+            std::string::npos)
+      << t;
+  // An unknown name in a comma-separated header gets no such hint.
+  const std::string u = reject("unknown_name", "time_s;x,configuration\n0,35\n");
+  EXPECT_NE(u.find("unknown column 'time_s;x'"), std::string::npos) << u;
+  EXPECT_EQ(u.find("separated by"), std::string::npos) << u;
+}
+
 TEST(ArmLog, EmptyAndHeaderOnlyFilesAreRejected) {
   const std::string header_only = reject("header_only", kHeader);
   EXPECT_NE(header_only.find(at("header_only", "1: the header is followed by no data rows")),
