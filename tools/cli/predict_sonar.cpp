@@ -12,6 +12,7 @@
 #include "core/io/csv.hpp"
 #include "core/io/parse_util.hpp"
 #include "core/io/sonar_log.hpp"
+#include "core/report/format.hpp"
 #include "estimators/learn/runtime.hpp"
 #include "estimators/sonar/frame_scorer.hpp"
 #include "tools/cli/train_common.hpp"
@@ -79,12 +80,6 @@ std::vector<double> stamps_of(const std::vector<SonarPing>& pings, const fs::pat
   return stamps;
 }
 
-std::string fixed(double x, int digits) {
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), "%.*f", digits, x);
-  return buf;
-}
-
 }  // namespace
 
 int predict_sonar_frames_command(const PredictSonarFramesArgs& a) {
@@ -144,8 +139,9 @@ int predict_sonar_frames_command(const PredictSonarFramesArgs& a) {
     if (!s.run.proposed.empty()) {
       std::printf("  %8s %14s %8s\n", "frame", "stamp_s", "score");
       for (std::size_t k : s.run.proposed) {
-        std::printf("  %8zu %14s %8s\n", k, fixed(s.stamps_s[k], 3).c_str(),
-                    fixed(s.scores[k], 4).c_str());
+        std::printf("  %8zu %14s %8s\n", k,
+                    report::format_number(s.stamps_s[k], report::NumberFormat::kFixed, 3).c_str(),
+                    report::format_number(s.scores[k], report::NumberFormat::kFixed, 4).c_str());
       }
     }
     const std::set<std::size_t> candidates(s.run.candidates.begin(), s.run.candidates.end());
