@@ -39,19 +39,29 @@ SonarLogFormat sonar_log_format(const std::filesystem::path& path) {
   return ext == ".aris" ? SonarLogFormat::kAris : SonarLogFormat::kOculus;
 }
 
-std::vector<SonarPing> read_sonar_log(const std::filesystem::path& path) {
-  std::vector<SonarPing> pings;
+std::vector<SonarFrame> read_sonar_log_frames(const std::filesystem::path& path) {
+  std::vector<SonarFrame> frames;
+  const auto add = [&frames](SonarPing&& ping) {
+    frames.emplace_back();
+    frames.back().ping = std::move(ping);
+  };
   switch (sonar_log_format(path)) {
     case SonarLogFormat::kImageFolder:
-      for (auto& f : read_sonar_image_log(path)) pings.push_back(std::move(f.ping));
+      frames = read_sonar_image_log(path);
       break;
     case SonarLogFormat::kAris:
-      pings = read_aris(path).frames;
+      for (auto& p : read_aris(path).frames) add(std::move(p));
       break;
     case SonarLogFormat::kOculus:
-      for (auto& p : read_oculus_file(path)) pings.push_back(std::move(p.ping));
+      for (auto& p : read_oculus_file(path)) add(std::move(p.ping));
       break;
   }
+  return frames;
+}
+
+std::vector<SonarPing> read_sonar_log(const std::filesystem::path& path) {
+  std::vector<SonarPing> pings;
+  for (auto& f : read_sonar_log_frames(path)) pings.push_back(std::move(f.ping));
   return pings;
 }
 

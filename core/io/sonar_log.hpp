@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "core/types/sonar_frame.hpp"
 #include "core/types/sonar_ping.hpp"
 
 namespace sb::io {
@@ -24,5 +25,9 @@ SonarLogFormat sonar_log_format(const std::filesystem::path& path);
 // read_sonar_image_log), with the stamps and indices that reader gives. Throws that reader's
 // InputError, or sonar_log_format's.
 std::vector<SonarPing> read_sonar_log(const std::filesystem::path& path);
+
+// The same pings as frames: an image-folder log's keep the navigation and labels of its
+// frames.csv; an Oculus or ARIS log's frames have neither (the formats hold none).
+std::vector<SonarFrame> read_sonar_log_frames(const std::filesystem::path& path);
 
 }  // namespace sb::io

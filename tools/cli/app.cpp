@@ -19,6 +19,7 @@
 #include "core/runtime/allocator.hpp"
 #include "core/scenario/schema.hpp"
 #include "tools/cli/convert.hpp"
+#include "tools/cli/convert_sonar.hpp"
 #include "tools/cli/predict_arm.hpp"
 #include "tools/cli/predict_sonar.hpp"
 #include "tools/cli/train.hpp"
@@ -253,15 +254,35 @@ int run_cli(int argc, char** argv) {
       ->required();
   add_set_option(*gates, gates_sets, false);
 
-  auto* convert = app.add_subcommand("convert", "convert a point cloud between file formats");
+  auto* convert =
+      app.add_subcommand("convert", "convert a point cloud or a sonar log between file formats");
+  convert->footer(
+      "Point clouds: kitti, nclt, nclt-hits (read only), ply, pcd, text, npy, told by the "
+      "extension. Sonar logs: oculus (read only), aris, sonar-images (an image-folder log, "
+      "docs/sonar-logs.md): a folder IN is an image-folder log, an IN named .aris an ARIS "
+      "recording, any other file an Oculus ping log (give --from oculus when OUT does not tell); "
+      "an OUT named .aris is written as ARIS, any other as an image-folder log, e.g. `statebench "
+      "convert rec.aris frames/`. An image-folder log stores bearings as an even spread over the "
+      "sector (a warning gives how far the log's table lies from it), intensities as 8-bit "
+      "levels (16-bit Oculus samples are rounded) and one grid (a frame of another range or "
+      "shape is refused); to label it for `train sonar-scorer`, add an `informative` column of "
+      "0 or 1 to its frames.csv. --force replaces an image-folder log convert wrote, never "
+      "another folder.");
   ConvertOptions co;
-  convert->add_option("in", co.in, "input cloud")->required();
-  convert->add_option("out", co.out, "output cloud")->required();
+  convert->add_option("in", co.in, "input cloud or sonar log")->required();
+  convert->add_option("out", co.out, "output cloud, sonar log file or folder")->required();
+  std::vector<std::string> convert_formats = cloud_formats();
+  convert_formats.insert(convert_formats.end(), sonar_formats().begin(), sonar_formats().end());
   convert->add_option("--from", co.from, "input format (default: from the extension)")
-      ->check(CLI::IsMember(cloud_formats()));
+      ->check(CLI::IsMember(convert_formats));
   convert->add_option("--to", co.to, "output format (default: from the extension)")
-      ->check(CLI::IsMember(cloud_formats()));
+      ->check(CLI::IsMember(convert_formats));
   convert->add_flag("--ascii", co.ascii, "PCD output as text");
+  convert
+      ->add_option("--frame-period-s", co.frame_period_s,
+                   "sonar logs: stamp frame k at k x this many seconds, in place of its stamps "
+                   "(Oculus pings of message version 0 and 1 carry none; default: the log's)")
+      ->check(kFinitePositive);
   convert->add_flag("--force", co.force, "replace an existing output file");
 
   auto* generate = app.add_subcommand(
@@ -617,7 +638,8 @@ int run_cli(int argc, char** argv) {
     }
     if (traj->parsed()) return eval_traj(et);
     if (gates->parsed()) return eval_gates(gates_scenario, gates_metrics, gates_sets);
-    if (convert->parsed()) return convert_cloud(co);
+    if (convert->parsed())
+      return is_sonar_conversion(co) ? convert_sonar_log(co) : convert_cloud(co);
     if (train_dae->parsed()) return train_dae_command(td);
     if (train_clf->parsed()) return train_arm_classifier_command(tc);
     if (train_load->parsed()) return train_arm_load_command(tl);

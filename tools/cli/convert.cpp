@@ -28,8 +28,8 @@ std::string format_of(const std::string& given, const std::string& path) {
   if (ext == ".csv" || ext == ".txt") return "text";
   if (ext == ".npy") return "npy";
   throw UsageError("cannot tell the format of '" + path +
-                   "' from its extension; give --from or --to (kitti, nclt, nclt-hits, ply, pcd, "
-                   "text, npy)");
+                   "' from its extension; give --from or --to (point clouds: kitti, nclt, "
+                   "nclt-hits, ply, pcd, text, npy; sonar logs: oculus, aris, sonar-images)");
 }
 
 // "(2, 3)", as NumPy prints a shape.

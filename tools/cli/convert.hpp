@@ -1,4 +1,5 @@
-// `statebench convert IN OUT`: point clouds between the formats of core/io.
+// `statebench convert IN OUT`: point clouds between the formats of core/io (sonar logs:
+// tools/cli/convert_sonar.hpp).
 //
 // Formats by extension: .bin KITTI velodyne scan, .ply, .pcd (binary; --ascii for text), .csv and
 // .txt text clouds (write: CSV with a header), .npy (write: float32 N x 7 of x, y, z, intensity,
@@ -17,6 +18,9 @@ struct ConvertOptions {
   std::string from, to;  // empty: from the extension
   bool ascii = false;    // PCD text output
   bool force = false;    // replace an existing OUT
+  // Sonar logs only: > 0 stamps frame k at k x this (Oculus pings of message version 0 and 1
+  // carry no time); 0 keeps the log's stamps.
+  double frame_period_s = 0.0;
 };
 
 // Prints the point count and bounds to stdout. Throws InputError (bad input) and UsageError.
