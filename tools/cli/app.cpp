@@ -283,7 +283,8 @@ int run_cli(int argc, char** argv) {
                    "sonar logs: stamp frame k at k x this many seconds, in place of its stamps "
                    "(Oculus pings of message version 0 and 1 carry none; default: the log's)")
       ->check(kFinitePositive);
-  convert->add_flag("--force", co.force, "replace an existing output file");
+  convert->add_flag("--force", co.force,
+                    "replace an existing output file, or an image-folder log convert wrote");
 
   auto* generate = app.add_subcommand(
       "generate",
