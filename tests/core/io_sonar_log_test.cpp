@@ -6,6 +6,7 @@
 
 #include "core/io/aris.hpp"
 #include "core/io/oculus.hpp"
+#include "core/io/sonar_image_log.hpp"
 #include "core/io/sonar_log.hpp"
 #include "tests/core/io_test_support.hpp"
 #include "tests/support/test_paths.hpp"
@@ -46,6 +47,40 @@ TEST(IoSonarLog, AFolderIsAnImageLogAnArisNameInAnyCaseArisAndAnyOtherFileOculus
                 .find((dir / "missing.raw").string() + ": no such file or folder; expected a "
                                                        "sonar log"),
             std::string::npos);
+}
+
+// As frames, an image log keeps its labels and navigation (convert writes them again); an Oculus
+// log's frames have neither.
+TEST(IoSonarLog, FramesOfAnImageLogKeepTheirLabelsAndNavigation) {
+  const fs::path dir = sb::test::scratch_dir("io_sonar_log_frames");
+  std::vector<sb::SonarFrame> frames(2);
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    sb::SonarPing& p = frames[k].ping;
+    p.stamp_s = 0.5 * static_cast<double>(k);
+    p.bearings_rad = {-0.25f, 0.25f};
+    p.ranges_m = {1.0f, 2.0f, 3.0f};
+    p.intensity = sb::SonarPing::Image::Constant(3, 2, 40.0f * static_cast<float>(k + 1));
+    frames[k].has_navigation = true;
+    frames[k].nav_pose.translation() = Eigen::Vector3d(1.5 * static_cast<double>(k), 2.0, -3.0);
+    frames[k].labelled = true;
+    frames[k].informative = k == 1;
+  }
+  sb::io::write_sonar_image_log(dir / "log", frames);
+  const auto back = sb::io::read_sonar_log_frames(dir / "log");
+  ASSERT_EQ(back.size(), 2u);
+  for (std::size_t k = 0; k < back.size(); ++k) {
+    EXPECT_TRUE(back[k].labelled) << k;
+    EXPECT_EQ(back[k].informative, k == 1) << k;
+    EXPECT_TRUE(back[k].has_navigation) << k;
+    EXPECT_EQ(back[k].nav_pose.translation(), frames[k].nav_pose.translation()) << k;
+    EXPECT_EQ(back[k].ping.intensity, frames[k].ping.intensity) << k;
+  }
+  const fs::path real = sb::test::real_data_dir() / "oculus_m1200d" / "one_ping_8bit.raw";
+  const auto oculus = sb::io::read_sonar_log_frames(real);
+  ASSERT_EQ(oculus.size(), 1u);
+  EXPECT_FALSE(oculus[0].labelled);
+  EXPECT_FALSE(oculus[0].has_navigation);
+  EXPECT_EQ(oculus[0].ping.intensity, sb::io::read_sonar_log(real)[0].intensity);
 }
 
 }  // namespace
