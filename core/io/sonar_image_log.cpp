@@ -7,6 +7,8 @@
 #include <cctype>
 #include <climits>
 #include <cmath>
+#include <cstdlib>
+#include <limits>
 #include <map>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -50,6 +52,7 @@ constexpr double kMaxRangeM = 10000.0;
 struct GeometryFile {
   SonarImageGeometry g;
   std::size_t range_line = 0;
+  std::size_t bearings_line = 0;  // the line of bearings_deg, 0 when not given
 };
 
 const char* node_kind(const YAML::Node& n) {
@@ -80,7 +83,7 @@ GeometryFile read_geometry(const std::filesystem::path& path) {
   }
   // yaml-cpp keeps every entry of a map that repeats a key, so the last one would silently win.
   std::map<std::string, std::size_t> seen;  // key -> its line
-  std::size_t min_line = 0, max_line = 0;
+  std::size_t min_line = 0, max_line = 0, fov_line = 0;
   for (const auto& kv : root) {
     const YAML::Mark key_mark = kv.first.Mark();
     const auto key_line = static_cast<std::size_t>(key_mark.line + 1);
@@ -124,6 +127,7 @@ GeometryFile read_geometry(const std::filesystem::path& path) {
                    "beams port to starboard)");
       }
     } else if (key == "field_of_view_deg") {
+      fov_line = key_line;
       g.field_of_view_deg = number();
       if (!(g.field_of_view_deg >= kMinFieldOfViewDeg &&
             g.field_of_view_deg < kMaxFieldOfViewDeg)) {
@@ -131,6 +135,43 @@ GeometryFile read_geometry(const std::filesystem::path& path) {
             "expected a sector of at least 1 deg and under 180 deg (an imaging sonar's "
             "fan), got " +
             value);
+      }
+    } else if (key == "bearings_deg") {
+      out.bearings_line = key_line;
+      if (!kv.second.IsSequence()) {
+        throw fail(std::string("expected a list of beam centres in degrees, got ") +
+                   node_kind(kv.second));
+      }
+      for (const auto& item : kv.second) {
+        const YAML::Mark at = item.Mark();
+        const auto item_fail = [&](const std::string& message) {
+          return InputError::at_line(
+              file, static_cast<std::size_t>(at.line + 1), static_cast<std::size_t>(at.column + 1),
+              "bearings_deg: beam " + std::to_string(g.bearings_deg.size()) + ": " + message);
+        };
+        const std::string text = item.IsScalar() ? item.Scalar() : std::string();
+        double v = 0.0;
+        if (!item.IsScalar() || !detail::parse_double(text, v) || !std::isfinite(v)) {
+          throw item_fail("expected a finite number, got " +
+                          (item.IsScalar() ? detail::quoted(text) : node_kind(item)));
+        }
+        if (!(std::abs(v) < 0.5 * kMaxFieldOfViewDeg)) {
+          throw item_fail("bearing " + text + " deg; expected strictly between -90 and 90 deg");
+        }
+        // Compared as the float the frames hold, so that beams a float cannot tell apart are
+        // refused here rather than given one bearing.
+        const auto as_float = static_cast<float>(geom::deg2rad(v));
+        if (!g.bearings_deg.empty() &&
+            !(as_float > static_cast<float>(geom::deg2rad(g.bearings_deg.back())))) {
+          throw item_fail("bearing " + text + " deg is not after " +
+                          detail::to_text(g.bearings_deg.back()) +
+                          " deg; expected bearings increasing from port to starboard");
+        }
+        g.bearings_deg.push_back(v);
+      }
+      if (g.bearings_deg.size() < 2 || g.bearings_deg.size() > 1000000) {
+        throw fail("a list of " + std::to_string(g.bearings_deg.size()) +
+                   " bearings; expected one per beam, 2..1000000");
       }
     } else if (key == "min_range_m") {
       g.min_range_m = number();
@@ -156,9 +197,21 @@ GeometryFile read_geometry(const std::filesystem::path& path) {
       if (!(g.frame_period_s > 0.0)) throw fail("expected a period > 0, got " + value);
     } else {
       throw fail(
-          "unknown key; expected layout, field_of_view_deg, min_range_m, max_range_m, "
-          "beams, range_bins, sound_speed_mps, frequency_hz or frame_period_s");
+          "unknown key; expected layout, field_of_view_deg, bearings_deg, min_range_m, "
+          "max_range_m, beams, range_bins, sound_speed_mps, frequency_hz or frame_period_s");
     }
+  }
+  if (fov_line != 0 && out.bearings_line != 0) {
+    throw InputError::at_line(file, std::max(fov_line, out.bearings_line), 0,
+                              "field_of_view_deg (line " + std::to_string(fov_line) +
+                                  ") and bearings_deg (line " + std::to_string(out.bearings_line) +
+                                  ") both give the bearings; expected one of them");
+  }
+  if (out.bearings_line != 0 && g.beams != 0 && g.beams != g.bearings_deg.size()) {
+    throw InputError::at_line(file, out.bearings_line, 0,
+                              "bearings_deg lists " + std::to_string(g.bearings_deg.size()) +
+                                  " bearings, beams is " + std::to_string(g.beams) +
+                                  "; expected one bearing per beam");
   }
   out.range_line = max_line != 0 ? max_line : min_line;
   if (!(g.min_range_m >= 0.0 && g.max_range_m > g.min_range_m)) {
@@ -178,7 +231,27 @@ std::string geometry_yaml(const SonarImageGeometry& g) {
     detail::append_shortest(out, v);
     out += '\n';
   };
-  line("field_of_view_deg", g.field_of_view_deg);
+  if (g.bearings_deg.empty()) {
+    line("field_of_view_deg", g.field_of_view_deg);
+  } else {
+    // Eight to a line, as a flow list: one line of 256 numbers would be hard to read.
+    // Each bearing in the fewest digits that read back to the same float radians, so the
+    // table reads as the sonar gave it (-30, not -30.0000008344650269).
+    out += "bearings_deg: [";
+    for (std::size_t c = 0; c < g.bearings_deg.size(); ++c) {
+      if (c > 0) out += c % 8 == 0 ? ",\n  " : ", ";
+      const auto want = static_cast<float>(geom::deg2rad(g.bearings_deg[c]));
+      std::string text;
+      for (int digits = 6; digits <= 17; ++digits) {
+        text.clear();
+        detail::append_printf(text, ("%." + std::to_string(digits) + "g").c_str(),
+                              g.bearings_deg[c]);
+        if (static_cast<float>(geom::deg2rad(std::strtod(text.c_str(), nullptr))) == want) break;
+      }
+      out += text;
+    }
+    out += "]\n";
+  }
   line("min_range_m", g.min_range_m);
   line("max_range_m", g.max_range_m);
   out += "beams: " + std::to_string(g.beams) + "\n";
@@ -192,6 +265,12 @@ std::string geometry_yaml(const SonarImageGeometry& g) {
 
 std::vector<float> grid_bearings(const SonarImageGeometry& g, std::size_t beams) {
   std::vector<float> b(beams);
+  if (!g.bearings_deg.empty()) {
+    for (std::size_t c = 0; c < beams; ++c) {
+      b[c] = static_cast<float>(geom::deg2rad(g.bearings_deg[c]));
+    }
+    return b;
+  }
   const double fov = geom::deg2rad(g.field_of_view_deg);
   for (std::size_t c = 0; c < beams; ++c) {
     b[c] = static_cast<float>(-0.5 * fov +
@@ -485,6 +564,12 @@ std::vector<SonarFrame> read_sonar_image_log(const std::filesystem::path& dir) {
                        " (range bins x beams); expected at least 2 range bins and 2 beams");
     }
     if (bearings.empty()) {
+      if (!g.bearings_deg.empty() && g.bearings_deg.size() != cols) {
+        throw InputError::at_line(yaml, geometry.bearings_line, 0,
+                                  "bearings_deg lists " + std::to_string(g.bearings_deg.size()) +
+                                      " bearings, but image " + detail::quoted(e.name) + " has " +
+                                      std::to_string(cols) + " beams; expected one per beam");
+      }
       bearings = grid_bearings(g, cols);
       ranges = grid_ranges(g, rows);
       // Bin centres are kept as float: a window too narrow for its bins collapses them.
@@ -554,7 +639,29 @@ SonarImageGeometry frame_geometry(const std::vector<SonarFrame>& frames, const s
   g.min_range_m = std::max(g.min_range_m, 0.0);
   g.sound_speed_mps = p.sound_speed_mps;
   g.frequency_hz = p.frequency_hz;
-  const std::vector<float> b = grid_bearings(g, g.beams), r = grid_ranges(g, g.range_bins);
+  // Bearings off the even spread (an Oculus table is spaced evenly in their sine) are kept as a
+  // table; within a thousandth of a beam of it they are the spread, as simulated frames are.
+  std::vector<float> b = grid_bearings(g, g.beams);
+  for (std::size_t j = 0; j < g.beams; ++j) {
+    if (std::abs(static_cast<double>(p.bearings_rad[j]) - b[j]) > 1e-3 * db) {
+      for (std::size_t c = 0; c < g.beams; ++c) {
+        if (c > 0 && !(p.bearings_rad[c] > p.bearings_rad[c - 1])) {
+          throw fail(0, "bearings must increase along the image (beam " + std::to_string(c) + ")");
+        }
+        g.bearings_deg.push_back(geom::rad2deg(static_cast<double>(p.bearings_rad[c])));
+      }
+      b = p.bearings_rad;
+      break;
+    }
+  }
+  // Half the spacing to the nearer neighbour: how far a later frame's beam may lie from frame 0's.
+  const auto half_gap = [&b](std::size_t j) {
+    double gap = std::numeric_limits<double>::infinity();
+    if (j > 0) gap = std::min(gap, static_cast<double>(b[j]) - b[j - 1]);
+    if (j + 1 < b.size()) gap = std::min(gap, static_cast<double>(b[j + 1]) - b[j]);
+    return 0.5 * gap;
+  };
+  const std::vector<float> r = grid_ranges(g, g.range_bins);
   for (std::size_t k = 0; k < frames.size(); ++k) {
     const SonarPing& q = frames[k].ping;
     if (!q.consistent()) throw fail(k, "bearings/ranges do not match the image size");
@@ -564,10 +671,9 @@ SonarImageGeometry frame_geometry(const std::vector<SonarFrame>& frames, const s
                         std::to_string(g.range_bins) + " x " + std::to_string(g.beams));
     }
     for (std::size_t j = 0; j < g.beams; ++j) {
-      if (!(std::abs(q.bearings_rad[j] - b[j]) <= 0.5 * db)) {
+      if (!(std::abs(static_cast<double>(q.bearings_rad[j]) - b[j]) <= half_gap(j))) {
         throw fail(k, "beam " + std::to_string(j) +
-                          " is off the even bearing grid of frame 0; "
-                          "an image log stores one grid");
+                          " is off the bearing grid of frame 0; an image log stores one grid");
       }
     }
     for (std::size_t i = 0; i < g.range_bins; ++i) {

@@ -21,6 +21,8 @@
 //   layout: polar            the only layout
 //   field_of_view_deg: 120   horizontal sector, 1 <= fov < 180 deg (an imaging sonar's fan); beam
 //                            c is centred at -fov/2 + (c + 0.5) fov / beams
+//   bearings_deg: [...]      in place of field_of_view_deg: every beam's centre, port to
+//                            starboard, increasing, within (-90, 90) deg, one per beam
 //   min_range_m: 0           near edge of the first range bin
 //   max_range_m: 10          far edge of the last, at most 10 km; bin i is centred at
 //                            min + (i + 0.5) (max - min) / bins
@@ -42,6 +44,7 @@ namespace sb::io {
 // The polar geometry of an image log (sonar.yaml), in the units of the file.
 struct SonarImageGeometry {
   double field_of_view_deg = 120.0;
+  std::vector<double> bearings_deg;  // beam centres port to starboard; empty: the even spread
   double min_range_m = 0.0;
   double max_range_m = 10.0;
   std::size_t beams = 0;       // 0: the first image's width
@@ -67,7 +70,9 @@ struct SonarImageGeometry {
 // twice (the second's line named); an unknown sonar.yaml key, a layout other than polar, a field of
 // view outside [1, 180) deg, ranges with min < 0 or max <= min (the range key's line named), a
 // max_range_m beyond 10 km, a range window too narrow for its bins (their centres, kept as float,
-// would not increase), a count outside 2..1000000, a period that is not positive.
+// would not increase), a count outside 2..1000000, a period that is not positive; a bearings_deg
+// that is not a list of finite numbers increasing within (-90, 90) deg (the item's line named),
+// that is given with field_of_view_deg, or whose count is not the beams.
 std::vector<SonarFrame> read_sonar_image_log(const std::filesystem::path& dir);
 
 struct SonarImageLogWriteOptions {
@@ -78,13 +83,14 @@ struct SonarImageLogWriteOptions {
 // (file, stamp_s, the pose columns when every frame has navigation, informative when every frame
 // is labelled; stamps and positions in their shortest exact text, angles in degrees with 12
 // significant digits so that write -> read -> write gives the same bytes) and sonar.yaml with the
-// geometry of the first frame (field of view = beam spacing x beams, range edges half a bin
+// geometry of the first frame (field of view = beam spacing x beams, or bearings_deg when the
+// bearings lie more than a thousandth of a beam off that even spread; range edges half a bin
 // beyond the first and last centres). The folder is assembled as "<dir>.<pid>-<n>.partial" (a name
 // no folder has yet) and renamed into place, so it appears whole or not at all. Throws InputError
 // naming the folder and the frame (nothing written) when: the folder exists and is not empty and
 // overwrite is false; there are no frames; a frame's ping is inconsistent or has another shape than
 // the first, fewer than 2 beams or bins, bearings or ranges more than half a step away from the
-// even grid of the first frame; an intensity rounds outside 0..255 or is NaN; stamps do not
+// grid of the first frame; an intensity rounds outside 0..255 or is NaN; stamps do not
 // increase; navigation or labels are present on some frames only; the near range edge would be
 // negative.
 void write_sonar_image_log(const std::filesystem::path& dir, const std::vector<SonarFrame>& frames,

@@ -358,6 +358,94 @@ TEST(IoSonarImageLog, GeometryNoSonarProducesIsRejected) {
 
 // A JPEG whose SOF follows bytes that are no marker: libjpeg skips them ("extraneous bytes") and
 // honours the SOF, so the size guard must find it too. 20000 x 20000 pixels from 545 bytes.
+// Bearings spaced evenly in their sine, as an Oculus table is (not an even spread): sonar.yaml
+// lists them as bearings_deg, they read back to the bit, and a second write gives the same bytes.
+// A table within a thousandth of a beam of the even spread is written as the field of view.
+TEST(IoSonarImageLog, ABearingTableOffTheEvenSpreadIsKept) {
+  const auto dir = sb::test::scratch_dir("image_log_bearing_table") / "log";
+  auto frames = sample_frames(2);
+  for (auto& f : frames) {
+    for (std::size_t c = 0; c < 64; ++c) {
+      const double s = std::sin(sb::geom::deg2rad(45.0)) * (-1.0 + (2.0 * c + 1.0) / 64.0);
+      f.ping.bearings_rad[c] = static_cast<float>(std::asin(s));
+    }
+  }
+  sb::io::write_sonar_image_log(dir, frames);
+  const std::string yaml = slurp(dir / "sonar.yaml");
+  EXPECT_EQ(yaml.find("field_of_view_deg"), std::string::npos) << yaml;
+  EXPECT_EQ(yaml.substr(0, 52), "layout: polar\nbearings_deg: [-44.111605, -42.37353, ") << yaml;
+  const auto back = sb::io::read_sonar_image_log(dir);
+  ASSERT_EQ(back.size(), 2u);
+  for (std::size_t k = 0; k < 2; ++k) {
+    EXPECT_EQ(back[k].ping.bearings_rad, frames[k].ping.bearings_rad) << "frame " << k;
+  }
+  const auto again = dir.parent_path() / "again";
+  sb::io::write_sonar_image_log(again, back);
+  EXPECT_EQ(slurp(again / "sonar.yaml"), yaml);
+
+  // A later frame's beam may lie up to half the spacing to its nearer neighbour from frame 0's.
+  auto moved = frames;
+  moved[1].ping.bearings_rad[0] +=
+      0.6f * (frames[0].ping.bearings_rad[1] - frames[0].ping.bearings_rad[0]);
+  const std::string e =
+      input_error_of([&] { sb::io::write_sonar_image_log(dir.parent_path() / "moved", moved); });
+  EXPECT_NE(e.find("frame 1: beam 0 is off the bearing grid of frame 0"), std::string::npos) << e;
+
+  // Float noise on the even spread is the even spread.
+  auto even = sample_frames(1);
+  even[0].ping.bearings_rad[5] = std::nextafter(even[0].ping.bearings_rad[5], 1.0f);
+  sb::io::write_sonar_image_log(dir.parent_path() / "even", even);
+  const std::string even_yaml = slurp(dir.parent_path() / "even" / "sonar.yaml");
+  EXPECT_EQ(even_yaml.substr(0, 34), "layout: polar\nfield_of_view_deg: 8") << even_yaml;
+  EXPECT_EQ(even_yaml.find("bearings_deg"), std::string::npos) << even_yaml;
+}
+
+// bearings_deg: a list of finite bearings increasing within (-90, 90) deg, one per beam, and not
+// together with field_of_view_deg.
+TEST(IoSonarImageLog, ABadBearingTableIsNamedAtItsLine) {
+  const std::string csv = "file,stamp_s\na.png,0\n";  // a.png: 4 range bins x 6 beams
+  const auto has = [](const std::string& message, const std::string& part) {
+    return message.find(part) != std::string::npos;
+  };
+  std::string e = csv_error("table_scalar", csv, "bearings_deg: 30\n");
+  EXPECT_TRUE(has(e,
+                  "sonar.yaml:1:15: bearings_deg: expected a list of beam centres in degrees, "
+                  "got a scalar"))
+      << e;
+  e = csv_error("table_text", csv, "bearings_deg: [-3, -2, x, 0, 1, 2]\n");
+  EXPECT_TRUE(has(e, "sonar.yaml:1:24: bearings_deg: beam 2: expected a finite number, got 'x'"))
+      << e;
+  e = csv_error("table_order", csv, "bearings_deg:\n  - -3\n  - -2\n  - -2\n");
+  EXPECT_TRUE(has(e,
+                  "sonar.yaml:4:5: bearings_deg: beam 2: bearing -2 deg is not after -2 deg; "
+                  "expected bearings increasing from port to starboard"))
+      << e;
+  e = csv_error("table_wide", csv, "bearings_deg: [-90, -2, -1, 0, 1, 2]\n");
+  EXPECT_TRUE(has(e,
+                  "bearings_deg: beam 0: bearing -90 deg; expected strictly between -90 and "
+                  "90 deg"))
+      << e;
+  e = csv_error("table_and_fov", csv,
+                "field_of_view_deg: 30\nbearings_deg: [-3, -2, -1, 0, 1, 2]\n");
+  EXPECT_TRUE(has(e,
+                  "sonar.yaml:2: field_of_view_deg (line 1) and bearings_deg (line 2) both give "
+                  "the bearings; expected one of them"))
+      << e;
+  e = csv_error("table_beams", csv, "beams: 6\nbearings_deg: [-3, -2, -1, 0, 1]\n");
+  EXPECT_TRUE(has(e, "sonar.yaml:2: bearings_deg lists 5 bearings, beams is 6")) << e;
+  e = csv_error("table_image", csv, "bearings_deg: [-3, -2, -1, 0, 1]\n");
+  EXPECT_TRUE(has(e, "sonar.yaml:1: bearings_deg lists 5 bearings, but image 'a.png' has 6 beams"))
+      << e;
+  // Six increasing bearings read as given.
+  const auto dir = sb::test::scratch_dir("image_log_table_ok");
+  write_gray(dir / "a.png", 4, 6, 1);
+  spit(dir / "sonar.yaml", "bearings_deg: [-3, -2, -1.5, 0, 1, 2.25]\n");
+  const auto frames = sb::io::read_sonar_image_log(dir);
+  ASSERT_EQ(frames.size(), 1u);
+  EXPECT_EQ(frames[0].ping.bearings_rad[5], static_cast<float>(sb::geom::deg2rad(2.25)));
+  EXPECT_EQ(frames[0].ping.bearings_rad[2], static_cast<float>(sb::geom::deg2rad(-1.5)));
+}
+
 TEST(IoSonarImageLog, JpegSizeGuardSkipsExtraneousBytesAsLibjpegDoes) {
   std::string jpeg("\xff\xd8", 2);
   // APP0 (JFIF), 16 bytes long.
@@ -405,7 +493,7 @@ TEST(IoSonarImageLog, WriterRejectsMixedFramesAndOffGridPings) {
   expect(f, "frame 1: stamp 100 s; expected finite, strictly increasing stamps");
   f = sample_frames(2);
   f[1].ping.bearings_rad[3] += 0.1f;
-  expect(f, "frame 1: beam 3 is off the even bearing grid of frame 0");
+  expect(f, "frame 1: beam 3 is off the bearing grid of frame 0");
   f = sample_frames(2);
   f[0].ping.intensity(2, 3) = std::numeric_limits<float>::quiet_NaN();
   expect(f, "frame 0: intensity nan at bin 2, beam 3");

@@ -1,6 +1,6 @@
 // `statebench convert` on sonar logs: the real Oculus M1200d ping and ARIS recordings written by
 // write_aris, each converted into an image-folder log and read back (the same intensities,
-// ranges and stamps; bearings within the deviation the warning states), an image log back into
+// ranges, stamps and bearing table), an image log back into
 // ARIS byte for byte, and every refusal an exit code 2 naming the input or the output, with
 // nothing written and nothing of the user's replaced.
 #include <gtest/gtest.h>
@@ -95,23 +95,20 @@ double max_abs_deg(const std::vector<float>& a, const std::vector<float>& b) {
   return geom::rad2deg(m);
 }
 
-// The real ping, 8-bit: the same intensities and ranges, its stamp; the bearings on the even
-// spread, as far from the table as the warning says (the Oculus table is spaced evenly in the
-// sine of the bearing), and the log reads as every reader of sonar logs reads it.
-TEST(CliSonarConvert, TheRealOculusPingReadsBackWithTheStatedBearingDeviation) {
+// The real ping, 8-bit: the same intensities and ranges, its stamp, and its bearing table to the
+// bit (the Oculus table is spaced evenly in the sine of the bearing, up to 2.3 beams off an even
+// spread, so sonar.yaml lists it); the log reads as every reader of sonar logs reads it.
+TEST(CliSonarConvert, TheRealOculusPingReadsBackWithItsBearingTable) {
   const fs::path dir = test::scratch_dir("sonar-convert-oculus");
   const auto r = convert(real_ping(), (dir / "ping").string() + "/");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.out, real_ping().string() + " (oculus) -> " + (dir / "ping").string() +
                        " (sonar-images): 1 frame(s) of 703 range bins 0.001421 .. 1.997 m x 256 "
                        "beams -30 .. 30 deg\n");
-  EXPECT_NE(r.err.find(real_ping().string() +
-                       ": bearings are stored as an even spread over 60.24 deg (an image-folder "
-                       "log holds no bearing table); the log's bearings lie up to 2.34 beams "
-                       "(0.55 deg) from it (frame 0, beam 49: -17.92 deg, stored as -18.47 deg)"),
-            std::string::npos)
-      << r.err;
-  EXPECT_EQ(r.err.find("intensities"), std::string::npos) << r.err;  // 8-bit: nothing rounded
+  EXPECT_EQ(r.err, "");  // 8-bit, one grid: nothing rounded, nothing lost
+  const std::string yaml = io::read_file(dir / "ping" / "sonar.yaml");
+  EXPECT_EQ(yaml.find("field_of_view_deg"), std::string::npos) << yaml;
+  EXPECT_NE(yaml.find("bearings_deg: [-30, "), std::string::npos) << yaml;
 
   const SonarPing real = io::read_oculus_file(real_ping())[0].ping;
   const std::vector<SonarFrame> back = io::read_sonar_image_log(dir / "ping");
@@ -123,9 +120,7 @@ TEST(CliSonarConvert, TheRealOculusPingReadsBackWithTheStatedBearingDeviation) {
     EXPECT_NEAR(p.ranges_m[i], real.ranges_m[i], 1e-6) << "bin " << i;
   }
   ASSERT_EQ(p.bearings_rad.size(), real.bearings_rad.size());
-  EXPECT_NEAR(max_abs_deg(p.bearings_rad, real.bearings_rad), 0.55, 0.005);
-  EXPECT_NEAR(geom::rad2deg(p.bearings_rad.front()), -30.0, 1e-4);
-  EXPECT_NEAR(geom::rad2deg(p.bearings_rad.back()), 30.0, 1e-4);
+  EXPECT_EQ(p.bearings_rad, real.bearings_rad);
   EXPECT_EQ(p.stamp_s, 0.0);
   EXPECT_FALSE(back[0].labelled);  // no blank `informative` column: the log stays readable
   EXPECT_EQ(io::read_file(dir / "ping" / "frames.csv"), "file,stamp_s\nframe_000000.png,0\n");

@@ -262,10 +262,10 @@ int run_cli(int argc, char** argv) {
       "docs/sonar-logs.md): a folder IN is an image-folder log, an IN named .aris an ARIS "
       "recording, any other file an Oculus ping log (give --from oculus when OUT does not tell); "
       "an OUT named .aris is written as ARIS, any other as an image-folder log, e.g. `statebench "
-      "convert rec.aris frames/`. An image-folder log stores bearings as an even spread over the "
-      "sector (a warning gives how far the log's table lies from it), intensities as 8-bit "
-      "levels (16-bit Oculus samples are rounded) and one grid (a frame of another range or "
-      "shape is refused); to label it for `train sonar-scorer`, add an `informative` column of "
+      "convert rec.aris frames/`. An image-folder log keeps the bearing table (sonar.yaml's "
+      "bearings_deg where it is no even spread), stores intensities as 8-bit levels (16-bit "
+      "Oculus samples are rounded) and one grid (a frame of another range or shape is "
+      "refused); to label it for `train sonar-scorer`, add an `informative` column of "
       "0 or 1 to its frames.csv. --force replaces an image-folder log convert wrote, never "
       "another folder.");
   ConvertOptions co;

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -28,9 +29,6 @@ namespace {
 constexpr const char* kOculus = "oculus";
 constexpr const char* kAris = "aris";
 constexpr const char* kImages = "sonar-images";
-
-// Bearing deviations below this many beams are float rounding, not a table off the spread.
-constexpr double kBearingWarnBeams = 0.01;
 
 std::string lower_extension(const std::string& path) {
   std::string ext = fs::path(path).extension().string();
@@ -197,15 +195,22 @@ void set_stamps(std::vector<SonarFrame>& frames, const std::string& in, double p
 // half a bin (beam) from frame 0's, is refused, as the writers would refuse it.
 void check_one_grid(const std::vector<SonarFrame>& frames, const std::string& in) {
   const SonarPing& a = frames[0].ping;
-  const double beam = (static_cast<double>(a.bearings_rad.back()) - a.bearings_rad.front()) /
-                      static_cast<double>(a.beams() - 1);
+  // Half the spacing to the nearer neighbour, as the image-log writer allows (a bearing table
+  // need not be evenly spaced).
+  const auto half_gap = [&a](std::size_t j) {
+    const std::vector<float>& b = a.bearings_rad;
+    double gap = std::numeric_limits<double>::infinity();
+    if (j > 0) gap = std::min(gap, static_cast<double>(b[j]) - b[j - 1]);
+    if (j + 1 < b.size()) gap = std::min(gap, static_cast<double>(b[j + 1]) - b[j]);
+    return 0.5 * gap;
+  };
   const double bin = (static_cast<double>(a.ranges_m.back()) - a.ranges_m.front()) /
                      static_cast<double>(a.range_bins() - 1);
   for (std::size_t k = 1; k < frames.size(); ++k) {
     const SonarPing& b = frames[k].ping;
     bool same = b.beams() == a.beams() && b.range_bins() == a.range_bins();
     for (std::size_t j = 0; same && j < a.beams(); ++j) {
-      same = std::abs(static_cast<double>(b.bearings_rad[j]) - a.bearings_rad[j]) <= 0.5 * beam;
+      same = std::abs(static_cast<double>(b.bearings_rad[j]) - a.bearings_rad[j]) <= half_gap(j);
     }
     for (std::size_t i = 0; same && i < a.range_bins(); ++i) {
       same = std::abs(static_cast<double>(b.ranges_m[i]) - a.ranges_m[i]) <= 0.5 * bin;
@@ -217,46 +222,6 @@ void check_one_grid(const std::vector<SonarFrame>& frames, const std::string& in
                   "their own");
     }
   }
-}
-
-// Puts every frame's bearings on the even spread an image log stores (the reader's: the sector
-// of frame 0's outer centres widened by half a beam each side, centred on the boresight) and
-// warns with the largest deviation when the log's table lies off it.
-void put_bearings_on_the_grid(std::vector<SonarFrame>& frames, const std::string& in) {
-  const std::vector<float>& first = frames[0].ping.bearings_rad;
-  const std::size_t n = first.size();
-  const double fov = (static_cast<double>(first.back()) - first.front()) * static_cast<double>(n) /
-                     static_cast<double>(n - 1);
-  const double beam = fov / static_cast<double>(n);
-  std::vector<float> grid(n);
-  for (std::size_t c = 0; c < n; ++c) {
-    grid[c] = static_cast<float>(-0.5 * fov + (static_cast<double>(c) + 0.5) * beam);
-  }
-  double worst = 0.0;
-  std::size_t worst_frame = 0, worst_beam = 0;
-  for (std::size_t k = 0; k < frames.size(); ++k) {
-    std::vector<float>& b = frames[k].ping.bearings_rad;
-    for (std::size_t c = 0; c < n; ++c) {
-      const double d = std::abs(static_cast<double>(b[c]) - grid[c]);
-      if (d > worst) {
-        worst = d;
-        worst_frame = k;
-        worst_beam = c;
-      }
-    }
-  }
-  if (worst > kBearingWarnBeams * beam) {
-    const float given = frames[worst_frame].ping.bearings_rad[worst_beam];
-    spdlog::warn(
-        "{}: bearings are stored as an even spread over {} deg (an image-folder log holds no "
-        "bearing table); the log's bearings lie up to {} beams ({} deg) from it (frame {}, beam "
-        "{}: {} deg, stored as {} deg)",
-        in, number(geom::rad2deg(fov)),
-        report::format_number(worst / beam, report::NumberFormat::kFixed, 2),
-        report::format_number(geom::rad2deg(worst), report::NumberFormat::kFixed, 2), worst_frame,
-        worst_beam, number(geom::rad2deg(given)), number(geom::rad2deg(grid[worst_beam])));
-  }
-  for (SonarFrame& f : frames) f.ping.bearings_rad = grid;
 }
 
 // The writers store whole levels 0..255: say so when the log holds others (16-bit Oculus samples
@@ -326,7 +291,6 @@ int convert_sonar_log(const ConvertOptions& o) {
     w.large_lens = geom::rad2deg(b.back() - b.front()) < 21.0;
     io::write_aris(out, pings, w);
   } else {
-    put_bearings_on_the_grid(frames, o.in);
     io::SonarImageLogWriteOptions w;
     w.overwrite = o.force;
     io::write_sonar_image_log(out, frames, w);

@@ -9,17 +9,14 @@
 // what the path tells the readers (a folder, a .aris name, any other file), so the log converted
 // is the log the other commands read.
 //
-// What an image-folder log cannot hold (docs/sonar-logs.md):
-//   bearings   stored as an even spread over the sector of the outer beam centres (plus half a
-//              beam each side), centred on the boresight; a bearing table off that spread (an
-//              Oculus table is spaced evenly in the sine of the bearing, 2.3 beams off an even
-//              spread for the M1200d's 256 beams) is written with a warning giving the largest
-//              deviation in beams and degrees.
+// What an image-folder log holds of a recording (docs/sonar-logs.md):
+//   bearings   kept: an even spread as field_of_view_deg, any other table (an Oculus table is
+//              spaced evenly in the sine of the bearing) as sonar.yaml's bearings_deg.
 //   ranges     stored as an even spread; bin centres are kept.
 //   intensity  8-bit PNG: whole levels are kept exactly; others (Oculus 16-bit samples, scaled
 //              by 1/257) are rounded, with a warning.
 //   grid       one for the log: a frame whose shape, ranges (by half a bin) or bearings (by half
-//              a beam) differ from frame 0's is refused, naming both.
+//              the spacing to the nearer beam) differ from frame 0's is refused, naming both.
 #pragma once
 
 #include <string>
