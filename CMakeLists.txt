@@ -49,6 +49,8 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(TINYOBJ REQUIRED IMPORTED_TARGET tinyobjloader)
 find_library(CSV_LIBRARY NAMES csv REQUIRED)
 find_path(CSV_INCLUDE_DIR NAMES csv.h REQUIRED)
+# LZF of PCD's DATA binary_compressed (core/io/pcd.cpp).
+find_package(liblzf REQUIRED)
 
 # Our targets build warning-free; third-party headers come in as SYSTEM includes.
 function(statebench_warnings target)
@@ -73,7 +75,8 @@ target_include_directories(statebench_core SYSTEM PRIVATE ${CSV_INCLUDE_DIR} ${O
 target_link_libraries(statebench_core
   PUBLIC Eigen3::Eigen
   PRIVATE yaml-cpp nlohmann_json::nlohmann_json fmt::fmt spdlog::spdlog TBB::tbb
-          ${CSV_LIBRARY} opencv_core opencv_imgproc opencv_imgcodecs OpenSSL::Crypto)
+          ${CSV_LIBRARY} opencv_core opencv_imgproc opencv_imgcodecs OpenSSL::Crypto
+          liblzf::liblzf)
 statebench_warnings(statebench_core)
 
 # --- sim: everything that makes synthetic data --------------------------------------------------

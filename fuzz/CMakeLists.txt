@@ -29,6 +29,7 @@ find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 find_library(CSV_LIBRARY NAMES csv REQUIRED)
 find_path(CSV_INCLUDE_DIR NAMES csv.h REQUIRED)
+find_package(liblzf REQUIRED)
 
 # Sanitizers stop at the first report (-fno-sanitize-recover) so that libFuzzer keeps the input.
 set(FUZZ_SANITIZERS -fsanitize=address,undefined -fno-sanitize-recover=undefined
@@ -46,7 +47,8 @@ target_compile_options(statebench_core_fuzz PRIVATE -fsanitize=fuzzer-no-link ${
 target_link_libraries(statebench_core_fuzz
   PUBLIC Eigen3::Eigen
   PRIVATE yaml-cpp nlohmann_json::nlohmann_json fmt::fmt spdlog::spdlog TBB::tbb
-          ${CSV_LIBRARY} opencv_core opencv_imgproc opencv_imgcodecs OpenSSL::Crypto)
+          ${CSV_LIBRARY} opencv_core opencv_imgproc opencv_imgcodecs OpenSSL::Crypto
+          liblzf::liblzf)
 
 # --- one executable per target: fuzz/fuzz_<name>.cpp -> fuzz_<name> -----------------------------
 file(GLOB FUZZ_TARGET_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/fuzz_*.cpp")

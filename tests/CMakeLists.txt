@@ -21,6 +21,12 @@ statebench_test_program(statebench_core_tests core statebench_core nlohmann_json
 target_include_directories(statebench_core_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 statebench_test_program(statebench_sim_tests sim statebench_sim)
 statebench_test_program(statebench_estimator_tests estimators statebench_estimators)
+# estimators/pcl_pcd_io_test.cpp checks our PCD reader and writer against PCL's io.
+find_package(PCL 1.13 REQUIRED COMPONENTS common io)
+target_include_directories(statebench_estimator_tests SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_compile_definitions(statebench_estimator_tests PRIVATE ${PCL_DEFINITIONS})
+target_link_libraries(statebench_estimator_tests PRIVATE ${PCL_IO_LIBRARIES}
+                      ${PCL_COMMON_LIBRARIES})
 statebench_test_program(statebench_tool_tests tools statebench_tools nlohmann_json::nlohmann_json
                         yaml-cpp)
 

@@ -6,7 +6,7 @@ set -euo pipefail
 packages=(
   build-essential cmake ninja-build ccache pkg-config
   libeigen3-dev libtbb-dev
-  libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libspdlog-dev libfmt-dev libcsv-dev
+  libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libspdlog-dev libfmt-dev libcsv-dev liblzf-dev
   libopencv-dev
   libembree-dev libbullet-dev libtinyobjloader-dev libssl-dev
   libpcl-dev libtorch-dev libdnnl-dev libnanoflann-dev

@@ -1,6 +1,9 @@
 #include "core/io/pcd.hpp"
 
+#include <liblzf/lzf.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <cstdint>
 #include <map>
 #include <string>
@@ -34,6 +37,7 @@ struct Header {
   std::vector<Field> fields;
   std::uint64_t points = 0;
   bool ascii = false;
+  bool compressed = false;      // DATA binary_compressed (LZF, field-major)
   std::size_t stride = 0;       // bytes of one binary record
   std::size_t values = 0;       // numbers of one ascii line
   std::size_t data_offset = 0;  // first byte after the DATA line
@@ -215,14 +219,11 @@ Header parse_header(const std::string& file, std::string_view bytes) {
       } else if (d == "binary") {
         h.ascii = false;
       } else if (d == "binary_compressed") {
-        throw InputError::at_line(file, line.number, tok[1].column,
-                                  "DATA binary_compressed (LZF) is not supported; expected ascii "
-                                  "or binary (convert with `pcl_convert_pcd_ascii_binary IN OUT "
-                                  "1`)");
+        h.compressed = true;
       } else {
         throw InputError::at_line(
             file, line.number, tok.size() > 1 ? tok[1].column : 1,
-            "expected DATA ascii or DATA binary, got " + detail::quoted(line.text));
+            "expected DATA ascii, binary or binary_compressed, got " + detail::quoted(line.text));
       }
       h.data_offset = lines.offset();
       h.data_line = line.number;
@@ -331,6 +332,90 @@ void read_binary(const std::string& file, const std::string& bytes, const Header
                          fields, "point", "field", cloud);
 }
 
+// LZF output from one back-reference of 3 bytes is at most 264 bytes: no valid stream decompresses
+// to more than 88 times its size. Checked before the uncompressed buffer is allocated.
+constexpr std::uint64_t kLzfMostExpansion = 88;
+
+void read_compressed(const std::string& file, const std::string& bytes, const Header& h,
+                     PointCloud& cloud) {
+  const std::size_t at = h.data_offset;
+  if (bytes.size() - at < 8) {
+    throw InputError::at_byte(file, bytes.size(),
+                              "data ends here, inside the compressed and uncompressed sizes "
+                              "(two uint32) that DATA binary_compressed (line " +
+                                  std::to_string(h.data_line) + ") starts with at byte " +
+                                  std::to_string(at));
+  }
+  const std::uint64_t packed = detail::load_le<std::uint32_t>(bytes.data() + at);
+  const std::uint64_t unpacked = detail::load_le<std::uint32_t>(bytes.data() + at + 4);
+  const std::uint64_t stride = h.stride;
+  if (h.points > UINT32_MAX / stride || unpacked != h.points * stride) {
+    throw InputError::at_byte(file, at + 4,
+                              "uncompressed size " + std::to_string(unpacked) +
+                                  " differs from the " + std::to_string(h.points) + " points of " +
+                                  std::to_string(stride) + " bytes that " + count_origin(h) +
+                                  " declares; expected them equal");
+  }
+  const std::uint64_t available = bytes.size() - at - 8;
+  if (packed > available) {
+    throw InputError::at_byte(file, bytes.size(),
+                              "data ends here, but the compressed size at byte " +
+                                  std::to_string(at) + " declares " + std::to_string(packed) +
+                                  " bytes of LZF data from byte " + std::to_string(at + 8) +
+                                  "; the file holds " + std::to_string(available));
+  }
+  if (unpacked > packed * kLzfMostExpansion) {
+    throw InputError::at_byte(file, at,
+                              "compressed size " + std::to_string(packed) +
+                                  " cannot hold the uncompressed size " + std::to_string(unpacked) +
+                                  " (LZF expands at most " + std::to_string(kLzfMostExpansion) +
+                                  " times); expected a larger compressed size");
+  }
+  const std::size_t end = at + 8 + static_cast<std::size_t>(packed);
+  if (end != bytes.size()) {
+    throw InputError::at_byte(file, end,
+                              std::to_string(bytes.size() - end) +
+                                  " bytes after the LZF data of the compressed size at byte " +
+                                  std::to_string(at) + "; expected the file to end here");
+  }
+  std::string raw(static_cast<std::size_t>(unpacked), '\0');
+  if (unpacked > 0) {
+    errno = 0;
+    const unsigned got = lzf_decompress(bytes.data() + at + 8, static_cast<unsigned>(packed),
+                                        raw.data(), static_cast<unsigned>(unpacked));
+    if (got != unpacked) {
+      const char* why = got != 0         ? "ends early"
+                        : errno == E2BIG ? "holds more than that"
+                                         : "is corrupt";
+      throw InputError::at_byte(file, at + 8,
+                                "LZF data of " + std::to_string(packed) + " bytes " + why +
+                                    " (expected " + std::to_string(unpacked) +
+                                    " bytes once decompressed)");
+    }
+  }
+  // Field-major: every point's value of the first field, then of the second, ...
+  const std::size_t n = static_cast<std::size_t>(h.points);
+  cloud.resize(n);
+  std::size_t plane = 0;
+  for (const Field& f : h.fields) {
+    const std::size_t size = f.size * static_cast<std::size_t>(f.count);
+    if (f.attribute != Attribute::none) {
+      for (std::size_t i = 0; i < n; ++i) {
+        const std::size_t where = plane + i * size;
+        const double v = detail::load_scalar(f.scalar, raw.data() + where);
+        if (const char* expected = detail::store_attribute(cloud, i, f.attribute, v)) {
+          throw InputError::at_byte(file, at + 8,
+                                    "point " + std::to_string(i) + " field '" + f.name +
+                                        "' (byte " + std::to_string(where) +
+                                        " once decompressed): expected " + expected + ", got " +
+                                        detail::to_text(v));
+        }
+      }
+    }
+    plane += size * n;
+  }
+}
+
 void read_ascii(const std::string& file, const std::string& bytes, const Header& h,
                 PointCloud& cloud) {
   // Each value takes at least one character and one separator: bound POINTS before allocating.
@@ -406,7 +491,42 @@ void write_pcd(const std::filesystem::path& path, const PointCloud& cloud, PcdEn
       "VIEWPOINT 0 0 0 1 0 0 0\n"
       "POINTS " +
       n + "\n";
-  if (encoding == PcdEncoding::binary) {
+  if (encoding == PcdEncoding::binary_compressed) {
+    // PCL's limit: both sizes are uint32, and PCL's reader allots 1.5 times the data.
+    const std::size_t most = static_cast<std::size_t>(UINT32_MAX / 3 * 2 / 26);
+    if (cloud.size() > most) {
+      throw InputError::in_file(path.string(), std::to_string(cloud.size()) +
+                                                   " points are more than DATA binary_compressed "
+                                                   "holds (" +
+                                                   std::to_string(most) +
+                                                   "); write DATA binary instead");
+    }
+    std::string planes;
+    planes.reserve(cloud.size() * 26);
+    for (const auto& p : cloud.xyz) detail::append_le(planes, p.x());
+    for (const auto& p : cloud.xyz) detail::append_le(planes, p.y());
+    for (const auto& p : cloud.xyz) detail::append_le(planes, p.z());
+    for (float v : cloud.intensity) detail::append_le(planes, v);
+    for (float v : cloud.time_s) detail::append_le(planes, v);
+    for (std::uint16_t v : cloud.ring) detail::append_le(planes, v);
+    for (std::int32_t v : cloud.label) detail::append_le(planes, v);
+    // LZF's output exceeds its input by at most one byte in 32 (literal runs), plus one.
+    std::string packed(planes.size() + planes.size() / 32 + 16, '\0');
+    unsigned size = 0;
+    if (!planes.empty()) {
+      size = lzf_compress(planes.data(), static_cast<unsigned>(planes.size()), packed.data(),
+                          static_cast<unsigned>(packed.size()));
+      if (size == 0) {
+        throw InputError::in_file(path.string(), "LZF compression of " +
+                                                     std::to_string(planes.size()) +
+                                                     " bytes failed; write DATA binary instead");
+      }
+    }
+    out += "DATA binary_compressed\n";
+    detail::append_le(out, static_cast<std::uint32_t>(size));
+    detail::append_le(out, static_cast<std::uint32_t>(planes.size()));
+    out.append(packed, 0, size);
+  } else if (encoding == PcdEncoding::binary) {
     out += "DATA binary\n";
     out.reserve(out.size() + cloud.size() * 26);
     for (std::size_t i = 0; i < cloud.size(); ++i) {
@@ -443,6 +563,8 @@ PointCloud read_pcd(const std::filesystem::path& path) {
   PointCloud cloud;
   if (h.ascii) {
     read_ascii(file, bytes, h, cloud);
+  } else if (h.compressed) {
+    read_compressed(file, bytes, h, cloud);
   } else {
     read_binary(file, bytes, h, cloud);
   }

@@ -14,12 +14,17 @@ namespace sb::io {
 enum class PcdEncoding {
   ascii,   // DATA ascii: one point a line, floats in the shortest exact text
   binary,  // DATA binary: packed little-endian records
+  // DATA binary_compressed, as PCL's savePCDFileBinaryCompressed writes it: uint32 compressed
+  // size, uint32 uncompressed size, then the records field-major (all x, then all y, ...)
+  // compressed with LZF (liblzf). At most 110 127 366 points (PCL's limit of 2/3 of 4 GiB).
+  binary_compressed,
 };
 
 // Writes a PCD 0.7 file with FIELDS x y z intensity time ring label, SIZE 4 4 4 4 4 2 4, TYPE
 // F F F F F U I, WIDTH = POINTS = cloud size, HEIGHT 1, VIEWPOINT identity. time is seconds
-// (PointCloud::time_s). Both encodings give back the same values: write -> read -> write is
-// byte-exact. Throws InputError when the cloud is inconsistent or the file cannot be written.
+// (PointCloud::time_s). Every encoding gives back the same values: write -> read -> write is
+// byte-exact. Throws InputError when the cloud is inconsistent, too large for the encoding, or the
+// file cannot be written.
 void write_pcd(const std::filesystem::path& path, const PointCloud& cloud,
                PcdEncoding encoding = PcdEncoding::binary);
 
@@ -28,13 +33,16 @@ void write_pcd(const std::filesystem::path& path, const PointCloud& cloud,
 // ignored: points stay in the sensor frame as stored), POINTS (default WIDTH * HEIGHT). TYPE F
 // (SIZE 4 or 8), I and U (SIZE 1, 2, 4 or 8). Fields mapped: x, y, z, intensity, time | t
 // (seconds), ring, label; fields with COUNT > 1 and unknown names are skipped. NaN points of
-// organised clouds are kept. Throws InputError for DATA binary_compressed (LZF, not supported:
-// convert with `pcl_convert_pcd_ascii_binary IN OUT 1`), an unknown key or TYPE letter (naming the
-// header line and column), a header key given twice (FIELDS and COLUMNS count as one), SIZE/TYPE/
-// COUNT lists that do not match FIELDS, a missing x, y or z, POINTS != WIDTH * HEIGHT, a POINTS
-// count that needs more bytes than the file holds (checked before anything is allocated), and
-// data past the declared points (binary: naming the byte offset where it starts; ascii: the first
-// line that is not blank).
+// organised clouds are kept. DATA binary_compressed is decompressed with liblzf (layout at
+// PcdEncoding::binary_compressed; every field of the header, `_` padding included, has its plane).
+// Throws InputError for an unknown key or TYPE letter (naming the header line and column), a
+// header key given twice (FIELDS and COLUMNS count as one), SIZE/TYPE/COUNT lists that do not
+// match FIELDS, a missing x, y or z, POINTS != WIDTH * HEIGHT, a POINTS count that needs more
+// bytes than the file holds (checked before anything is allocated), data past the declared points
+// (binary: naming the byte offset where it starts; ascii: the first line that is not blank), and,
+// for binary_compressed, an uncompressed size other than POINTS x the record size, a compressed
+// size beyond the file or too small for the uncompressed size, or LZF data that does not
+// decompress to that size (each naming the byte offset; checked before allocating).
 PointCloud read_pcd(const std::filesystem::path& path);
 
 }  // namespace sb::io

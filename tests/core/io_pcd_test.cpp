@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
+#include <liblzf/lzf.h>
 
 #include <cmath>
+#include <cstring>
 
 #include "core/io/parse_util.hpp"
 #include "core/io/pcd.hpp"
@@ -244,15 +246,129 @@ TEST(IoPcd, DataPastTheDeclaredPointsNamesWhereItStarts) {
       << msg;
 }
 
-TEST(IoPcd, BinaryCompressedIsRejectedWithAFix) {
-  const auto path = sb::test::scratch_dir("pcd_lzf") / "c.pcd";
-  spit(path,
-       "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1\n"
-       "HEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 1\nDATA binary_compressed\n\x01\x02");
-  const std::string msg = input_error_of([&] { sb::io::read_pcd(path); });
-  EXPECT_NE(msg.find(":10:6: DATA binary_compressed (LZF) is not supported"), std::string::npos)
+TEST(IoPcd, BinaryCompressedRoundTripIsByteExactAndFieldMajor) {
+  const auto dir = sb::test::scratch_dir("pcd_lzf_rt");
+  const sb::PointCloud cloud = sb::test::sample_cloud(400, 5);
+  sb::io::write_pcd(dir / "a.pcd", cloud, sb::io::PcdEncoding::binary_compressed);
+  const sb::PointCloud back = sb::io::read_pcd(dir / "a.pcd");
+  sb::test::expect_clouds_equal(back, cloud);
+  sb::io::write_pcd(dir / "b.pcd", back, sb::io::PcdEncoding::binary_compressed);
+  const std::string a = slurp(dir / "a.pcd");
+  EXPECT_EQ(a, slurp(dir / "b.pcd"));
+  // The sizes after the DATA line, then LZF of the planes x..x y..y z..z ... label..label.
+  const std::string data_line = "POINTS 400\nDATA binary_compressed\n";
+  const std::size_t at = a.find(data_line);
+  ASSERT_NE(at, std::string::npos);
+  const std::size_t sizes = at + data_line.size();
+  const auto packed = sb::io::detail::load_le<std::uint32_t>(a.data() + sizes);
+  ASSERT_EQ(sb::io::detail::load_le<std::uint32_t>(a.data() + sizes + 4), 400u * 26);
+  EXPECT_EQ(sizes + 8 + packed, a.size());
+  std::string planes(400 * 26, '\0');
+  ASSERT_EQ(lzf_decompress(a.data() + sizes + 8, packed, planes.data(), 400 * 26), 400u * 26);
+  EXPECT_EQ(sb::io::detail::load_le<float>(planes.data() + 4 * 399), cloud.xyz[399].x());
+  EXPECT_EQ(sb::io::detail::load_le<float>(planes.data() + 4 * 400), cloud.xyz[0].y());
+  EXPECT_EQ(sb::io::detail::load_le<std::int32_t>(planes.data() + 400 * 22 + 4 * 3), 2);
+  // An empty cloud is the two sizes 0, as PCL writes it.
+  sb::io::write_pcd(dir / "empty.pcd", sb::PointCloud{}, sb::io::PcdEncoding::binary_compressed);
+  EXPECT_EQ(slurp(dir / "empty.pcd").substr(slurp(dir / "empty.pcd").size() - 9),
+            std::string("\n") + std::string(8, '\0'));
+  EXPECT_EQ(sb::io::read_pcd(dir / "empty.pcd").size(), 0u);
+}
+
+// A compressed file by hand: mixed types, a COUNT 3 field and PCL's `_` padding, each a plane.
+std::string compressed_pcd(std::string planes, std::size_t points, std::uint32_t unpacked_size) {
+  std::string packed(planes.size() * 2 + 16, '\0');
+  const unsigned size = lzf_compress(planes.data(), static_cast<unsigned>(planes.size()),
+                                     packed.data(), static_cast<unsigned>(packed.size()));
+  std::string s =
+      "VERSION 0.7\nFIELDS x y z _ ring intensity\nSIZE 4 4 8 1 1 2\n"
+      "TYPE F F F U U U\nCOUNT 1 1 1 3 1 1\nWIDTH " +
+      std::to_string(points) + "\nHEIGHT 1\nPOINTS " + std::to_string(points) +
+      "\nDATA binary_compressed\n";
+  append_le(s, static_cast<std::uint32_t>(size));
+  append_le(s, unpacked_size);
+  return s + packed.substr(0, size);
+}
+
+std::string sample_planes() {
+  std::string planes;
+  for (float x : {1.5f, -2.0f}) append_le(planes, x);
+  for (float y : {0.25f, 8.0f}) append_le(planes, y);
+  for (double z : {-0.5, 3.0}) append_le(planes, z);
+  planes += std::string(6, '\x7f');  // `_`: 3 bytes a point
+  planes += "\x05\x3f";              // ring
+  for (std::uint16_t v : {100, 200}) append_le(planes, v);
+  return planes;
+}
+
+TEST(IoPcd, BinaryCompressedReadsEveryFieldFromItsPlane) {
+  const auto path = sb::test::scratch_dir("pcd_lzf_types") / "c.pcd";
+  spit(path, compressed_pcd(sample_planes(), 2, 2 * 22));
+  const sb::PointCloud c = sb::io::read_pcd(path);
+  ASSERT_EQ(c.size(), 2u);
+  EXPECT_EQ(c.xyz[0], Eigen::Vector3f(1.5f, 0.25f, -0.5f));
+  EXPECT_EQ(c.xyz[1], Eigen::Vector3f(-2.0f, 8.0f, 3.0f));
+  EXPECT_EQ(c.ring[0], 5);
+  EXPECT_EQ(c.ring[1], 63);
+  EXPECT_EQ(c.intensity[1], 200.0f);
+}
+
+TEST(IoPcd, BinaryCompressedHeaderThatLiesNamesTheByteBeforeAllocating) {
+  const auto dir = sb::test::scratch_dir("pcd_lzf_bad");
+  const std::string good = compressed_pcd(sample_planes(), 2, 44);
+  const std::size_t sizes = good.find("binary_compressed\n") + 18;
+  // The uncompressed size disagrees with POINTS x 22 bytes.
+  spit(dir / "usize.pcd", compressed_pcd(sample_planes(), 2, 43));
+  std::string msg = input_error_of([&] { sb::io::read_pcd(dir / "usize.pcd"); });
+  EXPECT_NE(msg.find("usize.pcd: byte " + std::to_string(sizes + 4) +
+                     ": uncompressed size 43 differs from the 2 points of 22 bytes that POINTS "
+                     "(line 8) declares"),
+            std::string::npos)
       << msg;
-  EXPECT_NE(msg.find("pcl_convert_pcd_ascii_binary"), std::string::npos) << msg;
+  // POINTS of 4 GiB with a matching uncompressed size cannot come from a few bytes of LZF.
+  std::string huge = good;
+  huge.replace(huge.find("WIDTH 2"), 7, "WIDTH 195225786");
+  huge.replace(huge.find("POINTS 2"), 8, "POINTS 195225786");
+  const std::size_t hsizes = huge.find("binary_compressed\n") + 18;
+  const std::uint32_t big = 195225786u * 22;
+  std::memcpy(huge.data() + hsizes + 4, &big, 4);
+  spit(dir / "huge.pcd", huge);
+  msg = input_error_of([&] { sb::io::read_pcd(dir / "huge.pcd"); });
+  EXPECT_NE(msg.find("huge.pcd: byte " + std::to_string(hsizes) + ": compressed size "),
+            std::string::npos)
+      << msg;
+  EXPECT_NE(msg.find("cannot hold the uncompressed size 4294967292"), std::string::npos) << msg;
+  // The compressed size reaches past the end of the file.
+  spit(dir / "cut.pcd", good.substr(0, good.size() - 3));
+  msg = input_error_of([&] { sb::io::read_pcd(dir / "cut.pcd"); });
+  EXPECT_NE(msg.find("cut.pcd: byte " + std::to_string(good.size() - 3) +
+                     ": data ends here, but the compressed size at byte " + std::to_string(sizes)),
+            std::string::npos)
+      << msg;
+  // Fewer than the 8 bytes of the two sizes.
+  spit(dir / "short.pcd", good.substr(0, sizes + 5));
+  msg = input_error_of([&] { sb::io::read_pcd(dir / "short.pcd"); });
+  EXPECT_NE(msg.find("short.pcd: byte " + std::to_string(sizes + 5) +
+                     ": data ends here, inside the compressed and uncompressed sizes"),
+            std::string::npos)
+      << msg;
+  // A back-reference before the start of the output: corrupt LZF data.
+  std::string corrupt = good;
+  corrupt[sizes + 8] = '\x20';
+  corrupt[sizes + 9] = '\x7f';
+  spit(dir / "corrupt.pcd", corrupt);
+  msg = input_error_of([&] { sb::io::read_pcd(dir / "corrupt.pcd"); });
+  EXPECT_NE(msg.find("corrupt.pcd: byte " + std::to_string(sizes + 8) + ": LZF data of "),
+            std::string::npos)
+      << msg;
+  EXPECT_NE(msg.find("is corrupt (expected 44 bytes once decompressed)"), std::string::npos) << msg;
+  // Bytes after the LZF data.
+  spit(dir / "more.pcd", good + "x");
+  msg = input_error_of([&] { sb::io::read_pcd(dir / "more.pcd"); });
+  EXPECT_NE(
+      msg.find("more.pcd: byte " + std::to_string(good.size()) + ": 1 bytes after the LZF data"),
+      std::string::npos)
+      << msg;
 }
 
 TEST(IoPcd, FailedWritesLeaveNoFile) {

@@ -39,7 +39,9 @@ TEST(CliConvert, KittiScanThroughPlyPcdTextAndBackIsByteExact) {
   EXPECT_NE(r.out.find("122626 points"), std::string::npos) << r.out;
   ASSERT_EQ(convert(dir / "a.ply", dir / "b.pcd").exit_code, 0);
   ASSERT_EQ(convert(dir / "b.pcd", dir / "c.pcd", " --ascii").exit_code, 0);
-  ASSERT_EQ(convert(dir / "c.pcd", dir / "d.csv").exit_code, 0);
+  ASSERT_EQ(convert(dir / "c.pcd", dir / "c2.pcd", " --compressed").exit_code, 0);
+  EXPECT_NE(io::read_file(dir / "c2.pcd").find("\nDATA binary_compressed\n"), std::string::npos);
+  ASSERT_EQ(convert(dir / "c2.pcd", dir / "d.csv").exit_code, 0);
   ASSERT_EQ(convert(dir / "d.csv", dir / "e.npy").exit_code, 0);
   r = convert(dir / "e.npy", dir / "f.bin");
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -155,6 +157,15 @@ TEST(CliConvert, PcdWithUnknownFieldTypeNamesTheLine) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("bad.pcd:4:8: expected a TYPE"), std::string::npos) << r.err;
   expect_nothing_written(dir / "out.ply");
+}
+
+TEST(CliConvert, AsciiAndCompressedTogetherIsAUsageError) {
+  const auto dir = test::scratch_dir("convert-two-encodings");
+  const auto scan = test::real_data_dir() / "kitti_seq07" / "0000000000.bin";
+  const auto r = convert(scan, dir / "out.pcd", " --ascii --compressed");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("--ascii and --compressed exclude each other"), std::string::npos) << r.err;
+  expect_nothing_written(dir / "out.pcd");
 }
 
 TEST(CliConvert, RefusesToOverwriteAndUnknownExtensionIsUsageError) {

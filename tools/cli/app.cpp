@@ -262,6 +262,7 @@ int run_cli(int argc, char** argv) {
   convert->add_option("--to", co.to, "output format (default: from the extension)")
       ->check(CLI::IsMember(cloud_formats()));
   convert->add_flag("--ascii", co.ascii, "PCD output as text");
+  convert->add_flag("--compressed", co.compressed, "PCD output as DATA binary_compressed (LZF)");
   convert->add_flag("--force", co.force, "replace an existing output file");
 
   auto* generate = app.add_subcommand(

@@ -136,12 +136,12 @@ PointCloud read_cloud(const std::string& format, const std::string& path) {
 }
 
 void write_cloud(const std::string& format, const std::string& path, const PointCloud& cloud,
-                 bool ascii) {
+                 io::PcdEncoding pcd_encoding) {
   if (format == "kitti") return io::write_kitti_scan(path, cloud);
   if (format == "nclt") return io::write_nclt_sync_scan(path, cloud);
   if (format == "ply") return io::write_ply(path, cloud);
   if (format == "pcd") {
-    return io::write_pcd(path, cloud, ascii ? io::PcdEncoding::ascii : io::PcdEncoding::binary);
+    return io::write_pcd(path, cloud, pcd_encoding);
   }
   if (format == "text") return write_text_cloud(path, cloud);
   if (format == "npy") return write_npy_cloud(path, cloud);
@@ -160,9 +160,15 @@ int convert_cloud(const ConvertOptions& o) {
   const std::string from = format_of(o.from, o.in);
   const std::string to = format_of(o.to, o.out);
   if (to == "nclt-hits") throw UsageError("writing nclt-hits needs packets; write nclt instead");
+  if (o.ascii && o.compressed) {
+    throw UsageError("--ascii and --compressed exclude each other; give one (PCD output)");
+  }
   refuse_overwrite(o.out, o.out, o.force);
   const PointCloud cloud = read_cloud(from, o.in);
-  write_cloud(to, o.out, cloud, o.ascii);
+  write_cloud(to, o.out, cloud,
+              o.ascii        ? io::PcdEncoding::ascii
+              : o.compressed ? io::PcdEncoding::binary_compressed
+                             : io::PcdEncoding::binary);
   Eigen::Vector3f lo = Eigen::Vector3f::Constant(0), hi = lo;
   if (!cloud.empty()) {
     lo = hi = cloud.xyz[0];

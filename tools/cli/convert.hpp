@@ -1,6 +1,7 @@
 // `statebench convert IN OUT`: point clouds between the formats of core/io.
 //
-// Formats by extension: .bin KITTI velodyne scan, .ply, .pcd (binary; --ascii for text), .csv and
+// Formats by extension: .bin KITTI velodyne scan, .ply, .pcd (binary; --ascii for text,
+// --compressed for DATA binary_compressed), .csv and
 // .txt text clouds (write: CSV with a header), .npy (write: float32 N x 7 of x, y, z, intensity,
 // time, ring, label; read: float32 or float64 N x 3 or more, x y z [intensity]). --from and --to
 // override the extension, and add nclt (velodyne_sync .bin) and nclt-hits (velodyne_hits.bin,
@@ -14,9 +15,10 @@ namespace sb::tools {
 
 struct ConvertOptions {
   std::string in, out;
-  std::string from, to;  // empty: from the extension
-  bool ascii = false;    // PCD text output
-  bool force = false;    // replace an existing OUT
+  std::string from, to;     // empty: from the extension
+  bool ascii = false;       // PCD text output
+  bool compressed = false;  // PCD binary_compressed output
+  bool force = false;       // replace an existing OUT
 };
 
 // Prints the point count and bounds to stdout. Throws InputError (bad input) and UsageError.
