@@ -305,6 +305,15 @@ Header parse_header(const std::string& file, std::string_view bytes) {
   return h;
 }
 
+// PCL 1.13's writers of pcl::PCLPointCloud2 (used by pcl_ros and the pcl_* converters) leave the
+// file longer than its data and fill the rest with zero bytes: a page more for DATA binary, up to
+// a whole page for binary_compressed. Zero bytes after the data are that padding; any other byte
+// is data the header does not describe.
+bool only_padding_after(const std::string& bytes, std::size_t end) {
+  return std::all_of(bytes.begin() + static_cast<std::ptrdiff_t>(end), bytes.end(),
+                     [](char c) { return c == '\0'; });
+}
+
 void read_binary(const std::string& file, const std::string& bytes, const Header& h,
                  PointCloud& cloud) {
   const std::size_t available = bytes.size() - h.data_offset;
@@ -319,7 +328,7 @@ void read_binary(const std::string& file, const std::string& bytes, const Header
   // Bytes past the declared points mean the header and the data disagree (a stale POINTS, a
   // wrong SIZE, two files run together); reading only the first part would hide that.
   const std::size_t end = h.data_offset + static_cast<std::size_t>(h.points) * h.stride;
-  if (end != bytes.size()) {
+  if (!only_padding_after(bytes, end)) {
     throw InputError::at_byte(file, end,
                               std::to_string(bytes.size() - end) + " bytes of data after the " +
                                   std::to_string(h.points) + " points of " +
@@ -372,7 +381,7 @@ void read_compressed(const std::string& file, const std::string& bytes, const He
                                   " times); expected a larger compressed size");
   }
   const std::size_t end = at + 8 + static_cast<std::size_t>(packed);
-  if (end != bytes.size()) {
+  if (!only_padding_after(bytes, end)) {
     throw InputError::at_byte(file, end,
                               std::to_string(bytes.size() - end) +
                                   " bytes after the LZF data of the compressed size at byte " +

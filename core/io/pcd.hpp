@@ -39,7 +39,8 @@ void write_pcd(const std::filesystem::path& path, const PointCloud& cloud,
 // header key given twice (FIELDS and COLUMNS count as one), SIZE/TYPE/COUNT lists that do not
 // match FIELDS, a missing x, y or z, POINTS != WIDTH * HEIGHT, a POINTS count that needs more
 // bytes than the file holds (checked before anything is allocated), data past the declared points
-// (binary: naming the byte offset where it starts; ascii: the first line that is not blank), and,
+// (binary: naming the byte offset where it starts; ascii: the first line that is not blank; zero
+// bytes after binary data are accepted, as PCL 1.13 pads the files of pcl::PCLPointCloud2 so), and,
 // for binary_compressed, an uncompressed size other than POINTS x the record size, a compressed
 // size beyond the file or too small for the uncompressed size, or LZF data that does not
 // decompress to that size (each naming the byte offset; checked before allocating).

@@ -246,6 +246,16 @@ TEST(IoPcd, DataPastTheDeclaredPointsNamesWhereItStarts) {
       << msg;
 }
 
+TEST(IoPcd, ZeroBytesAfterTheDataArePclsPaddingAndAccepted) {
+  const auto dir = sb::test::scratch_dir("pcd_pad");
+  const sb::PointCloud cloud = sb::test::sample_cloud(3);
+  for (const auto enc : {sb::io::PcdEncoding::binary, sb::io::PcdEncoding::binary_compressed}) {
+    sb::io::write_pcd(dir / "ok.pcd", cloud, enc);
+    spit(dir / "padded.pcd", slurp(dir / "ok.pcd") + std::string(4096, '\0'));
+    sb::test::expect_clouds_equal(sb::io::read_pcd(dir / "padded.pcd"), cloud);
+  }
+}
+
 TEST(IoPcd, BinaryCompressedRoundTripIsByteExactAndFieldMajor) {
   const auto dir = sb::test::scratch_dir("pcd_lzf_rt");
   const sb::PointCloud cloud = sb::test::sample_cloud(400, 5);

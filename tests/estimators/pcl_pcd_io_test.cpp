@@ -84,6 +84,51 @@ TEST(PclPcdIo, CompressedXyzRgbNormalFromPclSkipsTheExtraFields) {
   }
 }
 
+// PCL's writers of PCLPointCloud2 (pcl_ros, the pcl_* converters) keep `_` padding fields in the
+// header and pad the file with zero bytes after the data.
+TEST(PclPcdIo, PaddedPclPointCloud2FilesFromPclRead) {
+  const auto dir = test::scratch_dir("pcl-pcd-blob");
+  pcl::PCLPointCloud2 blob;
+  const auto add = [&](const char* name, std::uint8_t type, std::uint32_t count) {
+    pcl::PCLPointField f;
+    f.name = name;
+    f.datatype = type;
+    f.count = count;
+    f.offset = blob.point_step;
+    blob.point_step += count * pcl::getFieldSize(type);
+    blob.fields.push_back(f);
+  };
+  add("x", pcl::PCLPointField::FLOAT32, 1);
+  add("y", pcl::PCLPointField::FLOAT32, 1);
+  add("z", pcl::PCLPointField::FLOAT32, 1);
+  add("_", pcl::PCLPointField::FLOAT32, 1);
+  add("intensity", pcl::PCLPointField::FLOAT32, 1);
+  add("_", pcl::PCLPointField::UINT8, 3);
+  blob.width = 50;
+  blob.height = 1;
+  blob.row_step = blob.point_step * blob.width;
+  blob.data.assign(blob.row_step, 0x5a);
+  for (std::uint32_t i = 0; i < blob.width; ++i) {
+    for (int k : {0, 1, 2, 4}) {
+      const float v = value(static_cast<int>(i), k);
+      std::memcpy(blob.data.data() + i * blob.point_step + blob.fields[k].offset, &v, 4);
+    }
+  }
+  pcl::PCDWriter writer;
+  ASSERT_EQ(writer.writeBinary((dir / "b.pcd").string(), blob), 0);
+  ASSERT_EQ(writer.writeBinaryCompressed((dir / "c.pcd").string(), blob), 0);
+  for (const char* name : {"b.pcd", "c.pcd"}) {
+    const PointCloud ours = io::read_pcd(dir / name);
+    ASSERT_EQ(ours.size(), 50u) << name;
+    for (std::size_t i = 0; i < ours.size(); ++i) {
+      const int n = static_cast<int>(i);
+      ASSERT_EQ(bits(ours.xyz[i].x()), bits(value(n, 0))) << name << " point " << i;
+      ASSERT_EQ(bits(ours.xyz[i].z()), bits(value(n, 2))) << name << " point " << i;
+      ASSERT_EQ(bits(ours.intensity[i]), bits(value(n, 4))) << name << " point " << i;
+    }
+  }
+}
+
 // A field of a cloud PCL read, as T, from its bytes.
 template <class T>
 T field_of(const pcl::PCLPointCloud2& c, std::size_t i, const std::string& name) {
