@@ -272,15 +272,40 @@ void require_consistent(const PointCloud& cloud, const std::string& file) {
                 std::to_string(cloud.label.size()) + " labels (expected one of each per point)");
 }
 
+bool integer_scalar(Scalar type) { return type != Scalar::f32 && type != Scalar::f64; }
+
+TimeMapping time_mapping(bool integer_field, const std::vector<double>& raw) {
+  TimeMapping m;
+  if (integer_field) m.scale = 1e-9;
+  double lowest = std::numeric_limits<double>::infinity(), largest = 0.0;
+  for (double v : raw) {
+    if (!std::isfinite(v)) continue;
+    lowest = std::min(lowest, v);
+    largest = std::max(largest, std::abs(v));
+  }
+  if (largest * m.scale > kAbsoluteTimeS) m.origin = lowest;
+  return m;
+}
+
 void decode_records(const std::string& file, const std::string& bytes, std::size_t data_offset,
                     std::size_t stride, std::size_t count, const std::vector<RecordField>& fields,
                     const char* record_word, const char* field_word, PointCloud& cloud) {
   cloud.resize(count);
+  TimeMapping time;
+  for (const RecordField& f : fields) {
+    if (f.attribute != Attribute::time) continue;
+    std::vector<double> raw(count);
+    for (std::size_t i = 0; i < count; ++i) {
+      raw[i] = load_scalar(f.scalar, bytes.data() + data_offset + i * stride + f.offset);
+    }
+    time = time_mapping(integer_scalar(f.scalar), raw);
+  }
   for (std::size_t i = 0; i < count; ++i) {
     const std::size_t record = data_offset + i * stride;
     for (const RecordField& f : fields) {
       if (f.attribute == Attribute::none) continue;
-      const double v = load_scalar(f.scalar, bytes.data() + record + f.offset);
+      double v = load_scalar(f.scalar, bytes.data() + record + f.offset);
+      if (f.attribute == Attribute::time) v = time.seconds(v);
       if (const char* expected = store_attribute(cloud, i, f.attribute, v)) {
         throw InputError::at_byte(file, record + f.offset,
                                   std::string(record_word) + " " + std::to_string(i) + " " +

@@ -121,6 +121,22 @@ enum class Attribute { none, x, y, z, intensity, time, ring, label };
 // 0..65535, a label that is not an int32), for the caller to put in its error message.
 const char* store_attribute(PointCloud& cloud, std::size_t i, Attribute attribute, double value);
 
+// How the raw values of a time field become PointCloud::time_s (seconds from the start of the
+// sweep). A field of an integer type counts nanoseconds (Ouster's `t`, uint32 from the start of
+// the scan); a floating field counts seconds (Velodyne's `time`). Times beyond
+// kAbsoluteTimeS (1e5 s, where a float's spacing passes 7 ms) are absolute (Hesai's `timestamp`,
+// float64 seconds since 1970) and are taken from the earliest point of the cloud.
+constexpr double kAbsoluteTimeS = 1e5;
+struct TimeMapping {
+  double scale = 1.0;   // seconds per raw unit
+  double origin = 0.0;  // raw value of time 0
+  bool identity() const { return scale == 1.0 && origin == 0.0; }
+  double seconds(double raw) const { return (raw - origin) * scale; }
+};
+TimeMapping time_mapping(bool integer_field, const std::vector<double>& raw);
+// True for the integer scalar types (i8 ... u64).
+bool integer_scalar(Scalar type);
+
 // One attribute of a fixed-size little-endian binary record (PLY vertices, PCD points).
 struct RecordField {
   const std::string* name = nullptr;  // as the header names it, for messages
@@ -129,9 +145,10 @@ struct RecordField {
   std::size_t offset = 0;  // within the record
 };
 
-// Decodes `count` records of `stride` bytes from bytes[data_offset] into cloud (resized to count).
-// The caller has checked that they fit. A value that does not fit its attribute is an InputError
-// naming its byte offset, e.g. "vertex 3 property 'ring': expected ...".
+// Decodes `count` records of `stride` bytes from bytes[data_offset] into cloud (resized to count);
+// a time field goes through time_mapping. The caller has checked that they fit. A value that does
+// not fit its attribute is an InputError naming its byte offset, e.g. "vertex 3 property 'ring':
+// expected ...".
 void decode_records(const std::string& file, const std::string& bytes, std::size_t data_offset,
                     std::size_t stride, std::size_t count, const std::vector<RecordField>& fields,
                     const char* record_word, const char* field_word, PointCloud& cloud);

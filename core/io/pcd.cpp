@@ -56,7 +56,7 @@ Attribute attribute_from_name(std::string_view n) {
   if (n == "y") return Attribute::y;
   if (n == "z") return Attribute::z;
   if (n == "intensity") return Attribute::intensity;
-  if (n == "time" || n == "t") return Attribute::time;
+  if (n == "time" || n == "t" || n == "timestamp") return Attribute::time;
   if (n == "ring") return Attribute::ring;
   if (n == "label") return Attribute::label;
   return Attribute::none;
@@ -409,9 +409,18 @@ void read_compressed(const std::string& file, const std::string& bytes, const He
   for (const Field& f : h.fields) {
     const std::size_t size = f.size * static_cast<std::size_t>(f.count);
     if (f.attribute != Attribute::none) {
+      detail::TimeMapping time;
+      if (f.attribute == Attribute::time) {
+        std::vector<double> values(n);
+        for (std::size_t i = 0; i < n; ++i) {
+          values[i] = detail::load_scalar(f.scalar, raw.data() + plane + i * size);
+        }
+        time = detail::time_mapping(detail::integer_scalar(f.scalar), values);
+      }
       for (std::size_t i = 0; i < n; ++i) {
         const std::size_t where = plane + i * size;
-        const double v = detail::load_scalar(f.scalar, raw.data() + where);
+        double v = detail::load_scalar(f.scalar, raw.data() + where);
+        if (f.attribute == Attribute::time) v = time.seconds(v);
         if (const char* expected = detail::store_attribute(cloud, i, f.attribute, v)) {
           throw InputError::at_byte(file, at + 8,
                                     "point " + std::to_string(i) + " field '" + f.name +
@@ -443,6 +452,12 @@ void read_ascii(const std::string& file, const std::string& bytes, const Header&
   Line line;
   line.number = h.data_line;
   std::vector<Token> tok;
+  // A time field's values as written, for time_mapping once every point is read.
+  const Field* time_field = nullptr;
+  for (const Field& f : h.fields) {
+    if (f.attribute == Attribute::time) time_field = &f;
+  }
+  std::vector<double> times(time_field != nullptr ? n : 0);
   for (std::size_t i = 0; i < n; ++i) {
     do {
       if (!lines.next(line)) {
@@ -467,6 +482,19 @@ void read_ascii(const std::string& file, const std::string& bytes, const Header&
         throw InputError::at_line(file, line.number, t.column,
                                   std::string("expected ") + expected + " for field '" + f.name +
                                       "', got " + detail::quoted(t.text));
+      }
+      if (&f == time_field) detail::parse_double(t.text, times[i]);
+    }
+  }
+  if (time_field != nullptr) {
+    const detail::TimeMapping m = detail::time_mapping(time_field->type != 'F', times);
+    if (!m.identity()) {
+      for (std::size_t i = 0; i < n; ++i) {
+        if (const char* expected =
+                detail::store_attribute(cloud, i, Attribute::time, m.seconds(times[i]))) {
+          throw InputError::in_file(file, "point " + std::to_string(i) + " field '" +
+                                              time_field->name + "': expected " + expected);
+        }
       }
     }
   }

@@ -28,11 +28,14 @@ enum class PcdEncoding {
 void write_pcd(const std::filesystem::path& path, const PointCloud& cloud,
                PcdEncoding encoding = PcdEncoding::binary);
 
-// Reads a PCD file with DATA ascii or DATA binary. Header keys VERSION (.5, .6, 0.7), FIELDS (or
-// the old COLUMNS), SIZE, TYPE, COUNT (default 1), WIDTH, HEIGHT (default 1), VIEWPOINT (read and
-// ignored: points stay in the sensor frame as stored), POINTS (default WIDTH * HEIGHT). TYPE F
-// (SIZE 4 or 8), I and U (SIZE 1, 2, 4 or 8). Fields mapped: x, y, z, intensity, time | t
-// (seconds), ring, label; fields with COUNT > 1 and unknown names are skipped. NaN points of
+// Reads a PCD file with DATA ascii, binary or binary_compressed. Header keys VERSION (.5, .6, 0.7),
+// FIELDS (or the old COLUMNS), SIZE, TYPE, COUNT (default 1), WIDTH, HEIGHT (default 1), VIEWPOINT
+// (read and ignored: points stay in the sensor frame as stored), POINTS (default WIDTH * HEIGHT).
+// TYPE F (SIZE 4 or 8), I and U (SIZE 1, 2, 4 or 8). Fields mapped: x, y, z, intensity, time | t |
+// timestamp, ring, label; fields with COUNT > 1 and unknown names (`_` padding, rgb, normals,
+// curvature, ...) are skipped. A time field of TYPE F counts seconds (Velodyne's `time`), of TYPE
+// U or I nanoseconds (Ouster's uint32 `t`); absolute times (beyond 1e5 s, e.g. Hesai's float64
+// `timestamp`) are taken from the earliest point (detail::time_mapping). NaN points of
 // organised clouds are kept. DATA binary_compressed is decompressed with liblzf (layout at
 // PcdEncoding::binary_compressed; every field of the header, `_` padding included, has its plane).
 // Throws InputError for an unknown key or TYPE letter (naming the header line and column), a

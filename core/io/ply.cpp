@@ -251,6 +251,12 @@ void read_ascii(const std::string& file, const std::string& bytes, const Header&
   Line line;
   line.number = h.last_line;
   std::vector<Token> tok;
+  // A time property's values as written, for time_mapping once every vertex is read.
+  const Property* time_property = nullptr;
+  for (const Property& p : h.properties) {
+    if (p.attribute == Attribute::time) time_property = &p;
+  }
+  std::vector<double> times(time_property != nullptr ? n : 0);
   for (std::size_t i = 0; i < n; ++i) {
     do {
       if (!lines.next(line)) {
@@ -273,6 +279,20 @@ void read_ascii(const std::string& file, const std::string& bytes, const Header&
         throw InputError::at_line(file, line.number, tok[k].column,
                                   std::string("expected ") + expected + " for '" + p.name +
                                       "', got " + detail::quoted(tok[k].text));
+      }
+      if (&p == time_property) detail::parse_double(tok[k].text, times[i]);
+    }
+  }
+  if (time_property != nullptr) {
+    const detail::TimeMapping m =
+        detail::time_mapping(detail::integer_scalar(time_property->type), times);
+    if (!m.identity()) {
+      for (std::size_t i = 0; i < n; ++i) {
+        if (const char* expected =
+                detail::store_attribute(cloud, i, Attribute::time, m.seconds(times[i]))) {
+          throw InputError::in_file(file, "vertex " + std::to_string(i) + " property '" +
+                                              time_property->name + "': expected " + expected);
+        }
       }
     }
   }

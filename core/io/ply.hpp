@@ -20,7 +20,9 @@ void write_ply(const std::filesystem::path& path, const PointCloud& cloud);
 // Reads the vertex element of a PLY file in format ascii 1.0 or binary_little_endian 1.0.
 // Property types: char uchar short ushort int uint float double, or int8 uint8 int16 uint16 int32
 // uint32 float32 float64. Property names mapped: x, y, z; intensity | reflectance |
-// scalar_intensity; time | t | timestamp (seconds); ring | laser_id; label. Other properties are
+// scalar_intensity; time | t | timestamp; ring | laser_id; label. A time property of type float or
+// double counts seconds, of an integer type nanoseconds; absolute times (beyond 1e5 s) are taken
+// from the earliest vertex (detail::time_mapping). Other properties are
 // skipped; attributes without a property keep PointCloud::resize's defaults (0, label -1).
 // The vertex element must be the first element; later elements (faces, ...) are ignored.
 // Throws InputError for binary_big_endian, a list property in the vertex element, a missing x, y

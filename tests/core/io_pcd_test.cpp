@@ -100,6 +100,56 @@ TEST(IoPcd, BinaryWithMixedTypesSkipsCountedAndUnknownFields) {
   EXPECT_EQ(c.intensity[1], 1001.0f);
 }
 
+// Ouster's ROS driver: t is uint32 nanoseconds from the start of the scan, ring uint16 or uint8.
+TEST(IoPcd, IntegerTimeFieldCountsNanoseconds) {
+  const auto dir = sb::test::scratch_dir("pcd_ouster");
+  const std::string head =
+      "VERSION 0.7\nFIELDS x y z intensity t reflectivity ring\nSIZE 4 4 4 4 4 2 1\n"
+      "TYPE F F F F U U U\nCOUNT 1 1 1 1 1 1 1\nWIDTH 2\nHEIGHT 1\nPOINTS 2\n";
+  std::string bin = head + "DATA binary\n";
+  for (std::uint32_t i = 0; i < 2; ++i) {
+    for (float v : {1.0f, 2.0f, 3.0f, 40.0f}) append_le(bin, v);
+    append_le(bin, i * 50'000'000u);
+    append_le(bin, std::uint16_t{9});
+    bin += static_cast<char>(17 + i);
+  }
+  spit(dir / "b.pcd", bin);
+  spit(dir / "a.pcd", head + "DATA ascii\n1 2 3 40 0 9 17\n1 2 3 40 50000000 9 18\n");
+  for (const char* name : {"b.pcd", "a.pcd"}) {
+    const sb::PointCloud c = sb::io::read_pcd(dir / name);
+    ASSERT_EQ(c.size(), 2u) << name;
+    EXPECT_EQ(c.time_s[0], 0.0f) << name;
+    EXPECT_EQ(c.time_s[1], 0.05f) << name;
+    EXPECT_EQ(c.ring[1], 18) << name;
+    EXPECT_EQ(c.intensity[1], 40.0f) << name;
+  }
+}
+
+// Hesai's driver: timestamp is float64 seconds since 1970; a float cannot hold it to 100 s.
+TEST(IoPcd, AbsoluteTimestampIsTakenFromTheEarliestPoint) {
+  const auto dir = sb::test::scratch_dir("pcd_hesai");
+  const std::string head =
+      "VERSION 0.7\nFIELDS x y z intensity timestamp ring\nSIZE 4 4 4 4 8 2\n"
+      "TYPE F F F F F U\nCOUNT 1 1 1 1 1 1\nWIDTH 3\nHEIGHT 1\nPOINTS 3\n";
+  std::string bin = head + "DATA binary\n";
+  for (double t : {1700000000.025, 1700000000.0, 1700000000.1}) {
+    for (float v : {1.0f, 2.0f, 3.0f, 4.0f}) append_le(bin, v);
+    append_le(bin, t);
+    append_le(bin, std::uint16_t{3});
+  }
+  spit(dir / "b.pcd", bin);
+  spit(dir / "a.pcd", head +
+                          "DATA ascii\n1 2 3 4 1700000000.025 3\n1 2 3 4 1700000000.0 3\n"
+                          "1 2 3 4 1700000000.1 3\n");
+  for (const char* name : {"b.pcd", "a.pcd"}) {
+    const sb::PointCloud c = sb::io::read_pcd(dir / name);
+    ASSERT_EQ(c.size(), 3u) << name;
+    EXPECT_NEAR(c.time_s[0], 0.025f, 1e-6f) << name;
+    EXPECT_EQ(c.time_s[1], 0.0f) << name;
+    EXPECT_NEAR(c.time_s[2], 0.1f, 1e-6f) << name;
+  }
+}
+
 TEST(IoPcd, UnknownFieldTypeNamesTheHeaderLine) {
   const auto path = sb::test::scratch_dir("pcd_type") / "t.pcd";
   spit(path,

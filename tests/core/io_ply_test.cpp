@@ -90,6 +90,28 @@ TEST(IoPly, BinaryWithMixedScalarTypes) {
   EXPECT_EQ(c.time_s[0], 0.0f);
 }
 
+TEST(IoPly, IntegerTimeCountsNanosecondsAndAbsoluteTimesStartAtTheEarliest) {
+  const auto dir = sb::test::scratch_dir("ply_times");
+  spit(dir / "ns.ply",
+       "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\n"
+       "property float z\nproperty uint t\nend_header\n1 2 3 0\n1 2 3 2500000\n");
+  sb::PointCloud c = sb::io::read_ply(dir / "ns.ply");
+  ASSERT_EQ(c.size(), 2u);
+  EXPECT_EQ(c.time_s[1], 0.0025f);
+  std::string bin =
+      "ply\nformat binary_little_endian 1.0\nelement vertex 2\nproperty float x\n"
+      "property float y\nproperty float z\nproperty double timestamp\nend_header\n";
+  for (double t : {1700000000.5, 1700000000.0}) {
+    for (float v : {1.0f, 2.0f, 3.0f}) append_le(bin, v);
+    append_le(bin, t);
+  }
+  spit(dir / "abs.ply", bin);
+  c = sb::io::read_ply(dir / "abs.ply");
+  ASSERT_EQ(c.size(), 2u);
+  EXPECT_EQ(c.time_s[0], 0.5f);
+  EXPECT_EQ(c.time_s[1], 0.0f);
+}
+
 TEST(IoPly, HeaderThatLiesAboutTheVertexCountNamesWhereTheDataEnds) {
   const auto dir = sb::test::scratch_dir("ply_lie");
   sb::io::write_ply(dir / "ok.ply", sb::test::sample_cloud(2));
