@@ -1,5 +1,6 @@
 #include "core/io/ply.hpp"
 
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,7 @@ struct Property {
 
 struct Header {
   bool ascii = false;
+  bool big_endian = false;
   std::uint64_t vertex_count = 0;
   std::size_t vertex_line = 0;  // header line of "element vertex"
   std::vector<Property> properties;
@@ -103,7 +105,8 @@ Header parse_header(const std::string& file, std::string_view bytes) {
       if (tok.size() != 3) {
         throw InputError::at_line(
             file, line.number, 1,
-            "expected 'format <ascii|binary_little_endian> 1.0', got " + detail::quoted(line.text));
+            "expected 'format <ascii|binary_little_endian|binary_big_endian> 1.0', got " +
+                detail::quoted(line.text));
       }
       const std::string_view f = tok[1].text;
       if (f == "ascii") {
@@ -111,13 +114,12 @@ Header parse_header(const std::string& file, std::string_view bytes) {
       } else if (f == "binary_little_endian") {
         h.ascii = false;
       } else if (f == "binary_big_endian") {
-        throw InputError::at_line(file, line.number, tok[1].column,
-                                  "format binary_big_endian is not supported; expected ascii or "
-                                  "binary_little_endian (re-save the file as either)");
+        h.big_endian = true;
       } else {
-        throw InputError::at_line(
-            file, line.number, tok[1].column,
-            "expected format ascii or binary_little_endian, got " + detail::quoted(f));
+        throw InputError::at_line(file, line.number, tok[1].column,
+                                  "expected format ascii, binary_little_endian or "
+                                  "binary_big_endian, got " +
+                                      detail::quoted(f));
       }
       if (tok[2].text != "1.0") {
         throw InputError::at_line(
@@ -226,6 +228,20 @@ void read_binary(const std::string& file, const std::string& bytes, const Header
   }
   std::vector<detail::RecordField> fields;
   for (const auto& p : h.properties) fields.push_back({&p.name, p.type, p.attribute, p.offset});
+  if (h.big_endian) {
+    // The same records with each property's bytes reversed: offsets stay where they were.
+    std::string swapped = bytes.substr(0, end);
+    for (std::size_t i = 0; i < h.vertex_count; ++i) {
+      char* record = swapped.data() + h.data_offset + i * h.stride;
+      for (const auto& p : h.properties) {
+        std::reverse(record + p.offset, record + p.offset + detail::scalar_size(p.type));
+      }
+    }
+    detail::decode_records(file, swapped, h.data_offset, h.stride,
+                           static_cast<std::size_t>(h.vertex_count), fields, "vertex", "property",
+                           cloud);
+    return;
+  }
   detail::decode_records(file, bytes, h.data_offset, h.stride,
                          static_cast<std::size_t>(h.vertex_count), fields, "vertex", "property",
                          cloud);

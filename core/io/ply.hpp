@@ -17,7 +17,8 @@ namespace sb::io {
 // the file cannot be written.
 void write_ply(const std::filesystem::path& path, const PointCloud& cloud);
 
-// Reads the vertex element of a PLY file in format ascii 1.0 or binary_little_endian 1.0.
+// Reads the vertex element of a PLY file in format ascii 1.0, binary_little_endian 1.0 or
+// binary_big_endian 1.0 (each property byte-swapped).
 // Property types: char uchar short ushort int uint float double, or int8 uint8 int16 uint16 int32
 // uint32 float32 float64. Property names mapped: x, y, z; intensity | reflectance |
 // scalar_intensity; time | t | timestamp; ring | laser_id; label. A time property of type float or
@@ -25,7 +26,7 @@ void write_ply(const std::filesystem::path& path, const PointCloud& cloud);
 // from the earliest vertex (detail::time_mapping). Other properties are
 // skipped; attributes without a property keep PointCloud::resize's defaults (0, label -1).
 // The vertex element must be the first element; later elements (faces, ...) are ignored.
-// Throws InputError for binary_big_endian, a list property in the vertex element, a missing x, y
+// Throws InputError for a list property in the vertex element, a missing x, y
 // or z, an unknown type or keyword (naming the header line), a value that does not fit its
 // attribute (e.g. a negative ring), a vertex count that needs more bytes than the file holds
 // (naming the byte offset where the data ends; checked before anything is allocated), and, when

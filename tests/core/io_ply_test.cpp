@@ -112,6 +112,49 @@ TEST(IoPly, IntegerTimeCountsNanosecondsAndAbsoluteTimesStartAtTheEarliest) {
   EXPECT_EQ(c.time_s[1], 0.0f);
 }
 
+// Appends v with its bytes in big-endian order.
+template <class T>
+void append_be(std::string& out, T v) {
+  std::string le;
+  append_le(le, v);
+  out.append(le.rbegin(), le.rend());
+}
+
+// Open3D's layout (double x y z, float normals, uchar colours) plus the mapped attributes, written
+// big-endian: every property byte-swapped, the colours and normals skipped.
+TEST(IoPly, BinaryBigEndianSwapsEveryProperty) {
+  const auto path = sb::test::scratch_dir("ply_be") / "be.ply";
+  std::string s =
+      "ply\nformat binary_big_endian 1.0\nelement vertex 2\nproperty double x\n"
+      "property double y\nproperty double z\nproperty float nx\nproperty float ny\n"
+      "property float nz\nproperty uchar red\nproperty uchar green\nproperty uchar blue\n"
+      "property float intensity\nproperty ushort ring\nproperty int label\nend_header\n";
+  for (int i = 0; i < 2; ++i) {
+    append_be(s, 1.5 + i);
+    append_be(s, -2.25);
+    append_be(s, 1e3 * i);
+    for (float n : {0.0f, 0.6f, 0.8f}) append_be(s, n);
+    s += "\x10\x20\x30";
+    append_be(s, 12.5f * static_cast<float>(i));
+    append_be(s, static_cast<std::uint16_t>(300 + i));
+    append_be(s, static_cast<std::int32_t>(-70000 * i));
+  }
+  spit(path, s);
+  const sb::PointCloud c = sb::io::read_ply(path);
+  ASSERT_EQ(c.size(), 2u);
+  EXPECT_EQ(c.xyz[0], Eigen::Vector3f(1.5f, -2.25f, 0.0f));
+  EXPECT_EQ(c.xyz[1], Eigen::Vector3f(2.5f, -2.25f, 1000.0f));
+  EXPECT_EQ(c.intensity[1], 12.5f);
+  EXPECT_EQ(c.ring[1], 301);
+  EXPECT_EQ(c.label[1], -70000);
+  // A vertex count beyond the data is named as for little-endian files.
+  spit(path, s.substr(0, s.size() - 1));
+  const std::string msg = input_error_of([&] { sb::io::read_ply(path); });
+  EXPECT_NE(msg.find(": data ends here, but the header (line 3) declares 2 vertices"),
+            std::string::npos)
+      << msg;
+}
+
 TEST(IoPly, HeaderThatLiesAboutTheVertexCountNamesWhereTheDataEnds) {
   const auto dir = sb::test::scratch_dir("ply_lie");
   sb::io::write_ply(dir / "ok.ply", sb::test::sample_cloud(2));
@@ -172,9 +215,11 @@ TEST(IoPly, DataPastTheLastDeclaredVerticesNamesWhereItStarts) {
 TEST(IoPly, HeaderErrorsNameTheLine) {
   const auto path = sb::test::scratch_dir("ply_header") / "h.ply";
   const std::string props = "property float x\nproperty float y\nproperty float z\n";
-  spit(path, "ply\nformat binary_big_endian 1.0\nelement vertex 1\n" + props + "end_header\n");
+  spit(path, "ply\nformat binary_middle_endian 1.0\nelement vertex 1\n" + props + "end_header\n");
   std::string msg = input_error_of([&] { sb::io::read_ply(path); });
-  EXPECT_NE(msg.find(path.string() + ":2:8: format binary_big_endian is not supported"),
+  EXPECT_NE(msg.find(path.string() +
+                     ":2:8: expected format ascii, binary_little_endian or binary_big_endian, "
+                     "got 'binary_middle_endian'"),
             std::string::npos)
       << msg;
 
