@@ -1,6 +1,7 @@
 #include "core/io/ply.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <string>
 #include <vector>
 
@@ -58,7 +59,11 @@ bool scalar_from_name(std::string_view s, Scalar& type) {
   return false;
 }
 
-Attribute attribute_from_name(std::string_view n) {
+// Names are matched ignoring case: CloudCompare writes its scalar fields as scalar_Intensity.
+Attribute attribute_from_name(std::string_view name) {
+  std::string n(name);
+  std::transform(n.begin(), n.end(), n.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   if (n == "x") return Attribute::x;
   if (n == "y") return Attribute::y;
   if (n == "z") return Attribute::z;

@@ -112,6 +112,14 @@ TEST(IoPly, IntegerTimeCountsNanosecondsAndAbsoluteTimesStartAtTheEarliest) {
   EXPECT_EQ(c.time_s[1], 0.0f);
 }
 
+TEST(IoPly, CloudComparesCapitalisedScalarFieldIsTheIntensity) {
+  const auto path = sb::test::scratch_dir("ply_cc") / "cc.ply";
+  spit(path,
+       "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
+       "property float z\nproperty float scalar_Intensity\nend_header\n1 2 3 77\n");
+  EXPECT_EQ(sb::io::read_ply(path).intensity[0], 77.0f);
+}
+
 // Appends v with its bytes in big-endian order.
 template <class T>
 void append_be(std::string& out, T v) {
