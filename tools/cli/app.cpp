@@ -278,6 +278,7 @@ int run_cli(int argc, char** argv) {
   convert->add_option("--to", co.to, "output format (default: from the extension)")
       ->check(CLI::IsMember(convert_formats));
   convert->add_flag("--ascii", co.ascii, "PCD output as text");
+  convert->add_flag("--compressed", co.compressed, "PCD output as DATA binary_compressed (LZF)");
   convert
       ->add_option("--frame-period-s", co.frame_period_s,
                    "sonar logs: stamp frame k at k x this many seconds, in place of its stamps "
