@@ -261,6 +261,9 @@ TEST(CliSonarConvert, RefusalsExitWith2AndLeaveEverythingAsItWas) {
   expect_error(real_ping(), dir / "x.aris", " --from kitti",
                "--from kitti is a point-cloud format, but " + (dir / "x.aris").string() +
                    " (ARIS) is a sonar log");
+  expect_error(real_ping(), never, " --from oculus --compressed",
+               "--compressed sets the encoding of PCD output, but " + never.string() +
+                   " (an image-folder log) is a sonar log; leave it out");
   expect_nothing_written(never);
 
   // An image log of 256 beams is no ARIS recording: the writer names the target and the ping.

@@ -264,6 +264,11 @@ int convert_sonar_log(const ConvertOptions& o) {
   const std::string to = output_format(o);
   const std::string out_what = o.out + (to == kAris ? " (ARIS)" : " (an image-folder log)");
   const std::string from = input_format(o, out_what);
+  if (o.ascii || o.compressed) {
+    throw UsageError(std::string(o.ascii ? "--ascii" : "--compressed") +
+                     " sets the encoding of PCD output, but " + out_what +
+                     " is a sonar log; leave it out");
+  }
   if (to == kAris) {
     check_output_file(out, out.string(), o.force);
     refuse_input_as_output(out, out.string(), {in}, "the sonar log");
