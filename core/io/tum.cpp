@@ -24,8 +24,20 @@ Trajectory read_tum(const std::filesystem::path& path) {
                                        "a finite qz",
                                        "a finite qw"};
   std::size_t previous_line = 0;
+  std::string previous_text;
   while (lines.next(line)) {
     if (detail::blank_or_comment(line.text)) continue;
+    // A comma-separated line is another format: a EuRoC/ASL ground-truth CSV holds the same
+    // numbers with the scalar of the quaternion first and the time in nanoseconds, and an 8-field
+    // CSV cannot tell which order it is in, so it is not read as TUM.
+    if (const std::size_t comma = line.text.find(','); comma != std::string_view::npos) {
+      throw InputError::at_line(
+          file, line.number, comma + 1,
+          "fields separated by ','; expected TUM's 8 numbers separated by spaces (t tx ty tz qx "
+          "qy qz qw, t in seconds). A EuRoC/ASL CSV (#timestamp [ns], p_RS_R_x, ..., q_RS_w, "
+          "q_RS_x, ...) is not TUM: its quaternion starts with w and its times are nanoseconds; "
+          "convert it to t tx ty tz qx qy qz qw in seconds");
+    }
     detail::split_whitespace(line.text, tokens);
     if (tokens.size() != 8) {
       throw InputError::at_line(
@@ -37,14 +49,22 @@ Trajectory read_tum(const std::filesystem::path& path) {
     // Associating by stamp and interpolating need time order; a stamp that goes back (or repeats)
     // is a merged or mis-sorted file, refused here where its line is still known. Strict, as the
     // KITTI times are.
+    // The times are named as the file writes them: two that differ in text but not as doubles
+    // (19-digit nanosecond counts 100 ns apart) would otherwise print as one number.
     if (!traj.stamps_s.empty() && !(v[0] > traj.stamps_s.back())) {
+      const std::string text(tokens[0].text);
+      const std::string same = v[0] == traj.stamps_s.back() && text != previous_text
+                                   ? "; as doubles (about 16 significant digits) both are " +
+                                         detail::to_text(v[0]) +
+                                         ": nanosecond stamps? TUM times are seconds"
+                                   : "";
       throw InputError::at_line(file, line.number, tokens[0].column,
-                                "time " + detail::to_text(v[0]) + " s is not after the previous " +
-                                    detail::to_text(traj.stamps_s.back()) + " s (line " +
-                                    std::to_string(previous_line) +
-                                    "); expected strictly increasing times");
+                                "time " + text + " s is not after the previous " + previous_text +
+                                    " s (line " + std::to_string(previous_line) +
+                                    "); expected strictly increasing times" + same);
     }
     previous_line = line.number;
+    previous_text = std::string(tokens[0].text);
     Eigen::Quaterniond q(v[7], v[4], v[5], v[6]);  // Eigen's constructor takes w first
     const double norm = q.norm();
     if (!(norm >= 0.9 && norm <= 1.1)) {

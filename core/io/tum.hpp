@@ -11,8 +11,9 @@ namespace sb::io {
 // Reads a TUM trajectory. Each quaternion is normalised; one whose norm lies outside [0.9, 1.1]
 // is rejected as a likely column mix-up. Lines are kept in file order (not sorted). Throws
 // InputError::at_line naming the line and column on a malformed or non-finite number, a line
-// with another count of numbers than 8, a quaternion far from unit norm, or a time that is not
-// after the one before it (times must be strictly increasing).
+// with another count of numbers than 8, a line holding a comma (a CSV, such as EuRoC's scalar-first
+// ground truth, is another format), a quaternion far from unit norm, or a time that is not after
+// the one before it (times must be strictly increasing; both are named as the file writes them).
 Trajectory read_tum(const std::filesystem::path& path);
 
 // Writes a "# timestamp tx ty tz qx qy qz qw" comment line, then one pose a line, every number in

@@ -110,6 +110,44 @@ TEST(IoTum, TimeNotAfterThePreviousNamesItsLine) {
       << msg;
 }
 
+TEST(IoTum, TimesThatAreOneDoubleAreNamedAsWrittenWithTheReason) {
+  const auto path = sb::test::scratch_dir("tum_ns") / "t.txt";
+  // Nanosecond counts 16 ns apart are one double; the message printed that double for both.
+  spit(path,
+       "1403636579763555584 0 0 0 0 0 0 1\n"
+       "1403636579763555600 0 0 0 0 0 0 1\n");
+  const std::string msg = input_error_of([&] { sb::io::read_tum(path); });
+  EXPECT_NE(msg.find(path.string() +
+                     ":2:1: time 1403636579763555600 s is not after the previous "
+                     "1403636579763555584 s (line 1); expected strictly increasing times; as "
+                     "doubles (about 16 significant digits) both are "),
+            std::string::npos)
+      << msg;
+  EXPECT_NE(msg.find(": nanosecond stamps? TUM times are seconds"), std::string::npos) << msg;
+}
+
+TEST(IoTum, CommaSeparatedLinesAreRefusedAsAnotherFormat) {
+  const auto path = sb::test::scratch_dir("tum_csv") / "t.txt";
+  // A EuRoC ground-truth CSV: the header is a '#' line, then w before x, y, z and nanoseconds.
+  spit(path,
+       "#timestamp [ns], p_RS_R_x [m], p_RS_R_y [m], p_RS_R_z [m], q_RS_w [], q_RS_x [], q_RS_y "
+       "[], q_RS_z []\n"
+       "1403636579758555392,4.688319,-1.786938,0.783338,0.534108,-0.153029,-0.827383,-0.082152\n");
+  std::string msg = input_error_of([&] { sb::io::read_tum(path); });
+  EXPECT_NE(
+      msg.find(path.string() +
+               ":2:20: fields separated by ','; expected TUM's 8 numbers separated by spaces"),
+      std::string::npos)
+      << msg;
+  EXPECT_NE(msg.find("its quaternion starts with w and its times are nanoseconds"),
+            std::string::npos)
+      << msg;
+  // Comma and space: refused at the comma, not as an unreadable time.
+  spit(path, "0.5, 0, 0, 0, 0, 0, 0, 1\n");
+  msg = input_error_of([&] { sb::io::read_tum(path); });
+  EXPECT_NE(msg.find(path.string() + ":1:4: fields separated by ','"), std::string::npos) << msg;
+}
+
 TEST(IoTum, FailedWritesLeaveNoFile) {
   const auto dir = sb::test::scratch_dir("tum_fail");
   spit(dir / "plain", "x");
