@@ -545,6 +545,29 @@ TEST(CliEvalTraj, TrajectoriesOfDifferentLengthsOrBadOptionsAreBadInput) {
   EXPECT_FALSE(std::filesystem::exists(dir / "m.json"));
 }
 
+TEST(CliEvalTraj, StampsOfAnotherUnitNameBothRangesWhenNothingMatches) {
+  const auto dir = test::scratch_dir("cli-eval-units");
+  // The ground truth in seconds, the estimate as ORB-SLAM3 writes EuRoC runs: nanoseconds.
+  std::ofstream(dir / "gt.tum") << "1403636579.5 0 0 0 0 0 0 1\n"
+                                   "1403636579.6 1 0 0 0 0 0 1\n"
+                                   "1403636579.7 2 0 0 0 0 0 1\n";
+  std::ofstream(dir / "est.tum") << "1403636579500000000 0 0 0 0 0 0 1\n"
+                                    "1403636579600000000 1 0 0 0 0 0 1\n"
+                                    "1403636579700000000 2 0 0 0 0 0 1\n";
+  const auto r =
+      test::run_command(exe() + " eval traj --format tum --by-stamp --gt " + q(dir / "gt.tum") +
+                        " --est " + q(dir / "est.tum") + " --out " + q(dir / "m.json"));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("only 0 poses of the estimate match the ground truth within 0.02 s of a "
+                       "stamp; need at least 2. The estimate's stamps run from "
+                       "1.4036365795e+18 to 1.4036365797e+18 s, the ground truth's from "
+                       "1403636579.5 to 1403636579.7 s: the ranges do not overlap; are both in "
+                       "seconds of the same clock"),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "m.json"));
+}
+
 TEST(CliBasics, WholeNumbersAreDecimalAndNeverWrapped) {
   const auto dir = test::scratch_dir("cli-decimal");
   // CLI11 alone read 010 as octal (8) and -1 as the largest unsigned value.

@@ -7,6 +7,7 @@
 #include "core/error.hpp"
 #include "core/io/kitti.hpp"
 #include "core/io/nclt.hpp"
+#include "core/io/parse_util.hpp"
 #include "core/io/tum.hpp"
 #include "core/metrics/kitti_drift.hpp"
 #include "tools/eval/trajectory_figures.hpp"
@@ -84,8 +85,28 @@ TrajectoryEvaluation evaluate_trajectory(const Trajectory& estimate, const Traje
           ? metrics::associate_by_stamp(estimate, ground_truth, options.max_dt_s)
           : metrics::associate_by_index(estimate, ground_truth);
   if (pairs.matched() < 2) {
-    throw InputError("only " + std::to_string(pairs.matched()) +
-                     " poses of the estimate match the ground truth; need at least 2");
+    std::string message =
+        "only " + std::to_string(pairs.matched()) + " poses of the estimate match the ground truth";
+    if (options.associate_by_stamp && !estimate.empty() && !ground_truth.empty()) {
+      // Stamps in another unit (nanoseconds) or of another clock (from 0 against the epoch)
+      // match nothing; the ranges show it.
+      const auto range = [](const Trajectory& t) {
+        return io::detail::to_text(t.stamps_s.front()) + " to " +
+               io::detail::to_text(t.stamps_s.back()) + " s";
+      };
+      const double dt = options.max_dt_s;
+      const bool apart = estimate.stamps_s.back() + dt < ground_truth.stamps_s.front() ||
+                         ground_truth.stamps_s.back() + dt < estimate.stamps_s.front();
+      message += " within " + io::detail::to_text(dt) + " s of a stamp; need at least 2. The " +
+                 "estimate's stamps run from " + range(estimate) + ", the ground truth's from " +
+                 range(ground_truth) +
+                 (apart ? ": the ranges do not overlap; are both in seconds of the same clock "
+                          "(not nanoseconds, not from 0 against the epoch)?"
+                        : "");
+    } else {
+      message += "; need at least 2";
+    }
+    throw InputError(message);
   }
   const Trajectory& est = pairs.estimate;
   const Trajectory& gt = pairs.ground_truth;
