@@ -152,7 +152,8 @@ void write_nclt_hits(const std::filesystem::path& path, const std::vector<NcltPa
   write_file_atomic(path, out);
 }
 
-Trajectory read_nclt_ground_truth(const std::filesystem::path& path) {
+Trajectory read_nclt_ground_truth(const std::filesystem::path& path,
+                                  std::vector<std::size_t>* nan_lines) {
   const std::string file = path.string();
   const std::string text = read_file(path);
   Trajectory traj;
@@ -183,7 +184,10 @@ Trajectory read_nclt_ground_truth(const std::filesystem::path& path) {
                                       detail::quoted(fields[k].text));
       }
     }
-    if (has_nan) continue;
+    if (has_nan) {
+      if (nan_lines) nan_lines->push_back(line.number);
+      continue;
+    }
     // utime is an integer count of microseconds; parse it exactly when it is written as one.
     std::uint64_t utime = 0;
     const double stamp_s = detail::parse_uint64(fields[0].text, utime)

@@ -63,10 +63,12 @@ void write_nclt_hits(const std::filesystem::path& path, const std::vector<NcltPa
 // Reads an NCLT ground-truth CSV: utime, x, y, z (metres), roll, pitch, heading (radians), no
 // header, body pose in the north-east-down world. stamp_s = utime * 1e-6; pose translation (x, y,
 // z), rotation geom::from_euler_rpy(roll, pitch, heading). Rows holding a NaN (real files start
-// with some) are skipped silently; rows are kept in file order. Throws InputError::at_line on a
-// malformed number, a row with another number of fields than 7, or a utime that is not after the
-// one of the row before it (utimes must be strictly increasing).
-Trajectory read_nclt_ground_truth(const std::filesystem::path& path);
+// with some) are skipped, their line numbers appended to nan_lines when given, for the caller to
+// warn about; rows are kept in file order. Throws InputError::at_line on a malformed number, a
+// row with another number of fields than 7, or a utime that is not after the one of the row
+// before it (utimes must be strictly increasing).
+Trajectory read_nclt_ground_truth(const std::filesystem::path& path,
+                                  std::vector<std::size_t>* nan_lines = nullptr);
 
 // Writes a trajectory in the ground-truth CSV layout: utime = round(stamp_s * 1e6), positions in
 // the shortest exact text, angles (geom::euler_rpy) with 10 significant digits. Throws InputError

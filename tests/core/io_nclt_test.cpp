@@ -163,8 +163,11 @@ TEST(IoNclt, GroundTruthSkipsNanRowsAndBuildsPosesFromEuler) {
        "1335704127762909,NaN,NaN,NaN,NaN,NaN,NaN\n"
        "1335704127812909,1.5,-2.25,0.125,0.01,-0.02,1.5\n"
        "1335704127822909, 1.6, -2.35, 0.13, 0.02, -0.03, -3.1\n");
-  const sb::Trajectory t = sb::io::read_nclt_ground_truth(path);
+  std::vector<std::size_t> nan_lines;
+  const sb::Trajectory t = sb::io::read_nclt_ground_truth(path, &nan_lines);
   ASSERT_EQ(t.size(), 2u);
+  // The rows left out are told, for a warning: skipping them in silence hid them.
+  EXPECT_EQ(nan_lines, (std::vector<std::size_t>{1, 2}));
   EXPECT_DOUBLE_EQ(t.stamps_s[0], 1335704127812909.0 * 1e-6);
   EXPECT_NEAR(t.stamps_s[1] - t.stamps_s[0], 0.01, 1e-6);
   EXPECT_EQ(t.poses[0].translation(), Eigen::Vector3d(1.5, -2.25, 0.125));

@@ -568,6 +568,29 @@ TEST(CliEvalTraj, StampsOfAnotherUnitNameBothRangesWhenNothingMatches) {
   EXPECT_FALSE(std::filesystem::exists(dir / "m.json"));
 }
 
+TEST(CliEvalTraj, NcltRowsOfNanAreSkippedWithAWarningThatCountsThem) {
+  const auto dir = test::scratch_dir("cli-eval-nclt-nan");
+  // As groundtruth_<date>.csv starts: rows of NaN before the first fix.
+  const std::string poses =
+      "1326030975726043,0,0,0,0,0,0\n"
+      "1326030975826043,1,0,0,0,0,0.1\n"
+      "1326030975926043,2,0.1,0,0,0,0.2\n";
+  std::ofstream(dir / "gt.csv") << "1326030975526043,nan,nan,nan,nan,nan,nan\n"
+                                   "1326030975626043,nan,nan,nan,nan,nan,nan\n"
+                                << poses;
+  std::ofstream(dir / "est.csv") << poses;
+  const auto r = test::run_command(exe() + " -q eval traj --format nclt --gt " + q(dir / "gt.csv") +
+                                   " --est " + q(dir / "est.csv") + " --out " + q(dir / "m.json"));
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("[warning] " + (dir / "gt.csv").string() +
+                       ": skipped 2 rows holding NaN (the first on line 1, the last on line 2); 3 "
+                       "poses read"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(r.err.find("est.csv"), std::string::npos) << r.err;
+  EXPECT_EQ(read_json(dir / "m.json")["frames"]["matched"], 3);
+}
+
 TEST(CliBasics, WholeNumbersAreDecimalAndNeverWrapped) {
   const auto dir = test::scratch_dir("cli-decimal");
   // CLI11 alone read 010 as octal (8) and -1 as the largest unsigned value.

@@ -1,5 +1,7 @@
 #include "tools/eval/trajectory_eval.hpp"
 
+#include <spdlog/spdlog.h>
+
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
@@ -69,7 +71,22 @@ Trajectory load_trajectory(const TrajectorySource& source) {
     throw UsageError("times and calib files go with the kitti format only");
   }
   if (source.format == "tum") return io::read_tum(source.poses);
-  if (source.format == "nclt") return io::read_nclt_ground_truth(source.poses);
+  if (source.format == "nclt") {
+    // Real ground-truth files start with rows of NaN (no fix yet); they are no poses, but a user
+    // pairing by index is told how many rows were left out.
+    std::vector<std::size_t> nan_lines;
+    Trajectory t = io::read_nclt_ground_truth(source.poses, &nan_lines);
+    if (nan_lines.size() == 1) {
+      spdlog::warn("{}: skipped 1 row holding NaN (line {}); {} poses read", source.poses.string(),
+                   nan_lines.front(), t.size());
+    } else if (!nan_lines.empty()) {
+      spdlog::warn(
+          "{}: skipped {} rows holding NaN (the first on line {}, the last on line {}); {} "
+          "poses read",
+          source.poses.string(), nan_lines.size(), nan_lines.front(), nan_lines.back(), t.size());
+    }
+    return t;
+  }
   throw UsageError("unknown trajectory format '" + source.format + "' (use kitti, tum or nclt)");
 }
 

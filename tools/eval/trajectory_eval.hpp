@@ -39,8 +39,9 @@ TrajectoryEvaluation evaluate_trajectory(const Trajectory& estimate, const Traje
 // A few lines for a terminal: APE, RPE and drift statistics.
 std::string format_trajectory_metrics(const nlohmann::json& metrics);
 
-// Trajectory files: "kitti" (poses, optional times file), "tum", "nclt" (ground-truth CSV).
-// With a KITTI calib file the poses are turned from the camera into the LIDAR frame (Tr^-1 P Tr).
+// Trajectory files: "kitti" (poses, optional times file), "tum", "nclt" (ground-truth CSV; rows
+// of NaN are skipped with a warning that counts them). With a KITTI calib file the poses are
+// turned from the camera into the LIDAR frame (Tr^-1 P Tr).
 struct TrajectorySource {
   std::string format = "kitti";
   std::filesystem::path poses;
