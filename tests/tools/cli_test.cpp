@@ -363,6 +363,31 @@ TEST_F(CliRun, AGroundTruthRangeThePoseFileDoesNotHoldIsFoundBeforeTheRun) {
   EXPECT_EQ(estimate_lines, 101u);
 }
 
+// The rows of NaN an NCLT ground truth starts with are told once by a run (check and run both
+// read the file; it was told twice), and the report says so too.
+TEST_F(CliRun, NcltRowsOfNanAreToldOnceAndInTheReport) {
+  const auto dir = test::scratch_dir("cli-run-nclt-nan");
+  const std::string poses =
+      "1326030975726043,0,0,0,0,0,0\n"
+      "1326030975826043,1,0,0,0,0,0.1\n"
+      "1326030975926043,2,0.1,0,0,0,0.2\n";
+  std::ofstream(dir / "gt.csv") << "1326030975626043,nan,nan,nan,nan,nan,nan\n" << poses;
+  std::ofstream(dir / "est.csv") << poses;
+  std::ofstream(dir / "s.yaml") << "name: nclt-nan\nrunner: trajectory\ntrajectory:\n"
+                                   "  ground_truth: {format: nclt, poses: gt.csv}\n"
+                                   "  estimate: {source: file, format: nclt, poses: est.csv}\n";
+  const auto r =
+      test::run_command(exe() + " -q run " + q(dir / "s.yaml") + " --out " + q(dir / "runs"));
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  const std::string told =
+      (dir / "gt.csv").string() + ": skipped 1 row holding NaN (line 1); 3 poses read";
+  const std::size_t first = r.err.find("[warning] " + told);
+  EXPECT_NE(first, std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find(told, first + told.size()), std::string::npos) << r.err;
+  const auto run = only_subfolder(only_subfolder(dir / "runs"));
+  EXPECT_NE(io::read_file(run / "report.html").find(told + "."), std::string::npos);
+}
+
 TEST_F(CliRun, UnknownGateMetricIsBadInputThatKeepsTheFinishedRun) {
   const auto dir = test::scratch_dir("cli-run-metric");
   std::ofstream(dir / "g.yaml") << "include: " << scenario("kitti07_identity.yaml").string()

@@ -61,7 +61,7 @@ metrics::AlignmentMode parse_alignment(const std::string& name) {
   throw UsageError("unknown alignment '" + name + "' (use se3, sim3, first or none)");
 }
 
-Trajectory load_trajectory(const TrajectorySource& source) {
+Trajectory load_trajectory(const TrajectorySource& source, std::string* note) {
   if (source.format == "kitti") {
     Trajectory t = io::read_kitti_trajectory(source.poses, source.times);
     if (!source.calib.empty()) t = t.conjugated(io::read_kitti_calib(source.calib).velo_to_cam());
@@ -76,14 +76,21 @@ Trajectory load_trajectory(const TrajectorySource& source) {
     // pairing by index is told how many rows were left out.
     std::vector<std::size_t> nan_lines;
     Trajectory t = io::read_nclt_ground_truth(source.poses, &nan_lines);
+    std::string skipped;
     if (nan_lines.size() == 1) {
-      spdlog::warn("{}: skipped 1 row holding NaN (line {}); {} poses read", source.poses.string(),
-                   nan_lines.front(), t.size());
+      skipped = source.poses.string() + ": skipped 1 row holding NaN (line " +
+                std::to_string(nan_lines.front()) + "); " + std::to_string(t.size()) +
+                " poses read";
     } else if (!nan_lines.empty()) {
-      spdlog::warn(
-          "{}: skipped {} rows holding NaN (the first on line {}, the last on line {}); {} "
-          "poses read",
-          source.poses.string(), nan_lines.size(), nan_lines.front(), nan_lines.back(), t.size());
+      skipped = source.poses.string() + ": skipped " + std::to_string(nan_lines.size()) +
+                " rows holding NaN (the first on line " + std::to_string(nan_lines.front()) +
+                ", the last on line " + std::to_string(nan_lines.back()) + "); " +
+                std::to_string(t.size()) + " poses read";
+    }
+    if (note) {
+      *note = skipped;
+    } else if (!skipped.empty()) {
+      spdlog::warn("{}", skipped);
     }
     return t;
   }

@@ -40,15 +40,16 @@ TrajectoryEvaluation evaluate_trajectory(const Trajectory& estimate, const Traje
 std::string format_trajectory_metrics(const nlohmann::json& metrics);
 
 // Trajectory files: "kitti" (poses, optional times file), "tum", "nclt" (ground-truth CSV; rows
-// of NaN are skipped with a warning that counts them). With a KITTI calib file the poses are
-// turned from the camera into the LIDAR frame (Tr^-1 P Tr).
+// of NaN are skipped with a warning that counts them, or, when note is given, with that sentence
+// (no full stop) put there instead, empty when none was skipped). With a KITTI calib file the
+// poses are turned from the camera into the LIDAR frame (Tr^-1 P Tr).
 struct TrajectorySource {
   std::string format = "kitti";
   std::filesystem::path poses;
   std::filesystem::path times;  // kitti only; empty: 0.1 s a frame
   std::filesystem::path calib;  // kitti only; empty: keep the camera frame
 };
-Trajectory load_trajectory(const TrajectorySource& source);
+Trajectory load_trajectory(const TrajectorySource& source, std::string* note = nullptr);
 
 // Alignment names used on the command line and in scenarios.
 metrics::AlignmentMode parse_alignment(const std::string& name);

@@ -40,14 +40,16 @@ TrajectorySource source_of(const scenario::Value& v) {
 // past the end of the file is no error: the poses to the end are used, and `cut` says so.
 struct GroundTruth {
   Trajectory poses;
-  std::string cut;  // empty, or a sentence (no full stop) on why there are fewer than `frames`
+  std::string cut;      // empty, or a sentence (no full stop) on why there are fewer than `frames`
+  std::string skipped;  // empty, or a sentence (no full stop) on rows of the file left out
 };
 
 GroundTruth read_ground_truth(const scenario::Value& cfg) {
   const scenario::Value& file = cfg.at("ground_truth").at("poses");
   const scenario::Value& first_value = cfg.at("first_frame");
   const scenario::Value& frames_value = cfg.at("frames");
-  const Trajectory all = load_trajectory(source_of(cfg.at("ground_truth")));
+  std::string skipped;
+  const Trajectory all = load_trajectory(source_of(cfg.at("ground_truth")), &skipped);
   const auto first = static_cast<std::size_t>(first_value.as_int());
   const auto frames = static_cast<std::size_t>(frames_value.as_int());
   const std::string holds = "'" + file.as_string() + "', which holds " +
@@ -69,6 +71,7 @@ GroundTruth read_ground_truth(const scenario::Value& cfg) {
                                               range);
   }
   GroundTruth gt;
+  gt.skipped = skipped;
   const std::size_t last = frames == 0 ? all.size() : std::min(all.size(), first + frames);
   if (frames > 0 && first + frames > all.size()) {
     gt.cut = "trajectory.frames " + frames_value.text() + " from first_frame " +
@@ -143,6 +146,7 @@ void TrajectoryRunner::check(const scenario::Value& resolved) const {
   // The ground truth is read here as by the run: a range that leaves it too short is refused
   // before the run folder is made, and a `frames` cut short by its end is told at validate.
   const GroundTruth gt = read_ground_truth(resolved.at("trajectory"));
+  if (!gt.skipped.empty()) spdlog::warn("{}", gt.skipped);
   if (!gt.cut.empty()) spdlog::warn("{}: {}", frames.where(), gt.cut);
 }
 
@@ -153,6 +157,7 @@ void TrajectoryRunner::run(RunContext& ctx) const {
   GroundTruth ground_truth = read_ground_truth(cfg);
   const Trajectory& gt = ground_truth.poses;
   spdlog::info("ground truth: {} poses", gt.size());
+  if (!ground_truth.skipped.empty()) ctx.notes.push_back(ground_truth.skipped + ".");
   if (!ground_truth.cut.empty()) ctx.notes.push_back(ground_truth.cut + ".");
 
   const scenario::Value& est_cfg = cfg.at("estimate");
