@@ -363,6 +363,31 @@ TEST_F(CliRun, AGroundTruthRangeThePoseFileDoesNotHoldIsFoundBeforeTheRun) {
   EXPECT_EQ(estimate_lines, 101u);
 }
 
+// The rows of NaN an NCLT ground truth starts with are told once by a run (check and run both
+// read the file; it was told twice), and the report says so too.
+TEST_F(CliRun, NcltRowsOfNanAreToldOnceAndInTheReport) {
+  const auto dir = test::scratch_dir("cli-run-nclt-nan");
+  const std::string poses =
+      "1326030975726043,0,0,0,0,0,0\n"
+      "1326030975826043,1,0,0,0,0,0.1\n"
+      "1326030975926043,2,0.1,0,0,0,0.2\n";
+  std::ofstream(dir / "gt.csv") << "1326030975626043,nan,nan,nan,nan,nan,nan\n" << poses;
+  std::ofstream(dir / "est.csv") << poses;
+  std::ofstream(dir / "s.yaml") << "name: nclt-nan\nrunner: trajectory\ntrajectory:\n"
+                                   "  ground_truth: {format: nclt, poses: gt.csv}\n"
+                                   "  estimate: {source: file, format: nclt, poses: est.csv}\n";
+  const auto r =
+      test::run_command(exe() + " -q run " + q(dir / "s.yaml") + " --out " + q(dir / "runs"));
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  const std::string told =
+      (dir / "gt.csv").string() + ": skipped 1 row holding NaN (line 1); 3 poses read";
+  const std::size_t first = r.err.find("[warning] " + told);
+  EXPECT_NE(first, std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find(told, first + told.size()), std::string::npos) << r.err;
+  const auto run = only_subfolder(only_subfolder(dir / "runs"));
+  EXPECT_NE(io::read_file(run / "report.html").find(told + "."), std::string::npos);
+}
+
 TEST_F(CliRun, UnknownGateMetricIsBadInputThatKeepsTheFinishedRun) {
   const auto dir = test::scratch_dir("cli-run-metric");
   std::ofstream(dir / "g.yaml") << "include: " << scenario("kitti07_identity.yaml").string()
@@ -543,6 +568,52 @@ TEST(CliEvalTraj, TrajectoriesOfDifferentLengthsOrBadOptionsAreBadInput) {
         << bad << ": " << r.err;
   }
   EXPECT_FALSE(std::filesystem::exists(dir / "m.json"));
+}
+
+TEST(CliEvalTraj, StampsOfAnotherUnitNameBothRangesWhenNothingMatches) {
+  const auto dir = test::scratch_dir("cli-eval-units");
+  // The ground truth in seconds, the estimate as ORB-SLAM3 writes EuRoC runs: nanoseconds.
+  std::ofstream(dir / "gt.tum") << "1403636579.5 0 0 0 0 0 0 1\n"
+                                   "1403636579.6 1 0 0 0 0 0 1\n"
+                                   "1403636579.7 2 0 0 0 0 0 1\n";
+  std::ofstream(dir / "est.tum") << "1403636579500000000 0 0 0 0 0 0 1\n"
+                                    "1403636579600000000 1 0 0 0 0 0 1\n"
+                                    "1403636579700000000 2 0 0 0 0 0 1\n";
+  const auto r =
+      test::run_command(exe() + " eval traj --format tum --by-stamp --gt " + q(dir / "gt.tum") +
+                        " --est " + q(dir / "est.tum") + " --out " + q(dir / "m.json"));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("only 0 poses of the estimate match the ground truth within 0.02 s of a "
+                       "stamp; need at least 2. The estimate's stamps run from "
+                       "1.4036365795e+18 to 1.4036365797e+18 s, the ground truth's from "
+                       "1403636579.5 to 1403636579.7 s: the ranges do not overlap; are both in "
+                       "seconds of the same clock"),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "m.json"));
+}
+
+TEST(CliEvalTraj, NcltRowsOfNanAreSkippedWithAWarningThatCountsThem) {
+  const auto dir = test::scratch_dir("cli-eval-nclt-nan");
+  // As groundtruth_<date>.csv starts: rows of NaN before the first fix.
+  const std::string poses =
+      "1326030975726043,0,0,0,0,0,0\n"
+      "1326030975826043,1,0,0,0,0,0.1\n"
+      "1326030975926043,2,0.1,0,0,0,0.2\n";
+  std::ofstream(dir / "gt.csv") << "1326030975526043,nan,nan,nan,nan,nan,nan\n"
+                                   "1326030975626043,nan,nan,nan,nan,nan,nan\n"
+                                << poses;
+  std::ofstream(dir / "est.csv") << poses;
+  const auto r = test::run_command(exe() + " -q eval traj --format nclt --gt " + q(dir / "gt.csv") +
+                                   " --est " + q(dir / "est.csv") + " --out " + q(dir / "m.json"));
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("[warning] " + (dir / "gt.csv").string() +
+                       ": skipped 2 rows holding NaN (the first on line 1, the last on line 2); 3 "
+                       "poses read"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(r.err.find("est.csv"), std::string::npos) << r.err;
+  EXPECT_EQ(read_json(dir / "m.json")["frames"]["matched"], 3);
 }
 
 TEST(CliBasics, WholeNumbersAreDecimalAndNeverWrapped) {

@@ -1,5 +1,7 @@
 #include "tools/eval/trajectory_eval.hpp"
 
+#include <spdlog/spdlog.h>
+
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
@@ -7,6 +9,7 @@
 #include "core/error.hpp"
 #include "core/io/kitti.hpp"
 #include "core/io/nclt.hpp"
+#include "core/io/parse_util.hpp"
 #include "core/io/tum.hpp"
 #include "core/metrics/kitti_drift.hpp"
 #include "tools/eval/trajectory_figures.hpp"
@@ -58,7 +61,7 @@ metrics::AlignmentMode parse_alignment(const std::string& name) {
   throw UsageError("unknown alignment '" + name + "' (use se3, sim3, first or none)");
 }
 
-Trajectory load_trajectory(const TrajectorySource& source) {
+Trajectory load_trajectory(const TrajectorySource& source, std::string* note) {
   if (source.format == "kitti") {
     Trajectory t = io::read_kitti_trajectory(source.poses, source.times);
     if (!source.calib.empty()) t = t.conjugated(io::read_kitti_calib(source.calib).velo_to_cam());
@@ -68,7 +71,29 @@ Trajectory load_trajectory(const TrajectorySource& source) {
     throw UsageError("times and calib files go with the kitti format only");
   }
   if (source.format == "tum") return io::read_tum(source.poses);
-  if (source.format == "nclt") return io::read_nclt_ground_truth(source.poses);
+  if (source.format == "nclt") {
+    // Real ground-truth files start with rows of NaN (no fix yet); they are no poses, but a user
+    // pairing by index is told how many rows were left out.
+    std::vector<std::size_t> nan_lines;
+    Trajectory t = io::read_nclt_ground_truth(source.poses, &nan_lines);
+    std::string skipped;
+    if (nan_lines.size() == 1) {
+      skipped = source.poses.string() + ": skipped 1 row holding NaN (line " +
+                std::to_string(nan_lines.front()) + "); " + std::to_string(t.size()) +
+                " poses read";
+    } else if (!nan_lines.empty()) {
+      skipped = source.poses.string() + ": skipped " + std::to_string(nan_lines.size()) +
+                " rows holding NaN (the first on line " + std::to_string(nan_lines.front()) +
+                ", the last on line " + std::to_string(nan_lines.back()) + "); " +
+                std::to_string(t.size()) + " poses read";
+    }
+    if (note) {
+      *note = skipped;
+    } else if (!skipped.empty()) {
+      spdlog::warn("{}", skipped);
+    }
+    return t;
+  }
   throw UsageError("unknown trajectory format '" + source.format + "' (use kitti, tum or nclt)");
 }
 
@@ -84,8 +109,28 @@ TrajectoryEvaluation evaluate_trajectory(const Trajectory& estimate, const Traje
           ? metrics::associate_by_stamp(estimate, ground_truth, options.max_dt_s)
           : metrics::associate_by_index(estimate, ground_truth);
   if (pairs.matched() < 2) {
-    throw InputError("only " + std::to_string(pairs.matched()) +
-                     " poses of the estimate match the ground truth; need at least 2");
+    std::string message =
+        "only " + std::to_string(pairs.matched()) + " poses of the estimate match the ground truth";
+    if (options.associate_by_stamp && !estimate.empty() && !ground_truth.empty()) {
+      // Stamps in another unit (nanoseconds) or of another clock (from 0 against the epoch)
+      // match nothing; the ranges show it.
+      const auto range = [](const Trajectory& t) {
+        return io::detail::to_text(t.stamps_s.front()) + " to " +
+               io::detail::to_text(t.stamps_s.back()) + " s";
+      };
+      const double dt = options.max_dt_s;
+      const bool apart = estimate.stamps_s.back() + dt < ground_truth.stamps_s.front() ||
+                         ground_truth.stamps_s.back() + dt < estimate.stamps_s.front();
+      message += " within " + io::detail::to_text(dt) + " s of a stamp; need at least 2. The " +
+                 "estimate's stamps run from " + range(estimate) + ", the ground truth's from " +
+                 range(ground_truth) +
+                 (apart ? ": the ranges do not overlap; are both in seconds of the same clock "
+                          "(not nanoseconds, not from 0 against the epoch)?"
+                        : "");
+    } else {
+      message += "; need at least 2";
+    }
+    throw InputError(message);
   }
   const Trajectory& est = pairs.estimate;
   const Trajectory& gt = pairs.ground_truth;
