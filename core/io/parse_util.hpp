@@ -31,8 +31,13 @@ struct Line {
 // Walks the lines of a text buffer without copying it.
 class LineCursor {
  public:
+  // A cursor over a whole file (first_line_number 1) steps over a UTF-8 byte-order mark at its
+  // start, as the CSV reader does: editors on Windows save one, and it is no part of line 1. A
+  // cursor that starts further into a file (PCD and PLY data) takes every byte as written.
   explicit LineCursor(std::string_view text, std::size_t first_line_number = 1)
-      : text_(text), next_number_(first_line_number) {}
+      : text_(text),
+        pos_(first_line_number == 1 && text.substr(0, 3) == "\xEF\xBB\xBF" ? 3 : 0),
+        next_number_(first_line_number) {}
   // Next line, or false at the end. Lines end at '\n', "\r\n" or a lone '\r'; a last line
   // without one counts as a line.
   bool next(Line& line);
@@ -41,7 +46,7 @@ class LineCursor {
 
  private:
   std::string_view text_;
-  std::size_t pos_ = 0;
+  std::size_t pos_;
   std::size_t next_number_;
 };
 

@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
 #include "core/io/csv.hpp"
+#include "core/io/kitti.hpp"
+#include "core/io/nclt.hpp"
 #include "core/io/tum.hpp"
 #include "tests/core/io_test_support.hpp"
 #include "tests/support/test_paths.hpp"
@@ -192,6 +194,30 @@ TEST(IoCsv, LoneCarriageReturnsEndTheLinesOfTextCloudsAndTrajectories) {
   const sb::Trajectory t = sb::io::read_tum(dir / "t.txt");
   ASSERT_EQ(t.size(), 3u);
   EXPECT_EQ(t.poses[2].translation().x(), 2.0);
+}
+
+// A UTF-8 byte-order mark (Windows editors save one) starts no value of line 1 in any of the
+// line-based readers, as in the CSV reader; further into a line it is still refused.
+TEST(IoCsv, AByteOrderMarkIsSkippedByEveryLineBasedReader) {
+  const auto dir = sb::test::scratch_dir("text_bom");
+  const std::string bom = "\xEF\xBB\xBF";
+  spit(dir / "a.txt", bom + "1 2 3\n4 5 6\n");
+  const sb::PointCloud a = sb::io::read_point_cloud_text(dir / "a.txt");
+  ASSERT_EQ(a.size(), 2u);
+  EXPECT_EQ(a.xyz[0], Eigen::Vector3f(1, 2, 3));
+  spit(dir / "t.txt", bom + "# t tx ty tz qx qy qz qw\n0 0 0 0 0 0 0 1\n0.1 1 0 0 0 0 0 1\n");
+  EXPECT_EQ(sb::io::read_tum(dir / "t.txt").size(), 2u);
+  spit(dir / "p.txt", bom + "1 0 0 0 0 1 0 0 0 0 1 0\n1 0 0 2 0 1 0 0 0 0 1 0\n");
+  const auto poses = sb::io::read_kitti_poses(dir / "p.txt");
+  ASSERT_EQ(poses.size(), 2u);
+  EXPECT_EQ(poses[1].translation().x(), 2.0);
+  spit(dir / "times.txt", bom + "0\n0.1\n");
+  EXPECT_EQ(sb::io::read_kitti_times(dir / "times.txt").size(), 2u);
+  spit(dir / "gt.csv", bom + "1000000,1,2,3,0,0,0\n2000000,1,2,3,0,0,0\n");
+  EXPECT_EQ(sb::io::read_nclt_ground_truth(dir / "gt.csv").size(), 2u);
+  spit(dir / "mid.txt", "0 0 0 0 0 0 0 1\n" + bom + "0.1 1 0 0 0 0 0 1\n");
+  const std::string msg = input_error_of([&] { sb::io::read_tum(dir / "mid.txt"); });
+  EXPECT_NE(msg.find("mid.txt:2:1: expected a finite time in seconds"), std::string::npos) << msg;
 }
 
 TEST(IoCsv, FailedWritesLeaveNoFile) {
