@@ -25,6 +25,13 @@ std::uint32_t bits(float v) {
   return b;
 }
 
+// Whether point i of ours holds PCL's point's coordinates to the bit (NaN and -0 included).
+template <typename PclPoint>
+bool same_xyz(const PointCloud& ours, std::size_t i, const PclPoint& p) {
+  return bits(ours.xyz[i].x()) == bits(p.x) && bits(ours.xyz[i].y()) == bits(p.y) &&
+         bits(ours.xyz[i].z()) == bits(p.z);
+}
+
 // Values with full mantissas, negative zero and a NaN point, as organised clouds hold them.
 float value(int i, int k) {
   if (i == 3) return k == 3 ? 7.0f : std::numeric_limits<float>::quiet_NaN();
@@ -47,9 +54,7 @@ TEST(PclPcdIo, CompressedXyziFromPclReadsBackToTheBit) {
   const PointCloud ours = io::read_pcd(path);
   ASSERT_EQ(ours.size(), cloud.size());
   for (std::size_t i = 0; i < cloud.size(); ++i) {
-    ASSERT_EQ(bits(ours.xyz[i].x()), bits(cloud[i].x)) << "point " << i;
-    ASSERT_EQ(bits(ours.xyz[i].y()), bits(cloud[i].y)) << "point " << i;
-    ASSERT_EQ(bits(ours.xyz[i].z()), bits(cloud[i].z)) << "point " << i;
+    ASSERT_TRUE(same_xyz(ours, i, cloud[i])) << "point " << i;
     ASSERT_EQ(bits(ours.intensity[i]), bits(cloud[i].intensity)) << "point " << i;
     ASSERT_EQ(ours.label[i], -1);
   }
@@ -76,9 +81,7 @@ TEST(PclPcdIo, CompressedXyzRgbNormalFromPclSkipsTheExtraFields) {
   const PointCloud ours = io::read_pcd(path);
   ASSERT_EQ(ours.size(), cloud.size());
   for (std::size_t i = 0; i < cloud.size(); ++i) {
-    ASSERT_EQ(bits(ours.xyz[i].x()), bits(cloud[i].x)) << "point " << i;
-    ASSERT_EQ(bits(ours.xyz[i].y()), bits(cloud[i].y)) << "point " << i;
-    ASSERT_EQ(bits(ours.xyz[i].z()), bits(cloud[i].z)) << "point " << i;
+    ASSERT_TRUE(same_xyz(ours, i, cloud[i])) << "point " << i;
     ASSERT_EQ(ours.intensity[i], 0.0f) << "point " << i;  // rgb is not an intensity
     ASSERT_EQ(ours.time_s[i], 0.0f) << "point " << i;
   }
